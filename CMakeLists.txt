@@ -1,0 +1,101 @@
+cmake_minimum_required(VERSION 3.25)
+project(dodgeball VERSION 0.1.0 LANGUAGES CXX)
+
+# Dodgeball: a tick-based terminal dodgeball game whose NPC learns movement from play.
+# One static library per module (see docs/ARCHITECTURE.md); sources are globbed per folder so
+# adding a file needs no edit here.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(DODGE_WERROR "Treat warnings as errors" OFF)
+option(DODGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DODGE_BENCH "Build the Google Benchmark programs in bench/" ON)
+option(DODGE_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(doctest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+set(CURSES_NEED_WIDE TRUE)
+set(CURSES_NEED_NCURSES TRUE)
+find_package(Curses REQUIRED)
+
+add_library(dodge_warnings INTERFACE)
+target_compile_options(dodge_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                -Wno-sign-conversion)
+if(DODGE_WERROR)
+    target_compile_options(dodge_warnings INTERFACE -Werror)
+endif()
+if(DODGE_SANITIZE)
+    target_compile_options(dodge_warnings INTERFACE -fsanitize=address,undefined
+                                                    -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    target_link_options(dodge_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+configure_file(include/dodge/version.hpp.in ${CMAKE_BINARY_DIR}/generated/dodge/version.hpp @ONLY)
+
+# dodge_module(NAME DEPS...) builds src/NAME/*.cpp into the static library dodge_NAME.
+function(dodge_module name)
+    file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+    if(NOT srcs)
+        set(srcs ${CMAKE_BINARY_DIR}/generated/empty_${name}.cpp)
+        file(WRITE ${srcs} "// module ${name} has no sources yet\n")
+    endif()
+    add_library(dodge_${name} STATIC ${srcs})
+    target_include_directories(dodge_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                                    ${CMAKE_BINARY_DIR}/generated
+                                             PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(dodge_${name} PUBLIC ${ARGN} PRIVATE dodge_warnings)
+endfunction()
+
+dodge_module(core)
+dodge_module(control dodge_core)
+dodge_module(learning Eigen3::Eigen)
+dodge_module(agent dodge_core dodge_control dodge_learning)
+dodge_module(persist dodge_core dodge_learning dodge_agent)
+dodge_module(ui dodge_core dodge_agent ${CURSES_LIBRARIES})
+target_include_directories(dodge_ui PRIVATE ${CURSES_INCLUDE_DIRS})
+dodge_module(app dodge_core dodge_control dodge_learning dodge_agent dodge_persist dodge_ui
+             fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+
+add_executable(dodgeball src/main.cpp)
+target_link_libraries(dodgeball PRIVATE dodge_app dodge_warnings)
+# The game finds saves/ next to its sources when run from the build tree.
+target_compile_definitions(dodge_app PRIVATE DODGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+enable_testing()
+include(doctest)
+file(GLOB_RECURSE test_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*_test.cpp)
+add_executable(dodge_tests tests/main.cpp ${test_srcs})
+target_include_directories(dodge_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(dodge_tests PRIVATE dodge_app doctest::doctest dodge_warnings)
+target_compile_definitions(dodge_tests PRIVATE DODGE_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
+                                               DODGE_BINARY="$<TARGET_FILE:dodgeball>")
+add_dependencies(dodge_tests dodgeball)
+doctest_discover_tests(dodge_tests)
+
+# End-to-end tests of the real binary in a real terminal (tmux); see tests/e2e/.
+file(GLOB e2e_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/e2e/*.sh)
+foreach(t ${e2e_tests})
+    get_filename_component(tname ${t} NAME_WE)
+    add_test(NAME e2e.${tname} COMMAND bash ${t} $<TARGET_FILE:dodgeball>)
+    set_tests_properties(e2e.${tname} PROPERTIES TIMEOUT 120 LABELS e2e)
+endforeach()
+
+if(DODGE_BENCH)
+    find_package(benchmark REQUIRED)
+    file(GLOB bench_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
+    if(bench_srcs)
+        add_executable(dodge_bench ${bench_srcs})
+        target_include_directories(dodge_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+        target_link_libraries(dodge_bench PRIVATE dodge_app benchmark::benchmark dodge_warnings)
+    endif()
+endif()

@@ -1,0 +1,80 @@
+/** One game as the interactive loop sees it: world, keyboard player, learning NPC, recorder. */
+#pragma once
+
+#include "dodge/control/simple_controllers.hpp"
+#include "dodge/core/world.hpp"
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dodge::agent {
+class LearningNpc;
+}
+
+namespace dodge::app {
+
+class Recorder;
+
+/** One line of the help overlay: the keys and what they do. */
+struct KeyHelp {
+    std::string keys;
+    std::string what;
+};
+
+/**
+ * The game the terminal front end plays: it owns the world, the keyboard controller that drives
+ * the player, and the NPC (a learning agent). The UI feeds keys into keyboard() or handleKey(),
+ * calls tick() at the fixed rate, and draws world() plus statusItems(). Nothing here does I/O
+ * except the optional recorder.
+ */
+class Session {
+public:
+    struct Options {
+        core::GameConfig game;
+    };
+
+    explicit Session(Options options);
+    Session(Options options, std::unique_ptr<agent::LearningNpc> npc);
+    ~Session();
+    Session(const Session&) = delete;
+    Session& operator=(const Session&) = delete;
+
+    const core::World& world() const { return world_; }
+    control::KeyboardController& keyboard() { return keyboard_; }
+
+    /** One tick: the keyboard drives the player, the NPC decides, the learner observes. */
+    core::TickEvents tick();
+    /** After a match ended: reset positions and scores, keep what was learned. */
+    void startNextMatch();
+
+    /** Short name of what drives the NPC now, e.g. "fsm (training)" or "mdp". */
+    std::string modeName() const;
+    /** Extra status-line items from the NPC's learner, e.g. "obs 1234", "policy 12s". */
+    std::vector<std::string> statusItems() const;
+    /**
+     * Keys the session handles beyond movement, throw, pause, help and quit (mode switching,
+     * computing the policy...). Returns a message to flash on the status line when the key was
+     * consumed, std::nullopt when it is not the session's key.
+     */
+    std::optional<std::string> handleKey(int key);
+    /** Help overlay lines for the keys handleKey() takes. */
+    std::vector<KeyHelp> keyHelp() const;
+    /** True when quitting now would lose learning that is not saved. */
+    bool unsavedLearning() const;
+
+    /** Record every tick's commands to a script (see control/script.hpp). */
+    void setRecorder(Recorder* recorder) { recorder_ = recorder; }
+    agent::LearningNpc* npc() { return npc_.get(); }
+    const agent::LearningNpc* npc() const { return npc_.get(); }
+
+private:
+    Options options_;
+    core::World world_;
+    control::KeyboardController keyboard_;
+    std::unique_ptr<agent::LearningNpc> npc_;
+    Recorder* recorder_ = nullptr;
+};
+
+} // namespace dodge::app

@@ -1,0 +1,45 @@
+/** Read-only questions about a World that controllers, encoders and metrics share. */
+#pragma once
+
+#include "dodge/core/world.hpp"
+
+namespace dodge::core {
+
+/**
+ * The nearest opponent ball coming at `self`: one that flies toward self's row or column
+ * (ahead of the ball, with a clear path) and whose line passes within `lateral` cells of self.
+ * `along` is the distance in cells from the ball to self's row/column along its flight (>= 1),
+ * `offset` is the ball line's signed perpendicular offset from self (x for vertical balls,
+ * y for horizontal ones: ball minus self), and `eta` the ticks until it reaches self's line.
+ */
+struct Threat {
+    bool found = false;
+    int ball = -1;  ///< index into world.balls
+    Dir dir = Dir::None;
+    int along = 0;
+    int offset = 0;
+    int eta = 0;
+};
+
+Threat nearestThreat(const World& world, int self, int window, int lateral = 1);
+
+/** True when no obstacle lies strictly between two cells of one row or column. */
+bool clearLine(const Arena& arena, Vec2 a, Vec2 b);
+
+/**
+ * True when some ball thrown by `self`'s opponent would pass through `cell` within `horizon`
+ * ticks (it flies toward the cell along its row/column, with a clear path, in at most
+ * horizon * ballSpeed cells). Used to avoid stepping into a ball's path.
+ */
+bool inBallPath(const World& world, int self, Vec2 cell, int horizon);
+
+/** Can `who` move in direction d this tick (target free and not the other character's cell)? */
+bool canMove(const World& world, int who, Dir d);
+
+/** Direction from a to b along the axis with the larger gap (x on ties); None when equal. */
+Dir dominantDir(Vec2 a, Vec2 b);
+
+/** True when a and b share a row or column with a clear line between them. */
+bool inLine(const Arena& arena, Vec2 a, Vec2 b);
+
+} // namespace dodge::core

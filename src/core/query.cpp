@@ -1,0 +1,110 @@
+// Shared read-only queries: incoming balls, lines of sight, legal moves.
+#include "dodge/core/query.hpp"
+
+#include <cstdlib>
+
+namespace dodge::core {
+
+bool clearLine(const Arena& arena, Vec2 a, Vec2 b) {
+    if (a.x != b.x && a.y != b.y) {
+        return false;
+    }
+    const Vec2 d{(b.x > a.x) - (b.x < a.x), (b.y > a.y) - (b.y < a.y)};
+    for (Vec2 p = a + d; !(p == b); p = p + d) {
+        if (!arena.free(p)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+bool inLine(const Arena& arena, Vec2 a, Vec2 b) {
+    return (a.x == b.x || a.y == b.y) && clearLine(arena, a, b);
+}
+
+namespace {
+
+/** Along-flight distance from ball to the target's line and the perpendicular offset. */
+bool approach(const Ball& b, Vec2 target, int& along, int& offset) {
+    switch (b.dir) {
+    case Dir::N: along = b.pos.y - target.y; offset = b.pos.x - target.x; break;
+    case Dir::S: along = target.y - b.pos.y; offset = b.pos.x - target.x; break;
+    case Dir::E: along = target.x - b.pos.x; offset = b.pos.y - target.y; break;
+    case Dir::W: along = b.pos.x - target.x; offset = b.pos.y - target.y; break;
+    case Dir::None: return false;
+    }
+    return along >= 1;
+}
+
+Vec2 crossing(const Ball& b, Vec2 target) {
+    return isVertical(b.dir) ? Vec2{b.pos.x, target.y} : Vec2{target.x, b.pos.y};
+}
+
+} // namespace
+
+Threat nearestThreat(const World& w, int self, int window, int lateral) {
+    Threat best;
+    const Vec2 me = w.chars[static_cast<std::size_t>(self)].pos;
+    const int speed = w.config.ballSpeed > 0 ? w.config.ballSpeed : 1;
+    for (std::size_t i = 0; i < w.balls.size(); ++i) {
+        const Ball& b = w.balls[i];
+        if (b.owner == self) {
+            continue;
+        }
+        int along = 0;
+        int offset = 0;
+        if (!approach(b, me, along, offset) || along > window || std::abs(offset) > lateral) {
+            continue;
+        }
+        if (!clearLine(w.arena, b.pos, crossing(b, me)) || !w.arena.free(crossing(b, me))) {
+            continue;
+        }
+        const bool better = !best.found || along < best.along ||
+                            (along == best.along && std::abs(offset) < std::abs(best.offset));
+        if (better) {
+            best = Threat{true, static_cast<int>(i), b.dir, along, offset, (along + speed - 1) / speed};
+        }
+    }
+    return best;
+}
+
+bool inBallPath(const World& w, int self, Vec2 cell, int horizon) {
+    const int reach = horizon * w.config.ballSpeed;
+    for (const Ball& b : w.balls) {
+        if (b.owner == self) {
+            continue;
+        }
+        int along = 0;
+        int offset = 0;
+        if (b.pos == cell) {
+            return true;
+        }
+        if (approach(b, cell, along, offset) && offset == 0 && along <= reach &&
+            clearLine(w.arena, b.pos, cell)) {
+            return true;
+        }
+    }
+    return false;
+}
+
+bool canMove(const World& w, int who, Dir d) {
+    if (d == Dir::None) {
+        return true;
+    }
+    const Vec2 t = stepFrom(w.chars[static_cast<std::size_t>(who)].pos, d);
+    return w.arena.free(t) && !(t == w.chars[static_cast<std::size_t>(other(who))].pos);
+}
+
+Dir dominantDir(Vec2 a, Vec2 b) {
+    const int dx = b.x - a.x;
+    const int dy = b.y - a.y;
+    if (dx == 0 && dy == 0) {
+        return Dir::None;
+    }
+    if (std::abs(dx) >= std::abs(dy)) {
+        return dx > 0 ? Dir::E : Dir::W;
+    }
+    return dy > 0 ? Dir::S : Dir::N;
+}
+
+} // namespace dodge::core
