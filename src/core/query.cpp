@@ -33,7 +33,8 @@ bool approach(const Ball& b, Vec2 target, int& along, int& offset) {
     case Dir::W: along = b.pos.x - target.x; offset = b.pos.y - target.y; break;
     case Dir::None: return false;
     }
-    return along >= 1;
+    // A ball beside self (along 0, on the next line) still hits a step onto its line.
+    return along >= 1 || (along == 0 && offset != 0);
 }
 
 Vec2 crossing(const Ball& b, Vec2 target) {
@@ -59,10 +60,14 @@ Threat nearestThreat(const World& w, int self, int window, int lateral) {
         if (!clearLine(w.arena, b.pos, crossing(b, me)) || !w.arena.free(crossing(b, me))) {
             continue;
         }
-        const bool better = !best.found || along < best.along ||
-                            (along == best.along && std::abs(offset) < std::abs(best.offset));
+        const int eta = along == 0 ? 1 : (along + speed - 1) / speed;
+        // Most urgent first: sooner, then closer to self's line, then nearer.
+        const bool better =
+            !best.found || eta < best.eta ||
+            (eta == best.eta && (std::abs(offset) < std::abs(best.offset) ||
+                                 (std::abs(offset) == std::abs(best.offset) && along < best.along)));
         if (better) {
-            best = Threat{true, static_cast<int>(i), b.dir, along, offset, (along + speed - 1) / speed};
+            best = Threat{true, static_cast<int>(i), b.dir, along, offset, eta};
         }
     }
     return best;

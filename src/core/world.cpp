@@ -21,6 +21,7 @@ void resetPositions(World& w) {
         c.facing = who == kPlayer ? Dir::E : Dir::W;
         c.cooldown = 0;
         c.score = 0;
+        c.hit = false;
     }
     w.balls.clear();
     w.matchTick = 0;
@@ -41,6 +42,7 @@ bool advanceOneCell(World& w, Ball& b, TickEvents& ev) {
     if (b.pos == t.pos) {
         ++w.chars[static_cast<std::size_t>(b.owner)].score;
         ++ev.hitsTaken[static_cast<std::size_t>(target)];
+        t.hit = true;
         recordEnd(ev, b, true);
         return false;
     }
@@ -81,6 +83,9 @@ TickEvents step(World& w, const std::array<Command, 2>& cmd) {
     if (w.matchOver) {
         return ev;
     }
+    for (Character& c : w.chars) {
+        c.hit = false;
+    }
     // (1) Simultaneous moves. A target is refused when it is not free, when both want the same
     // cell, when they would swap, or when it is the other's cell and the other stays put.
     std::array<Vec2, 2> from{w.chars[0].pos, w.chars[1].pos};
@@ -118,6 +123,7 @@ TickEvents step(World& w, const std::array<Command, 2>& cmd) {
         if (b.pos == w.chars[static_cast<std::size_t>(target)].pos) {
             ++w.chars[static_cast<std::size_t>(b.owner)].score;
             ++ev.hitsTaken[static_cast<std::size_t>(target)];
+            w.chars[static_cast<std::size_t>(target)].hit = true;
             recordEnd(ev, b, true);
             alive = false;
         }

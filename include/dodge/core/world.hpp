@@ -36,6 +36,7 @@ struct Character {
     Dir facing = Dir::E;
     int cooldown = 0;  ///< ticks until the next throw is allowed
     int score = 0;     ///< hits scored in this match
+    bool hit = false;  ///< was hit during the last tick (so a state can tell a hit from a dodge)
     friend bool operator==(const Character&, const Character&) = default;
 };
 

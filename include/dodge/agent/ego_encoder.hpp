@@ -1,0 +1,53 @@
+/** The project's egocentric, cell-resolution state: how the nearest incoming ball sits relative to
+ *  self, which moves are blocked, and optionally where the opponent is. */
+#pragma once
+
+#include "dodge/agent/state_encoder.hpp"
+
+namespace dodge::agent {
+
+/**
+ * Why: hits are decided at cell scale within 3-4 ticks, so the state must say where the ball is
+ * relative to self, in cells, and which escape moves exist. Features:
+ *   ball:  0 = no incoming ball; 1 = self was hit this tick; otherwise the nearest approaching
+ *          opponent ball within 4 ticks of flight whose line passes within one cell of self:
+ *          2 + (dir * 3 + offset + 1) * 4 + eta - 1, dir = its flight direction, offset in
+ *          {-1, 0, +1} (its line relative to self's), eta in 1..4 ticks to reach self's line.
+ *   walls: 4 bits, bit d set when the move d is blocked (wall, obstacle or the opponent).
+ *   opponent (optional): dominant direction (4) x distance band (< 4, 4..9, > 9 cells).
+ * |S| = 50 * 16 = 800, or 50 * 16 * 12 = 9600 with the opponent features.
+ */
+class EgoEncoder final : public StateEncoder {
+public:
+    static constexpr int kBallValues = 50;
+    static constexpr int kEtaBuckets = 4;
+
+    explicit EgoEncoder(bool withOpponent = false) : withOpponent_(withOpponent) {}
+
+    int numStates() const override { return kBallValues * 16 * (withOpponent_ ? 12 : 1); }
+    int encode(const core::World& world, int self) const override;
+    std::string describe(int s) const override;
+    double reward(const core::World& after, int self, const RewardWeights& w) const override;
+    bool threatened(int s) const override { return decode(s).ball != 0; }
+    std::string_view name() const override { return "ego"; }
+    bool withOpponent() const { return withOpponent_; }
+
+    struct Features {
+        int ball = 0;          ///< 0 none, 1 hit, else 2 + ...
+        core::Dir ballDir = core::Dir::None;
+        int offset = 0;
+        int eta = 0;
+        int walls = 0;         ///< bit mask over N, E, S, W
+        core::Dir opponentDir = core::Dir::N;
+        int opponentBand = 0;  ///< 0 near, 1 mid, 2 far
+        friend bool operator==(const Features&, const Features&) = default;
+    };
+    int compose(const Features& f) const;
+    Features decode(int s) const;
+    Features features(const core::World& world, int self) const;
+
+private:
+    bool withOpponent_;
+};
+
+} // namespace dodge::agent

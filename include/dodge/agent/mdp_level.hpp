@@ -1,0 +1,106 @@
+/** One learned MDP over one state encoder: what it observed, and the policy solved from it. */
+#pragma once
+
+#include "dodge/agent/agent_config.hpp"
+#include "dodge/agent/state_encoder.hpp"
+#include "dodge/learning/experience.hpp"
+#include "dodge/learning/policy.hpp"
+#include "dodge/learning/rewards.hpp"
+#include "dodge/learning/value_iteration.hpp"
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+namespace dodge::agent {
+
+inline constexpr int kActions = 4;  ///< N, E, S, W
+
+/** The result of the last solve of a level. */
+struct SolvedPolicy {
+    Eigen::VectorXd values;
+    learning::StateActionMatrix q;
+    learning::Policy policy;
+    std::size_t sweeps = 0;
+    double residual = 0;
+    double bound = 0;
+    bool converged = false;
+    double solveMs = 0;  ///< wall-clock, for display only (never in deterministic output)
+    /** visits(s, a) when solved, S x A: the confidence test uses what the policy was built on. */
+    learning::StateActionMatrix visits;
+    std::uint64_t observationsAtSolve = 0;
+    std::int64_t tickAtSolve = 0;
+};
+
+/**
+ * Observation and solving for one encoder. Two observation streams (side 0 = the player seen as
+ * self, role-swapped; side 1 = the NPC itself) feed one frequency matrix, since the encoder is
+ * the same whoever is self. Recording never allocates per tick in steady state.
+ */
+class MdpLevel {
+public:
+    MdpLevel(std::unique_ptr<StateEncoder> encoder, RecordRule rule, const AgentConfig& config);
+
+    const StateEncoder& encoder() const { return *encoder_; }
+    int numStates() const { return encoder_->numStates(); }
+    double alpha() const;
+
+    /** Call before core::step with the world as it is. */
+    void beginTick(const core::World& world);
+    /** Call after core::step; `moves` are this tick's moves of player and NPC. */
+    void endTick(const core::World& world, const std::array<core::Dir, 2>& moves,
+                 const std::array<bool, 2>& observeSide);
+    /** Forget open segments (a new match starts: no transition spans the restart). */
+    void breakSegments();
+
+    /** Build the Laplace model from the counts and run value iteration (the paper's Jacobi). */
+    void solve(std::int64_t tick);
+    /** The rewards the solver uses: observed means plus the imitation term. */
+    learning::Rewards solverRewards() const;
+    learning::LaplaceModel model() const;
+    learning::ValueIterationSettings solverSettings() const;
+
+    /**
+     * The policy's action in s; None when no policy exists. With fallback, the action is the
+     * best-Q action among those tried in s before the solve, and None (the FSM decides) when s
+     * had fewer than `confidence` visits. Why: under a Laplace prior an untried action's Q is
+     * the prior's average value, which in a game where every visited state carries the risk of
+     * future hits is higher than any tried action's, so the raw argmax walks into balls it has
+     * never seen hit anyone.
+     */
+    core::Dir act(int s, bool fallback) const;
+    bool confident(int s) const;
+    double stateVisits(int s) const;
+
+    const learning::Experience& experience() const { return experience_; }
+    learning::Experience& experience() { return experience_; }
+    /** Counts of the human's (side 0) actions per (s, a): the imitation term's demonstrator. */
+    const learning::StateActionMatrix& humanActions() const { return humanActions_; }
+    learning::StateActionMatrix& humanActions() { return humanActions_; }
+    const std::optional<SolvedPolicy>& solved() const { return solved_; }
+    void setSolved(SolvedPolicy p) { solved_ = std::move(p); }
+    void clear();
+    void decay(double factor);
+
+private:
+    struct Segment {
+        int start = -1;  ///< state at the start of the open segment, -1 = none
+        int action = -1;
+        double rewardSum = 0;  ///< non-hit reward summed over the segment's ticks
+        double hitReward = 0;  ///< hit penalties, counted in full
+        int ticks = 0;
+    };
+
+    std::unique_ptr<StateEncoder> encoder_;
+    RecordRule rule_;
+    const AgentConfig* config_;
+    learning::Experience experience_;
+    learning::StateActionMatrix humanActions_;
+    std::array<int, 2> before_{-1, -1};
+    std::array<Segment, 2> segments_{};
+    std::optional<SolvedPolicy> solved_;
+};
+
+} // namespace dodge::agent

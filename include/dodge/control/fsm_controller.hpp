@@ -1,0 +1,79 @@
+/** The FSM opponent: the NPC's training-phase brain (wander / approach / retreat / dodge / goal). */
+#pragma once
+
+#include "dodge/control/controller.hpp"
+#include "dodge/core/rng.hpp"
+
+#include <optional>
+
+namespace dodge::control {
+
+/**
+ * A small, readable state machine. Every tick it re-evaluates, in priority order:
+ *
+ *   any state --(an opponent ball on my row/column, coming at me, <= threatWindow cells)--> Dodge
+ *   Dodge     --(no ball on my line any more)------------------------> re-evaluate below
+ *   --(a goal cell is set, by the mdp-fsm mode)-----------------------> Goal (walk to it)
+ *   --(opponent farther than farDistance)------------------------------> Approach
+ *   --(opponent closer than nearDistance)------------------------------> Retreat
+ *   --(otherwise)-------------------------------------------------------> Wander
+ *
+ * Dodge steps perpendicular to the ball (a random safe side); every move, in every state, is
+ * refused if it lands in the path of an approaching ball (without that rule a simulated FSM was hit
+ * more often than a random walker). Throwing is independent of the state: throw when in line with
+ * a clear path within throwRange and the cooldown allows. `mistakeRate` replaces the chosen move by
+ * a uniformly random one (the deliberate mistakes that make it beatable). Every switch records a
+ * reason, for the debug pane.
+ */
+class FsmController final : public Controller {
+public:
+    enum class State { Wander, Approach, Retreat, Dodge, Goal };
+
+    struct Params {
+        int threatWindow = 8;   ///< cells ahead of a ball at which it is dodged
+        int nearDistance = 4;   ///< Manhattan; closer than this: retreat
+        int farDistance = 9;    ///< farther than this: approach
+        int throwRange = 12;
+        double mistakeRate = 0.2;
+        double throwProbability = 1.0;  ///< chance to take an available throw
+        int wanderPersistence = 4;      ///< ticks a wander direction is kept (on average)
+    };
+
+    explicit FsmController(std::uint64_t seed);
+    FsmController(std::uint64_t seed, Params params);
+
+    core::Command decide(const core::World& world, int self) override;
+    std::string_view name() const override { return "fsm"; }
+    void reset() override;
+
+    /** The mdp-fsm mode's goal: walk to this cell (dodging on the way); nullopt to clear. */
+    void setGoal(std::optional<core::Vec2> goal) { goal_ = goal; }
+    std::optional<core::Vec2> goal() const { return goal_; }
+
+    /** The move this FSM would make without throwing (used by hybrid modes). */
+    core::Dir chooseMove(const core::World& world, int self);
+
+    /** The FSM's throwing rule for a tick in which self makes `move` (None = no throw). */
+    core::Dir throwFor(const core::World& world, int self, core::Dir move);
+
+    State state() const { return state_; }
+    const char* reason() const { return reason_; }
+    const Params& params() const { return params_; }
+    Params& params() { return params_; }
+
+private:
+    void enter(State s, const char* why);
+    core::Dir dodgeMove(const core::World& world, int self, core::Dir ballDir);
+    core::Dir wanderMove(const core::World& world, int self);
+
+    core::Rng rng_;
+    Params params_;
+    State state_ = State::Wander;
+    const char* reason_ = "start";
+    core::Dir wanderDir_ = core::Dir::None;
+    std::optional<core::Vec2> goal_;
+};
+
+const char* stateName(FsmController::State s);
+
+} // namespace dodge::control

@@ -1,0 +1,80 @@
+/** @file ValueIteration: the paper's Figure 1, steppable one Jacobi sweep at a time. */
+#pragma once
+
+#include "dodge/learning/laplace_model.hpp"
+#include "dodge/learning/policy.hpp"
+#include "dodge/learning/rewards.hpp"
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+namespace dodge::learning {
+
+/** Solver settings; gamma in (0, 1], epsilon > 0. */
+struct ValueIterationSettings {
+    double gamma = 0.95;
+    double epsilon = 1e-6;
+    std::size_t maxSweeps = 100000;
+};
+
+/**
+ * Exactly the paper's Figure 1: V_0 = 0, then Jacobi sweeps
+ *   Q(s, a) = R(s, a) + gamma * sum_s1 T(s, a, s1) V_{t-1}(s1),   V_t(s) = max_a Q(s, a),
+ * stopping once max_s |V_t(s) - V_{t-1}(s)| <= epsilon, when max_s |V_t(s) - V*(s)| < bound().
+ *
+ * This is the reference path, the one the CLI's `mdp solve` runs and the debug pane steps
+ * (step() is one sweep, so a pane can show V_t, Q and the residual as they evolve). For play,
+ * solvePolicy() (policy_solver.hpp) is faster: Gauss-Seidel, warm-started, span stopping rule.
+ *
+ * Owns its model and rewards (moved or copied in), so nothing dangles after a re-solve.
+ * One sweep costs O(nnz + S * A). Before the first sweep: V = 0, Q = 0, policy 0 everywhere,
+ * residual +inf.
+ */
+class ValueIteration {
+public:
+    ValueIteration(LaplaceModel model, Rewards R, ValueIterationSettings settings = {});
+
+    /** One Jacobi sweep (even if already converged); returns converged(). */
+    bool step();
+    /** Sweeps until converged() or sweeps() == maxSweeps; returns converged(). */
+    bool solve();
+    /** V = 0, sweeps 0, residual +inf, history cleared. */
+    void reset();
+    /** Warm start: like reset() but with V_0 = V (size S). */
+    void setValues(const Eigen::VectorXd& V);
+
+    std::size_t sweeps() const { return sweeps_; }
+    /** Max-norm change of the last sweep; +inf before the first. */
+    double residual() const { return residual_; }
+    /** residual() <= epsilon. */
+    bool converged() const { return residual_ <= settings_.epsilon; }
+    /** 2 epsilon gamma / (1 - gamma): the error bound on V once converged; +inf at gamma = 1. */
+    double bound() const;
+    /** V_t. */
+    const Eigen::VectorXd& values() const { return V_; }
+    /** Q of the last sweep, S x A. */
+    const StateActionMatrix& q() const { return Q_; }
+    /** argmax of the last sweep's Q, ties to the lowest action index. */
+    const Policy& policy() const { return policy_; }
+    /** residual() of every sweep since the last reset(), in order (for a trace). */
+    const std::vector<double>& residualHistory() const { return history_; }
+
+    const ValueIterationSettings& settings() const { return settings_; }
+    const LaplaceModel& model() const { return model_; }
+    const Rewards& rewards() const { return R_; }
+
+private:
+    LaplaceModel model_;
+    Rewards R_;
+    ValueIterationSettings settings_;
+    Eigen::VectorXd V_;
+    Eigen::VectorXd next_;
+    StateActionMatrix Q_;
+    Policy policy_;
+    std::size_t sweeps_ = 0;
+    double residual_;
+    std::vector<double> history_;
+};
+
+} // namespace dodge::learning

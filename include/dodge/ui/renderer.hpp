@@ -1,0 +1,96 @@
+/** Draws the game screen (arena, status line, overlays) into a FrameBuffer of any size. */
+#pragma once
+
+#include "dodge/core/world.hpp"
+#include "dodge/ui/frame_buffer.hpp"
+#include "dodge/ui/layout.hpp"
+
+#include <array>
+#include <utility>
+#include <string>
+#include <vector>
+
+namespace dodge::ui {
+
+/**
+ * The glyph set. Monochrome-safe: every kind of thing has its own glyph, so colour only helps.
+ * The Unicode set changes only walls, obstacles and floor (all single-column code points); the
+ * characters and balls stay ASCII because they read best that way in every font.
+ */
+struct Glyphs {
+    bool unicode = false;
+    bool solidWalls = true;  ///< fill wall cells with `wall` (ASCII) rather than a box border
+    char32_t wall = U'#';
+    char32_t obstacle = U'%';
+    char32_t floor = U'.';
+    char32_t player = U'@';
+    char32_t npc = U'N';
+    char32_t playerBall = U'o';
+    char32_t npcBall = U'*';
+    std::array<char32_t, 4> facing{U'^', U'>', U'v', U'<'};  ///< indexed by core::Dir N E S W
+    BoxGlyphs border = BoxGlyphs::ascii();
+    const char* dash = "-";
+
+    static Glyphs ascii() { return {}; }
+    static Glyphs unicode();
+};
+
+/** One line of the help overlay. */
+struct HelpLine {
+    std::string keys;
+    std::string what;
+};
+
+/** Everything the screen shows besides the world; filled by the loop each frame. */
+struct Hud {
+    std::string mode;                    ///< what drives the NPC (Session::modeName())
+    std::vector<std::string> items;      ///< learner status items (Session::statusItems())
+    std::vector<HelpLine> sessionKeys;   ///< extra help lines (Session::keyHelp())
+    std::string flash;                   ///< a short message on the status line, "" for none
+    double tps = 10.0;                   ///< ticks per second, to show the clock in seconds
+    bool paused = false;
+    bool help = false;
+    bool confirmQuit = false;            ///< asking "Quit? y/n"
+    int nextMatchIn = -1;                ///< seconds until the next match starts by itself
+};
+
+/**
+ * Stateless drawing of one frame. Each draw* call writes only inside the rectangle it is given
+ * (overlays centre on it and stay inside the buffer below the status line), so the debug pane can
+ * be drawn into Layout::pane without touching anything else.
+ */
+class Renderer {
+public:
+    explicit Renderer(Glyphs glyphs = Glyphs::ascii()) : g_(std::move(glyphs)) {}
+
+    /** Clear buf and draw the whole screen for its size; returns the layout used. */
+    Layout render(FrameBuffer& buf,
+                  const core::World& world,
+                  const Hud& hud,
+                  bool paneWanted = false) const;
+
+    /** The arena with its walls in r ((w + 2) * cellWidth by h + 2), facing shown per character. */
+    void drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::World& world) const;
+    /** Two rows: score, match, clock, tick and mode; then the flash, prompt and learner items. */
+    void drawStatus(FrameBuffer& buf, Rect r, const core::World& world, const Hud& hud) const;
+    /** A boxed list of every key, centred on `around`. */
+    void drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const;
+    void drawPaused(FrameBuffer& buf, Rect around) const;
+    void drawMatchOver(FrameBuffer& buf, Rect around, const core::World& world, const Hud& hud) const;
+    /** "terminal too small: need WxH, have wxh" centred on the whole buffer. */
+    void drawTooSmall(FrameBuffer& buf, const Layout& layout, const Hud& hud) const;
+
+    /** The loop's own keys, in help order (the session's follow them). */
+    static std::vector<HelpLine> builtinKeys();
+    /** Match time left as "m:ss" (seconds rounded up), "" when the match has no time limit. */
+    static std::string timeLeft(const core::World& world, double tps);
+    /** "You 3 : 2 NPC". */
+    static std::string scoreText(const core::World& world);
+
+    const Glyphs& glyphs() const { return g_; }
+
+private:
+    Glyphs g_;
+};
+
+} // namespace dodge::ui

@@ -1,0 +1,97 @@
+/** The curses terminal: checks, setup and restore, presenting frames, waiting for keys. */
+#pragma once
+
+#include "dodge/ui/frame_buffer.hpp"
+
+#include <csignal>
+#include <memory>
+#include <string>
+
+namespace dodge::ui {
+
+enum class ColorMode { Auto, Always, Never };
+
+struct TerminalOptions {
+    /** Auto: colour when the terminal has it and NO_COLOR is unset or empty; Always ignores
+     *  NO_COLOR (still needs has_colors()); Never is monochrome. */
+    ColorMode color = ColorMode::Auto;
+    /** Force ASCII glyphs even under a UTF-8 locale. */
+    bool ascii = false;
+};
+
+enum class WaitResult {
+    Input,        ///< input is ready: call readKey() until it returns kNoKey
+    Timeout,      ///< the timeout passed with no input
+    Interrupted,  ///< a signal arrived (check the SignalGuard; a resize shows up as a key)
+    Closed,       ///< the input is gone (pty closed, EOF): end the game
+};
+
+/** readKey()'s "nothing pending". */
+inline constexpr int kNoKey = -1;
+
+/**
+ * The only code that includes curses (ncursesw). One instance at a time. Construction through
+ * open() checks the terminal first and never exits or prints: on failure it returns nullptr and a
+ * one-line reason that points to --headless. The destructor (and restore()) put the terminal back
+ * as it was (modes, cursor, main screen); a crash handler for SIGSEGV/SIGABRT/SIGBUS/SIGFPE/SIGILL
+ * restores the saved tty modes and leaves the alternate screen before the crash proceeds.
+ */
+class Terminal {
+public:
+    /** "" when stdin/stdout are ttys and TERM is set, not "dumb" and known to terminfo. */
+    static std::string checkUsable();
+    /** setlocale(LC_ALL, ""), checkUsable(), then curses setup. */
+    static std::unique_ptr<Terminal> open(const TerminalOptions& options, std::string& error);
+
+    ~Terminal();
+    Terminal(const Terminal&) = delete;
+    Terminal& operator=(const Terminal&) = delete;
+
+    /** Leave curses mode for good (idempotent; the destructor calls it). */
+    void restore();
+
+    int width() const;
+    int height() const;
+    /** Unicode glyphs are safe: UTF-8 codeset and not forced to ASCII. */
+    bool unicode() const { return unicode_; }
+    bool color() const { return color_; }
+
+    /**
+     * Show a frame: erase, draw every cell, one wnoutrefresh + doupdate. A frame identical to the
+     * last one is skipped. After a resize or resume the whole screen is repainted (clearok).
+     */
+    void present(const FrameBuffer& frame);
+    /** Repaint everything on the next present (after a resize, ^Z/fg, or a garbled screen). */
+    void forceRedraw() { forceRedraw_ = true; }
+
+    /**
+     * Block until input is ready, a signal arrives or timeoutMs passes (negative = no timeout).
+     * `mask` is the signal mask to wait under (SignalGuard::waitMask()); nullptr keeps the
+     * current one. No busy waiting: this sleeps in ppoll(2).
+     */
+    WaitResult wait(int timeoutMs, const sigset_t* mask);
+    /** The next pending key (see key_map.hpp for codes) without blocking; kNoKey when none. */
+    int readKey();
+    /** The input hung up or kept returning end-of-file: the game should end. */
+    bool inputClosed() const { return closed_; }
+
+    /** Before stopping the process (^Z): leave curses mode but keep it resumable. */
+    void suspend();
+    /** After SIGCONT: curses mode comes back on the next present, fully repainted. */
+    void resume() { forceRedraw_ = true; }
+
+private:
+    Terminal() = default;
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    bool unicode_ = false;
+    bool color_ = false;
+    bool forceRedraw_ = true;
+    bool closed_ = false;
+    bool restored_ = false;
+    bool expectInput_ = false;  ///< wait() said input is ready and readKey() has not seen any
+    bool hangup_ = false;
+    int emptyReads_ = 0;
+};
+
+} // namespace dodge::ui

@@ -1,0 +1,178 @@
+// The learning NPC: observation, policy computation, and the four modes.
+#include "dodge/agent/learning_npc.hpp"
+
+#include "dodge/agent/ego_encoder.hpp"
+#include "dodge/control/navigate.hpp"
+
+#include <cmath>
+
+namespace dodge::agent {
+
+using core::Dir;
+
+LearningNpc::LearningNpc(const AgentConfig& config, const core::Arena& arena, std::uint64_t seed)
+    : config_(std::make_unique<AgentConfig>(config)),
+      fsm_(core::deriveSeed(seed, 0xf5), config.fsm), rng_(core::deriveSeed(seed, 0x1ea)) {
+    zone_ = std::make_unique<MdpLevel>(std::make_unique<PaperEncoder>(arena, config.zones),
+                                       config.zoneRecord, *config_);
+    if (config.state == StateKind::Ego) {
+        ego_ = std::make_unique<MdpLevel>(std::make_unique<EgoEncoder>(config.egoOpponent),
+                                          config.egoRecord, *config_);
+    }
+    if (config.halfLife > 0) {
+        decayPerTick_ = std::pow(0.5, 1.0 / config.halfLife);
+    }
+}
+
+const PaperEncoder& LearningNpc::zoneEncoder() const {
+    return static_cast<const PaperEncoder&>(zone_->encoder());
+}
+
+void LearningNpc::reset() {
+    fsm_.reset();
+    fsm_.setGoal(std::nullopt);
+    goalZone_ = -1;
+    goalTimer_ = 0;
+    zone_->breakSegments();
+    if (ego_) {
+        ego_->breakSegments();
+    }
+}
+
+bool LearningNpc::hasPolicy() const {
+    return zone_->solved().has_value() && (!ego_ || ego_->solved().has_value());
+}
+
+void LearningNpc::computePolicy(std::int64_t tick) {
+    zone_->solve(tick);
+    if (ego_) {
+        ego_->solve(tick);
+    }
+}
+
+void LearningNpc::clearLearning() {
+    zone_->clear();
+    if (ego_) {
+        ego_->clear();
+    }
+    ticksObserved_ = 0;
+}
+
+std::uint64_t LearningNpc::observations() const {
+    return zone_->experience().recordCount() + (ego_ ? ego_->experience().recordCount() : 0);
+}
+
+void LearningNpc::beginTick(const core::World& world) {
+    zone_->beginTick(world);
+    if (ego_) {
+        ego_->beginTick(world);
+    }
+}
+
+void LearningNpc::endTick(const core::World& world, const std::array<core::Command, 2>& commands,
+                          const core::TickEvents& events) {
+    const std::array<Dir, 2> moves{commands[0].move, commands[1].move};
+    const Source src = config_->source;
+    const std::array<bool, 2> sides{src != Source::Own, src != Source::Human};
+    if (decayPerTick_ < 1.0) {
+        zone_->decay(decayPerTick_);
+        if (ego_) {
+            ego_->decay(decayPerTick_);
+        }
+    }
+    zone_->endTick(world, moves, sides);
+    if (ego_) {
+        ego_->endTick(world, moves, sides);
+    }
+    ++ticksObserved_;
+    if (events.matchOver) {
+        reset();
+    }
+}
+
+int LearningNpc::pickGoal(const core::World& world, int self) {
+    const int s = zone_->encoder().encode(world, self);
+    const Dir a = zone_->act(s, config_->fallback);
+    const int here = zoneEncoder().zones().zoneOf(world.chars[static_cast<std::size_t>(self)].pos);
+    if (a == Dir::None) {
+        return -1;  // not confident here: let the FSM choose
+    }
+    const int next = zoneEncoder().zones().neighbour(here, a);
+    return next < 0 ? here : next;
+}
+
+Dir LearningNpc::zoneGoalMove(const core::World& world, int self) {
+    const auto& zones = zoneEncoder().zones();
+    const core::Vec2 pos = world.chars[static_cast<std::size_t>(self)].pos;
+    if (goalZone_ < 0 || --goalTimer_ <= 0 || zones.zoneOf(pos) == goalZone_) {
+        goalZone_ = pickGoal(world, self);
+        goalTimer_ = config_->replan;
+    }
+    if (goalZone_ < 0) {
+        ++fallbackMoves_;
+        return fsm_.chooseMove(world, self);
+    }
+    ++policyMoves_;
+    return control::stepToward(world, self, zones.target(goalZone_), rng_);
+}
+
+Dir LearningNpc::learnedMove(const core::World& world, int self) {
+    if (!ego_) {
+        // The paper's MDP steering: the zone policy's action, every tick.
+        const Dir a = zone_->act(zone_->encoder().encode(world, self), config_->fallback);
+        if (a == Dir::None) {
+            ++fallbackMoves_;
+            return fsm_.chooseMove(world, self);
+        }
+        ++policyMoves_;
+        return a;
+    }
+    const int local = ego_->encoder().encode(world, self);
+    if (ego_->encoder().threatened(local)) {
+        const Dir a = ego_->act(local, config_->fallback);
+        if (a == Dir::None) {
+            ++fallbackMoves_;
+            return fsm_.chooseMove(world, self);
+        }
+        ++policyMoves_;
+        return a;
+    }
+    return zoneGoalMove(world, self);
+}
+
+core::Command LearningNpc::decide(const core::World& world, int self) {
+    const Mode m = effectiveMode();
+    Dir move = Dir::None;
+    switch (m) {
+    case Mode::Fsm:
+        fsm_.setGoal(std::nullopt);
+        move = fsm_.chooseMove(world, self);
+        break;
+    case Mode::Mdp:
+        fsm_.setGoal(std::nullopt);
+        move = learnedMove(world, self);
+        break;
+    case Mode::MdpFsm: {
+        const core::Vec2 pos = world.chars[static_cast<std::size_t>(self)].pos;
+        const auto& zones = zoneEncoder().zones();
+        if (goalZone_ < 0 || --goalTimer_ <= 0 || zones.zoneOf(pos) == goalZone_) {
+            goalZone_ = pickGoal(world, self);
+            goalTimer_ = config_->replan;
+        }
+        fsm_.setGoal(goalZone_ >= 0 ? std::optional(zones.target(goalZone_)) : std::nullopt);
+        move = fsm_.chooseMove(world, self);
+        break;
+    }
+    case Mode::Hybrid:
+        fsm_.setGoal(std::nullopt);
+        move = rng_.chance(config_->mdpShare) ? learnedMove(world, self)
+                                              : fsm_.chooseMove(world, self);
+        break;
+    }
+    if (m != Mode::Fsm && config_->mistakes > 0 && rng_.chance(config_->mistakes)) {
+        move = core::kDirs[static_cast<std::size_t>(rng_.below(4))];
+    }
+    return {move, fsm_.throwFor(world, self, move)};
+}
+
+} // namespace dodge::agent

@@ -1,0 +1,158 @@
+// One learned MDP level: recording rules, solving, confident actions.
+#include "dodge/agent/mdp_level.hpp"
+
+#include "dodge/learning/laplace_model.hpp"
+
+#include <chrono>
+
+namespace dodge::agent {
+
+MdpLevel::MdpLevel(std::unique_ptr<StateEncoder> encoder, RecordRule rule,
+                   const AgentConfig& config)
+    : encoder_(std::move(encoder)), rule_(rule), config_(&config),
+      experience_(static_cast<std::size_t>(encoder_->numStates()), kActions),
+      humanActions_(learning::StateActionMatrix::Zero(encoder_->numStates(), kActions)) {}
+
+double MdpLevel::alpha() const {
+    return config_->alpha ? *config_->alpha : 1.0 / static_cast<double>(numStates());
+}
+
+void MdpLevel::beginTick(const core::World& world) {
+    before_[0] = encoder_->encode(world, core::kPlayer);
+    before_[1] = encoder_->encode(world, core::kNpc);
+}
+
+void MdpLevel::endTick(const core::World& world, const std::array<core::Dir, 2>& moves,
+                       const std::array<bool, 2>& observeSide) {
+    for (int side = 0; side < 2; ++side) {
+        const auto i = static_cast<std::size_t>(side);
+        if (!observeSide[i] || before_[i] < 0) {
+            continue;
+        }
+        const int s0 = before_[i];
+        const int s1 = encoder_->encode(world, side);
+        const double r = encoder_->reward(world, side, config_->rewards);
+        const core::Dir move = moves[i];
+        const bool hit = world.chars[i].hit;
+        if (side == core::kPlayer && move != core::Dir::None) {
+            humanActions_(s0, core::index(move)) += 1.0;
+        }
+        if (rule_ == RecordRule::Tick) {
+            if (move != core::Dir::None) {
+                experience_.record(static_cast<std::size_t>(s0),
+                                   static_cast<std::size_t>(core::index(move)),
+                                   static_cast<std::size_t>(s1), r);
+            }
+            continue;
+        }
+        Segment& seg = segments_[i];
+        if (seg.start < 0) {
+            seg = Segment{s0, -1, 0, 0, 0};
+        }
+        if (move != core::Dir::None) {
+            seg.action = core::index(move);
+        }
+        ++seg.ticks;
+        (hit ? seg.hitReward : seg.rewardSum) += r;
+        if (s1 != seg.start) {
+            if (seg.action >= 0) {
+                experience_.record(static_cast<std::size_t>(seg.start),
+                                   static_cast<std::size_t>(seg.action),
+                                   static_cast<std::size_t>(s1),
+                                   seg.rewardSum / seg.ticks + seg.hitReward);
+            }
+            seg = Segment{s1, -1, 0, 0, 0};
+        }
+    }
+}
+
+void MdpLevel::breakSegments() {
+    segments_ = {};
+    before_ = {-1, -1};
+}
+
+learning::Rewards MdpLevel::solverRewards() const {
+    return learning::buildRewards(experience_, config_->imitation,
+                                  config_->imitation != 0.0 ? humanActions_
+                                                            : learning::StateActionMatrix());
+}
+
+learning::LaplaceModel MdpLevel::model() const { return {experience_, alpha()}; }
+
+learning::ValueIterationSettings MdpLevel::solverSettings() const {
+    learning::ValueIterationSettings s;
+    s.gamma = config_->gamma;
+    s.epsilon = config_->epsilon;
+    return s;
+}
+
+void MdpLevel::solve(std::int64_t tick) {
+    const auto t0 = std::chrono::steady_clock::now();
+    learning::ValueIteration vi(model(), solverRewards(), solverSettings());
+    vi.solve();
+    const auto t1 = std::chrono::steady_clock::now();
+    SolvedPolicy p;
+    p.values = vi.values();
+    p.q = vi.q();
+    p.policy = vi.policy();
+    p.sweeps = vi.sweeps();
+    p.residual = vi.residual();
+    p.bound = vi.bound();
+    p.converged = vi.converged();
+    p.solveMs = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    p.visits = learning::StateActionMatrix::Zero(numStates(), kActions);
+    for (int st = 0; st < numStates(); ++st) {
+        for (int a = 0; a < kActions; ++a) {
+            p.visits(st, a) =
+                experience_.visits(static_cast<std::size_t>(st), static_cast<std::size_t>(a));
+        }
+    }
+    p.observationsAtSolve = experience_.recordCount();
+    p.tickAtSolve = tick;
+    solved_ = std::move(p);
+}
+
+double MdpLevel::stateVisits(int s) const {
+    double n = 0;
+    for (int a = 0; a < kActions; ++a) {
+        n += experience_.visits(static_cast<std::size_t>(s), static_cast<std::size_t>(a));
+    }
+    return n;
+}
+
+bool MdpLevel::confident(int s) const {
+    return solved_ && solved_->visits.row(s).sum() >= config_->confidence;
+}
+
+core::Dir MdpLevel::act(int s, bool fallback) const {
+    if (!solved_) {
+        return core::Dir::None;
+    }
+    if (!fallback) {
+        return core::dirFromIndex(static_cast<int>(solved_->policy[static_cast<std::size_t>(s)]));
+    }
+    if (!confident(s)) {
+        return core::Dir::None;
+    }
+    int best = -1;
+    for (int a = 0; a < kActions; ++a) {
+        if (solved_->visits(s, a) > 0 && (best < 0 || solved_->q(s, a) > solved_->q(s, best))) {
+            best = a;
+        }
+    }
+    return core::dirFromIndex(best);
+}
+
+void MdpLevel::clear() {
+    experience_.clear();
+    humanActions_.setZero();
+    breakSegments();
+    solved_.reset();
+}
+
+void MdpLevel::decay(double factor) {
+    experience_.decay(factor);
+    humanActions_ *= factor;
+}
+
+} // namespace dodge::agent

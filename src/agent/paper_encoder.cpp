@@ -1,0 +1,44 @@
+// The paper's zone state.
+#include "dodge/agent/paper_encoder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace dodge::agent {
+
+PaperEncoder::PaperEncoder(const core::Arena& arena, int G) : zones_(arena, G) {}
+
+bool PaperEncoder::ballNear(const core::World& w, int self) {
+    const core::Vec2 me = w.chars[static_cast<std::size_t>(self)].pos;
+    return std::any_of(w.balls.begin(), w.balls.end(), [&](const core::Ball& b) {
+        return b.owner != self && core::manhattan(b.pos, me) <= kNearCells;
+    });
+}
+
+int PaperEncoder::encode(const core::World& w, int self) const {
+    return compose({zones_.zoneOf(w.chars[static_cast<std::size_t>(self)].pos),
+                    zones_.zoneOf(w.chars[static_cast<std::size_t>(core::other(self))].pos),
+                    ballNear(w, self)});
+}
+
+std::string PaperEncoder::describe(int s) const {
+    const Features f = decode(s);
+    return "self z" + std::to_string(f.selfZone) + ", opponent z" +
+           std::to_string(f.opponentZone) + (f.threat ? ", ball near" : ", no ball near");
+}
+
+double PaperEncoder::reward(const core::World& after, int self, const RewardWeights& w) const {
+    const auto& me = after.chars[static_cast<std::size_t>(self)];
+    const auto& them = after.chars[static_cast<std::size_t>(core::other(self))];
+    const double d = zones_.zoneDistance(zones_.zoneOf(me.pos), zones_.zoneOf(them.pos));
+    const double closeness = std::max(0.0, 1.0 - std::abs(d - w.safeZones) / w.safeZones);
+    // The paper: "decreased when a ball is in the grid element occupied by the NPC".
+    const int myZone = zones_.zoneOf(me.pos);
+    const bool ballInZone = std::any_of(after.balls.begin(), after.balls.end(), [&](const auto& b) {
+        return b.owner != self && zones_.zoneOf(b.pos) == myZone;
+    });
+    return w.distance * closeness - (ballInZone ? w.near : 0.0) - (me.hit ? w.hit : 0.0);
+}
+
+} // namespace dodge::agent

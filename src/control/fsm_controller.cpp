@@ -1,0 +1,132 @@
+// The FSM opponent: priority-ordered states, safe moves, throws when in line.
+#include "dodge/control/fsm_controller.hpp"
+
+#include "dodge/control/navigate.hpp"
+#include "dodge/core/query.hpp"
+
+namespace dodge::control {
+
+using core::Dir;
+
+namespace {
+// Ticks ahead a landing cell is checked against approaching balls.
+constexpr int kSafeHorizon = 2;
+} // namespace
+
+const char* stateName(FsmController::State s) {
+    switch (s) {
+    case FsmController::State::Wander: return "wander";
+    case FsmController::State::Approach: return "approach";
+    case FsmController::State::Retreat: return "retreat";
+    case FsmController::State::Dodge: return "dodge";
+    case FsmController::State::Goal: return "goal";
+    }
+    return "?";
+}
+
+FsmController::FsmController(std::uint64_t seed) : FsmController(seed, Params{}) {}
+FsmController::FsmController(std::uint64_t seed, Params params) : rng_(seed), params_(params) {}
+
+void FsmController::reset() {
+    enter(State::Wander, "new match");
+    wanderDir_ = Dir::None;
+}
+
+void FsmController::enter(State s, const char* why) {
+    if (s != state_) {
+        state_ = s;
+        reason_ = why;
+    }
+}
+
+Dir FsmController::dodgeMove(const core::World& w, int self, Dir ballDir) {
+    Dir sides[2] = {core::turnLeft(ballDir), core::turnRight(ballDir)};
+    if (rng_.chance(0.5)) {
+        std::swap(sides[0], sides[1]);
+    }
+    for (Dir d : sides) {
+        if (safeMove(w, self, d, kSafeHorizon)) {
+            return d;
+        }
+    }
+    // Boxed in sideways: any move off the line that is safe, else stand and hope.
+    for (Dir d : core::kDirs) {
+        if (safeMove(w, self, d, kSafeHorizon) && d != ballDir && d != core::opposite(ballDir)) {
+            return d;
+        }
+    }
+    return Dir::None;
+}
+
+Dir FsmController::wanderMove(const core::World& w, int self) {
+    if (wanderDir_ == Dir::None || !core::canMove(w, self, wanderDir_) ||
+        rng_.below(params_.wanderPersistence) == 0) {
+        wanderDir_ = core::kDirs[static_cast<std::size_t>(rng_.below(4))];
+    }
+    return wanderDir_;
+}
+
+Dir FsmController::chooseMove(const core::World& w, int self) {
+    const auto& me = w.chars[static_cast<std::size_t>(self)];
+    const auto& them = w.chars[static_cast<std::size_t>(core::other(self))];
+    const core::Threat t = core::nearestThreat(w, self, params_.threatWindow, 0);
+    Dir move = Dir::None;
+    if (t.found) {
+        enter(State::Dodge, "ball on my line");
+        move = dodgeMove(w, self, t.dir);
+    } else {
+        const int d = core::manhattan(me.pos, them.pos);
+        if (goal_) {
+            enter(State::Goal, "goal set");
+            move = stepToward(w, self, *goal_, rng_);
+        } else if (d > params_.farDistance) {
+            enter(State::Approach, "opponent far");
+            move = stepToward(w, self, them.pos, rng_);
+        } else if (d < params_.nearDistance) {
+            enter(State::Retreat, "opponent near");
+            move = stepAway(w, self, them.pos, rng_);
+        } else {
+            enter(State::Wander, "opponent at a good distance");
+            move = wanderMove(w, self);
+        }
+    }
+    if (params_.mistakeRate > 0 && rng_.chance(params_.mistakeRate)) {
+        move = core::kDirs[static_cast<std::size_t>(rng_.below(4))];
+    } else if (move != Dir::None && !safeMove(w, self, move, kSafeHorizon)) {
+        // Never step into an approaching ball's path: stand, or take any safe move if standing
+        // is not safe either.
+        move = Dir::None;
+        if (core::inBallPath(w, self, me.pos, kSafeHorizon)) {
+            for (Dir alt : core::kDirs) {
+                if (safeMove(w, self, alt, kSafeHorizon)) {
+                    move = alt;
+                    break;
+                }
+            }
+        }
+    }
+    return move;
+}
+
+core::Command FsmController::decide(const core::World& w, int self) {
+    core::Command c;
+    c.move = chooseMove(w, self);
+    c.throwDir = throwFor(w, self, c.move);
+    return c;
+}
+
+Dir FsmController::throwFor(const core::World& w, int self, Dir move) {
+    const auto& me = w.chars[static_cast<std::size_t>(self)];
+    if (me.cooldown > 0) {
+        return Dir::None;
+    }
+    // The ball starts from where this tick's move lands.
+    const core::Vec2 from = core::canMove(w, self, move) ? core::stepFrom(me.pos, move) : me.pos;
+    const Dir aim = aimFrom(w, self, from, params_.throwRange);
+    if (aim != Dir::None && rng_.chance(params_.throwProbability)) {
+        return aim;
+    }
+    return Dir::None;
+}
+
+} // namespace dodge::control

@@ -1,0 +1,92 @@
+/** @file ValueIteration: Jacobi sweeps over the CSR model. */
+#include "dodge/learning/value_iteration.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace dodge::learning {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+} // namespace
+
+ValueIteration::ValueIteration(LaplaceModel model, Rewards R, ValueIterationSettings settings)
+    : model_(std::move(model)), R_(std::move(R)), settings_(settings), residual_(kInf) {
+    assert(settings_.gamma > 0.0 && settings_.gamma <= 1.0);
+    assert(settings_.epsilon > 0.0);
+    assert(static_cast<std::size_t>(R_.rows()) == model_.stateCount());
+    assert(static_cast<std::size_t>(R_.cols()) == model_.actionCount());
+    reset();
+}
+
+void ValueIteration::reset() { setValues(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model_.stateCount()))); }
+
+void ValueIteration::setValues(const Eigen::VectorXd& V) {
+    assert(static_cast<std::size_t>(V.size()) == model_.stateCount());
+    V_ = V;
+    next_.resize(V_.size());
+    Q_.setZero(R_.rows(), R_.cols());
+    policy_.assign(model_.stateCount(), 0);
+    sweeps_ = 0;
+    residual_ = kInf;
+    history_.clear();
+}
+
+double ValueIteration::bound() const {
+    const double g = settings_.gamma;
+    return g >= 1.0 ? kInf : 2.0 * settings_.epsilon * g / (1.0 - g);
+}
+
+bool ValueIteration::step() {
+    const std::size_t S = model_.stateCount();
+    const std::size_t A = model_.actionCount();
+    const std::uint32_t* rowStart = model_.rowStart().data();
+    const std::uint32_t* cols = model_.cols().data();
+    const double* w = model_.weights().data();
+    const double* base = model_.base().data();
+    const double* r = R_.data();
+    const double* v = V_.data();
+    double* q = Q_.data();
+    double* out = next_.data();
+    const double gamma = settings_.gamma;
+    const double sumV = V_.sum();
+
+    double residual = 0.0;
+    std::size_t row = 0;
+    for (std::size_t s = 0; s < S; ++s) {
+        double best = -kInf;
+        std::size_t bestA = 0;
+        for (std::size_t a = 0; a < A; ++a, ++row) {
+            double acc = 0.0;
+            const std::uint32_t end = rowStart[row + 1];
+            for (std::uint32_t k = rowStart[row]; k < end; ++k) {
+                acc += w[k] * v[cols[k]];
+            }
+            const double qa = r[row] + gamma * (acc + base[row] * sumV);
+            q[row] = qa;
+            if (qa > best) {
+                best = qa;
+                bestA = a;
+            }
+        }
+        out[s] = best;
+        policy_[s] = bestA;
+        residual = std::max(residual, std::abs(best - v[s]));
+    }
+    V_.swap(next_);
+    ++sweeps_;
+    residual_ = residual;
+    history_.push_back(residual);
+    return converged();
+}
+
+bool ValueIteration::solve() {
+    while (!converged() && sweeps_ < settings_.maxSweeps) {
+        step();
+    }
+    return converged();
+}
+
+} // namespace dodge::learning

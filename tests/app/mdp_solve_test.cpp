@@ -1,0 +1,130 @@
+/** @file `mdp solve`: output format, trace, flag overrides and errors on a small hand-made file. */
+#include "dodge/app/mdp_solve.hpp"
+
+#include <doctest/doctest.h>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+#include <regex>
+#include <sstream>
+#include <string>
+
+using dodge::app::MdpSolveOptions;
+using dodge::app::runMdpSolve;
+
+namespace {
+
+/** A file in the temp folder, removed on destruction. */
+class TempFile {
+public:
+    TempFile(const std::string& name, const std::string& text)
+        : path_(std::filesystem::temp_directory_path() /
+                ("dodge_mdp_solve_test_" + std::to_string(::getpid()) + "_" + name)) {
+        std::ofstream(path_) << text;
+    }
+    ~TempFile() { std::filesystem::remove(path_); }
+    TempFile(const TempFile&) = delete;
+    TempFile& operator=(const TempFile&) = delete;
+    std::string path() const { return path_.string(); }
+
+private:
+    std::filesystem::path path_;
+};
+
+// State 0 absorbs with reward 0. State 1: action 0 pays 1 and goes to 0, action 1 goes to 2.
+// State 2: action 0 pays 4 and goes to 0, action 1 stays. At gamma 0.5: V = (0, 2, 4), exact
+// after two sweeps, so the third has residual 0.
+const char* const kChain = R"(dodgeball-mdp 1
+states 3
+actions 2
+gamma 0.5
+count 0 0 0 1
+count 0 1 0 1
+count 1 0 0 2
+count 1 1 2 2
+count 2 0 0 1
+count 2 1 2 1
+reward 1 0 1
+reward 2 0 4
+)";
+
+const std::regex kSummary(
+    R"(# sweeps (\d+) residual (\S+) bound (\S+) time_ms [0-9]+\.[0-9]{3} converged (yes|no)\n$)");
+
+} // namespace
+
+TEST_CASE("runMdpSolve prints values, policy and a summary") {
+    const TempFile file("chain.mdp", kChain);
+    MdpSolveOptions options;
+    options.file = file.path();
+    std::ostringstream out, err;
+    REQUIRE(runMdpSolve(options, out, err) == 0);
+    CHECK(err.str().empty());
+    const std::string text = out.str();
+    CHECK(text.rfind("0 0 0\n1 2 1\n2 4 0\n# sweeps 3 residual 0 bound 2e-06 time_ms ", 0) == 0);
+    std::smatch m;
+    REQUIRE(std::regex_search(text, m, kSummary));
+    CHECK(m[1] == "3");
+    CHECK(m[4] == "yes");
+}
+
+TEST_CASE("runMdpSolve --trace prints one line per sweep first") {
+    const TempFile file("trace.mdp", kChain);
+    MdpSolveOptions options;
+    options.file = file.path();
+    options.trace = true;
+    std::ostringstream out, err;
+    REQUIRE(runMdpSolve(options, out, err) == 0);
+    CHECK(out.str().rfind("# sweep 1 residual 4\n# sweep 2 residual 1\n# sweep 3 residual 0\n0 0 0\n"
+                          "1 2 1\n2 4 0\n# sweeps 3 ",
+                          0) == 0);
+}
+
+TEST_CASE("runMdpSolve flags override the file; gamma 1 has an infinite bound") {
+    const TempFile file("gamma1.mdp", kChain);
+    MdpSolveOptions options;
+    options.file = file.path();
+    options.gamma = 1.0;
+    std::ostringstream out, err;
+    REQUIRE(runMdpSolve(options, out, err) == 0);
+    // At gamma 1 state 1 waits for state 2's 4 as well.
+    CHECK(out.str().find("1 4 1\n") != std::string::npos);
+    CHECK(out.str().find(" bound inf ") != std::string::npos);
+
+    options.gamma.reset();
+    options.maxSweeps = 1;
+    std::ostringstream out2;
+    REQUIRE(runMdpSolve(options, out2, err) == 0);
+    CHECK(out2.str().find("# sweeps 1 residual 4 bound 2e-06 ") != std::string::npos);
+    CHECK(out2.str().find("converged no\n") != std::string::npos);
+}
+
+TEST_CASE("runMdpSolve rejects a malformed file with its line, exit 2") {
+    const TempFile file("bad.mdp", "dodgeball-mdp 1\nstates 3\nactions 2\ncount 0 5 0 1\n");
+    MdpSolveOptions options;
+    options.file = file.path();
+    std::ostringstream out, err;
+    CHECK(runMdpSolve(options, out, err) == 2);
+    CHECK(out.str().empty());
+    CHECK(err.str() == "dodgeball mdp solve: " + file.path() +
+                           ": line 4: count: action 5 out of range [0, 2)\n");
+}
+
+TEST_CASE("runMdpSolve reports an unreadable file with the OS reason, exit 2") {
+    MdpSolveOptions options;
+    options.file = "/nonexistent/dodge/model.mdp";
+    std::ostringstream out, err;
+    CHECK(runMdpSolve(options, out, err) == 2);
+    CHECK(err.str() ==
+          "dodgeball mdp solve: /nonexistent/dodge/model.mdp: No such file or directory\n");
+}
+
+TEST_CASE("runMdpSolve rejects an out-of-range flag, exit 2") {
+    const TempFile file("flag.mdp", kChain);
+    MdpSolveOptions options;
+    options.file = file.path();
+    options.gamma = 1.5;
+    std::ostringstream out, err;
+    CHECK(runMdpSolve(options, out, err) == 2);
+    CHECK(err.str() == "dodgeball mdp solve: --gamma 1.5 out of range (0, 1]\n");
+}
