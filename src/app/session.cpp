@@ -1,33 +1,140 @@
-// Session: world + keyboard player + NPC, ticked by the interactive loop.
+// Session: world + keyboard player + learning NPC, ticked by the interactive loop.
 #include "dodge/app/session.hpp"
 
 #include "dodge/agent/learning_npc.hpp"
-#include "dodge/control/simple_controllers.hpp"
+#include "dodge/app/recorder.hpp"
+
+#include <fmt/format.h>
 
 namespace dodge::app {
 
-namespace {
-// Placeholder NPC brain until the learning agent is wired in.
-control::RandomController& fallbackNpc(std::uint64_t seed) {
-    static control::RandomController npc(seed);
-    return npc;
-}
-} // namespace
+Session::Session(Options options)
+    : Session(options, nullptr) {}
 
-Session::Session(Options options) : options_(options), world_(core::makeWorld(options.game)) {}
+Session::Session(Options options, std::unique_ptr<agent::LearningNpc> npc)
+    : options_(std::move(options)), world_(core::makeWorld(options_.game)), npc_(std::move(npc)) {
+    if (!npc_) {
+        npc_ = std::make_unique<agent::LearningNpc>(options_.agent, world_.arena,
+                                                    options_.game.seed);
+    }
+    npc_->setMode(options_.mode);
+}
+
 Session::~Session() = default;
 
 core::TickEvents Session::tick() {
-    std::array<core::Command, 2> cmds{keyboard_.decide(world_, core::kPlayer),
-                                      fallbackNpc(options_.game.seed).decide(world_, core::kNpc)};
-    return core::step(world_, cmds);
+    if (world_.matchOver) {
+        return {};
+    }
+    const std::array<core::Command, 2> cmds{keyboard_.decide(world_, core::kPlayer),
+                                            npc_->decide(world_, core::kNpc)};
+    npc_->beginTick(world_);
+    const core::TickEvents ev = core::step(world_, cmds);
+    npc_->endTick(world_, cmds, ev);
+    if (recorder_ != nullptr) {
+        recorder_->add(cmds[0], cmds[1]);
+    }
+    ++unsavedTicks_;
+    if (!npc_->hasPolicy()) {
+        if (options_.trainTicks > 0 && npc_->ticksObserved() >= options_.trainTicks) {
+            solve();
+            flash_ = fmt::format("policy computed: the NPC now plays {}",
+                                 agent::modeName(npc_->mode()));
+        }
+    } else if (options_.resolveEvery > 0 && world_.tick - lastSolveTick_ >= options_.resolveEvery) {
+        solve();
+    }
+    return ev;
 }
 
-void Session::startNextMatch() { core::startNextMatch(world_); }
-std::string Session::modeName() const { return "random"; }
-std::vector<std::string> Session::statusItems() const { return {}; }
-std::optional<std::string> Session::handleKey(int) { return std::nullopt; }
-std::vector<KeyHelp> Session::keyHelp() const { return {}; }
-bool Session::unsavedLearning() const { return false; }
+void Session::solve() {
+    npc_->computePolicy(world_.tick);
+    lastSolveTick_ = world_.tick;
+}
+
+void Session::startNextMatch() {
+    core::startNextMatch(world_);
+    npc_->reset();
+}
+
+std::string Session::modeName() const {
+    if (!npc_->hasPolicy()) {
+        return "fsm (training)";
+    }
+    return std::string(agent::modeName(npc_->mode()));
+}
+
+std::vector<std::string> Session::statusItems() const {
+    std::vector<std::string> items;
+    items.push_back(fmt::format("obs {}", npc_->observations()));
+    if (!npc_->hasPolicy()) {
+        if (options_.trainTicks > 0) {
+            items.push_back(fmt::format("training {}/{}", npc_->ticksObserved(),
+                                        options_.trainTicks));
+        } else {
+            items.push_back("no policy yet: press c");
+        }
+    } else {
+        const double ageSeconds =
+            static_cast<double>(world_.tick - lastSolveTick_) / std::max(1.0, options_.tps);
+        items.push_back(fmt::format("policy {:.0f}s old", ageSeconds));
+    }
+    if (npc_->config().mistakes > 0) {
+        items.push_back(fmt::format("mistakes {:.0f}%", npc_->config().mistakes * 100));
+    }
+    return items;
+}
+
+std::optional<std::string> Session::takeFlash() {
+    auto f = std::move(flash_);
+    flash_.reset();
+    return f;
+}
+
+std::optional<std::string> Session::handleKey(int key) {
+    auto setMode = [&](agent::Mode m) -> std::string {
+        npc_->setMode(m);
+        if (!npc_->hasPolicy()) {
+            return fmt::format("mode {} (no policy yet: the FSM plays; press c to compute one)",
+                               agent::modeName(m));
+        }
+        return fmt::format("mode {}", agent::modeName(m));
+    };
+    switch (key) {
+    case '1': return setMode(agent::Mode::Fsm);
+    case '2': return setMode(agent::Mode::Mdp);
+    case '3': return setMode(agent::Mode::MdpFsm);
+    case '4': return setMode(agent::Mode::Hybrid);
+    case 'm': {
+        const int next = (static_cast<int>(npc_->mode()) + 1) % 4;
+        return setMode(static_cast<agent::Mode>(next));
+    }
+    case 'c':
+        solve();
+        return fmt::format("policy computed from {} observations", npc_->observations());
+    case 'X':
+        npc_->clearLearning();
+        unsavedTicks_ = 1;
+        return std::string("learning cleared: the FSM trains again");
+    case '+':
+    case '-': {
+        double& m = npc_->mutableConfig().mistakes;
+        m = std::clamp(m + (key == '+' ? 0.05 : -0.05), 0.0, 1.0);
+        return fmt::format("NPC mistakes {:.0f}% ({})", m * 100,
+                           key == '+' ? "easier" : "harder");
+    }
+    default: return std::nullopt;
+    }
+}
+
+std::vector<KeyHelp> Session::keyHelp() const {
+    return {{"1 2 3 4", "NPC mode: fsm (train), mdp, mdp-fsm, hybrid"},
+            {"m", "cycle the NPC mode"},
+            {"c", "compute the policy from what was observed"},
+            {"X", "forget everything learned"},
+            {"+ / -", "easier / harder: NPC mistakes +-5%"}};
+}
+
+bool Session::unsavedLearning() const { return unsavedTicks_ > 0 && npc_->observations() > 0; }
 
 } // namespace dodge::app

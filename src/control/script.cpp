@@ -23,12 +23,12 @@ Script::Script(ScriptDirectives directives, std::vector<ScriptRun> runs, bool ha
 
 ScriptTick Script::tickAt(std::size_t run) const {
     if (run >= runs_.size()) {
-        return ScriptTick{{}, hasNpc_ ? std::optional<ScriptCommand>{ScriptCommand{}} : std::nullopt,
-                          0};
+        return ScriptTick{
+            {}, hasNpc_ ? std::optional<ScriptCommand>{ScriptCommand{}} : std::nullopt, 0};
     }
     const ScriptRun& r = runs_[run];
-    return ScriptTick{r.player, hasNpc_ ? std::optional<ScriptCommand>{r.npc} : std::nullopt,
-                      r.line};
+    return ScriptTick{
+        r.player, hasNpc_ ? std::optional<ScriptCommand>{r.npc} : std::nullopt, r.line};
 }
 
 Script::TickIterator& Script::TickIterator::operator++() {
@@ -91,11 +91,12 @@ ScriptDirectives directivesFromConfig(const core::GameConfig& c) {
 
 namespace {
 
-constexpr std::string_view kExpectedSide =
-    "a move (n, e, s, w, .) or a throw (t, tn, te, ts, tw)";
+constexpr std::string_view kExpectedSide = "a move (n, e, s, w, .) or a throw (t, tn, te, ts, tw)";
 constexpr int kIntMax = std::numeric_limits<int>::max();
 
-char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
+char lower(char c) {
+    return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c;
+}
 
 bool equalsIgnoreCase(std::string_view a, std::string_view b) {
     if (a.size() != b.size()) {
@@ -111,11 +112,16 @@ bool equalsIgnoreCase(std::string_view a, std::string_view b) {
 
 Dir dirFromLetter(char c) {
     switch (lower(c)) {
-    case 'n': return Dir::N;
-    case 'e': return Dir::E;
-    case 's': return Dir::S;
-    case 'w': return Dir::W;
-    default: return Dir::None;
+    case 'n':
+        return Dir::N;
+    case 'e':
+        return Dir::E;
+    case 's':
+        return Dir::S;
+    case 'w':
+        return Dir::W;
+    default:
+        return Dir::None;
     }
 }
 
@@ -161,7 +167,8 @@ bool parseUnsigned(std::string_view s, std::uint64_t max, std::uint64_t& out) {
 
 bool parseIntIn(std::string_view s, int lo, int hi, int& out) {
     std::uint64_t v = 0;
-    if (!parseUnsigned(s, static_cast<std::uint64_t>(hi), v) || v < static_cast<std::uint64_t>(lo)) {
+    if (!parseUnsigned(s, static_cast<std::uint64_t>(hi), v) ||
+        v < static_cast<std::uint64_t>(lo)) {
         return false;
     }
     out = static_cast<int>(v);
@@ -230,7 +237,7 @@ enum class DirectiveId : std::uint8_t {
 
 struct DirectiveInfo {
     std::string_view name;
-    std::string_view expects;  ///< "an integer 0..N"-style description for errors
+    std::string_view expects; ///< "an integer 0..N"-style description for errors
 };
 
 constexpr std::array<DirectiveInfo, static_cast<std::size_t>(DirectiveId::Count)> kDirectives{{
@@ -300,15 +307,16 @@ private:
 
     bool parseLine(std::string_view l, int line) {
         if (l.size() > kMaxLineBytes) {
-            return fail(line, "line is " + std::to_string(l.size()) +
-                                  " bytes long; the limit is " + std::to_string(kMaxLineBytes));
+            return fail(line,
+                        "line is " + std::to_string(l.size()) + " bytes long; the limit is " +
+                            std::to_string(kMaxLineBytes));
         }
         if (std::string err = checkBytes(l); !err.empty()) {
             return fail(line, std::move(err));
         }
         const std::size_t hash = l.find('#');
-        if (line == 1 && hash != std::string_view::npos &&
-            l.find_first_not_of(" \t") == hash && !checkVersion(l.substr(hash + 1), line)) {
+        if (line == 1 && hash != std::string_view::npos && l.find_first_not_of(" \t") == hash &&
+            !checkVersion(l.substr(hash + 1), line)) {
             return false;
         }
         tokenize(l.substr(0, hash));
@@ -337,13 +345,15 @@ private:
         }
         std::uint64_t v = 0;
         if (tokens_.size() < 3 || !parseUnsigned(tokens_[2], kIntMax, v)) {
-            return fail(line, "expected a version number after '# dodgeball script'" +
-                                  (tokens_.size() < 3 ? std::string{} : ", got " + quote(tokens_[2])));
+            return fail(line,
+                        "expected a version number after '# dodgeball script'" +
+                            (tokens_.size() < 3 ? std::string{} : ", got " + quote(tokens_[2])));
         }
         if (v != static_cast<std::uint64_t>(kScriptVersion)) {
-            return fail(line, "script version " + std::to_string(v) +
-                                  " is not supported (this build reads version " +
-                                  std::to_string(kScriptVersion) + ")");
+            return fail(line,
+                        "script version " + std::to_string(v) +
+                            " is not supported (this build reads version " +
+                            std::to_string(kScriptVersion) + ")");
         }
         return true;
     }
@@ -379,26 +389,29 @@ private:
             ++id;
         }
         if (id == kDirectives.size()) {
-            return fail(line, "unknown directive " + quote(word) + " (known: " + knownDirectives() +
-                                  ")");
+            return fail(line,
+                        "unknown directive " + quote(word) + " (known: " + knownDirectives() + ")");
         }
         const DirectiveInfo& info = kDirectives[id];
         const std::string at = "@" + std::string(info.name);
         if (firstCommandLine_ != 0) {
-            return fail(line, "directive " + at + " after the first command (line " +
-                                  std::to_string(firstCommandLine_) +
-                                  "); directives go before the commands");
+            return fail(line,
+                        "directive " + at + " after the first command (line " +
+                            std::to_string(firstCommandLine_) +
+                            "); directives go before the commands");
         }
         if (directiveLine_[id] != 0) {
-            return fail(line, "directive " + at + " given twice (first on line " +
-                                  std::to_string(directiveLine_[id]) + ")");
+            return fail(line,
+                        "directive " + at + " given twice (first on line " +
+                            std::to_string(directiveLine_[id]) + ")");
         }
         if (tokens_.size() < 2) {
             return fail(line, at + " expects " + std::string(info.expects));
         }
         if (tokens_.size() > 2) {
-            return fail(line, "expected the end of the line after " + at + " " +
-                                  std::string(tokens_[1]) + ", got " + quote(tokens_[2]));
+            return fail(line,
+                        "expected the end of the line after " + at + " " + std::string(tokens_[1]) +
+                            ", got " + quote(tokens_[2]));
         }
         directiveLine_[id] = line;
         const std::string_view v = tokens_[1];
@@ -462,7 +475,8 @@ private:
             directives_.tps = tps;
             break;
         }
-        case DirectiveId::Count: break;
+        case DirectiveId::Count:
+            break;
         }
         if (!good) {
             return fail(line, at + " expects " + std::string(info.expects) + ", got " + quote(v));
@@ -473,22 +487,26 @@ private:
     bool wait(int line) {
         std::uint64_t count = 0;
         if (tokens_.size() < 2 || !parseUnsigned(tokens_[1], kMaxRepeat, count) || count == 0) {
-            return fail(line, "expected a tick count 1.." + std::to_string(kMaxRepeat) +
-                                  " after 'wait'" +
-                                  (tokens_.size() < 2 ? std::string{} : ", got " + quote(tokens_[1])));
+            return fail(line,
+                        "expected a tick count 1.." + std::to_string(kMaxRepeat) + " after 'wait'" +
+                            (tokens_.size() < 2 ? std::string{} : ", got " + quote(tokens_[1])));
         }
         if (tokens_.size() > 2) {
-            return fail(line, "expected the end of the line after 'wait " +
-                                  std::string(tokens_[1]) + "' (wait stands both sides), got " +
-                                  quote(tokens_[2]));
+            return fail(line,
+                        "expected the end of the line after 'wait " + std::string(tokens_[1]) +
+                            "' (wait stands both sides), got " + quote(tokens_[2]));
         }
         runs_.push_back(ScriptRun{{}, {}, static_cast<std::int64_t>(count), line});
         return true;
     }
 
     /** Classifies a move or throw word into `cmd`; false with an error when it is neither. */
-    bool sideWord(std::string_view tok, bool npc, ScriptCommand& cmd, bool& hasMove,
-                  bool& hasThrow, int line) {
+    bool sideWord(std::string_view tok,
+                  bool npc,
+                  ScriptCommand& cmd,
+                  bool& hasMove,
+                  bool& hasThrow,
+                  int line) {
         const std::string_view forWhom = npc ? " for the NPC" : "";
         bool isMove = false;
         bool isThrow = false;
@@ -508,8 +526,9 @@ private:
         }
         if (isMove) {
             if (hasMove) {
-                return fail(line, "expected at most one move" + std::string(forWhom) +
-                                      ", got a second one " + quote(tok));
+                return fail(line,
+                            "expected at most one move" + std::string(forWhom) +
+                                ", got a second one " + quote(tok));
             }
             hasMove = true;
             cmd.move = d;
@@ -517,16 +536,18 @@ private:
         }
         if (isThrow) {
             if (hasThrow) {
-                return fail(line, "expected at most one throw" + std::string(forWhom) +
-                                      ", got a second one " + quote(tok));
+                return fail(line,
+                            "expected at most one throw" + std::string(forWhom) +
+                                ", got a second one " + quote(tok));
             }
             hasThrow = true;
             cmd.throwDir = d;
             cmd.throwFacing = d == Dir::None;
             return true;
         }
-        return fail(line, "expected " + std::string(kExpectedSide) + std::string(forWhom) +
-                              ", got " + quote(tok));
+        return fail(line,
+                    "expected " + std::string(kExpectedSide) + std::string(forWhom) + ", got " +
+                        quote(tok));
     }
 
     bool command(int line) {
@@ -551,19 +572,21 @@ private:
                 hasThrow = false;
             } else if (lower(tok[0]) == 'x') {
                 if (sideEmpty) {
-                    return fail(line, npc ? "expected the NPC's command after '|', got " + quote(tok)
-                                          : "expected " + std::string(kExpectedSide) +
-                                                " before the repeat " + quote(tok));
+                    return fail(line,
+                                npc ? "expected the NPC's command after '|', got " + quote(tok)
+                                    : "expected " + std::string(kExpectedSide) +
+                                          " before the repeat " + quote(tok));
                 }
                 std::uint64_t count = 0;
                 if (!parseUnsigned(tok.substr(1), kMaxRepeat, count) || count == 0) {
-                    return fail(line, "expected a repeat count xN with N in 1.." +
-                                          std::to_string(kMaxRepeat) + ", got " + quote(tok));
+                    return fail(line,
+                                "expected a repeat count xN with N in 1.." +
+                                    std::to_string(kMaxRepeat) + ", got " + quote(tok));
                 }
                 if (i + 1 < n) {
-                    return fail(line, "expected the end of the line after the repeat " +
-                                          quote(tok) + " (it repeats the whole line), got " +
-                                          quote(tokens_[i + 1]));
+                    return fail(line,
+                                "expected the end of the line after the repeat " + quote(tok) +
+                                    " (it repeats the whole line), got " + quote(tokens_[i + 1]));
                 }
                 run.count = static_cast<std::int64_t>(count);
             } else if (!sideWord(tok, npc, npc ? run.npc : run.player, hasMove, hasThrow, line)) {
@@ -579,10 +602,11 @@ private:
         } else if (npc != hasNpc_) {
             const std::string why = "; a script gives the NPC's command on every command line or "
                                     "on none";
-            return fail(line, npc ? "unexpected NPC part ('|'): line " + std::to_string(npcLine_) +
-                                        " gives only the player's command" + why
-                                  : "expected '|' and the NPC's command: line " +
-                                        std::to_string(npcLine_) + " gives one" + why);
+            return fail(line,
+                        npc ? "unexpected NPC part ('|'): line " + std::to_string(npcLine_) +
+                                  " gives only the player's command" + why
+                            : "expected '|' and the NPC's command: line " +
+                                  std::to_string(npcLine_) + " gives one" + why);
         }
         runs_.push_back(run);
         return true;
@@ -594,7 +618,7 @@ private:
     std::vector<std::string_view> tokens_;
     std::array<int, kDirectives.size()> directiveLine_{};
     int firstCommandLine_ = 0;
-    int npcLine_ = 0;  ///< first command line (not wait): it decides whether there is an NPC part
+    int npcLine_ = 0; ///< first command line (not wait): it decides whether there is an NPC part
     bool hasNpc_ = false;
     std::optional<ScriptError> error_;
 };
@@ -610,7 +634,9 @@ ParseResult parseScript(std::string_view text, std::string_view sourceName) {
 
 ScriptWriter::ScriptWriter(std::ostream& out) : out_(out) {}
 
-ScriptWriter::~ScriptWriter() { finish(); }
+ScriptWriter::~ScriptWriter() {
+    finish();
+}
 
 namespace {
 void writeDirective(std::ostream& out, std::string_view name, const std::optional<int>& v) {
@@ -665,7 +691,8 @@ void ScriptWriter::header(const ScriptDirectives& d, std::string_view comment) {
         std::array<char, 64> buf{};
         const auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), *d.tps);
         if (ec == std::errc{}) {
-            out_ << "@tps " << std::string_view(buf.data(), static_cast<std::size_t>(ptr - buf.data()))
+            out_ << "@tps "
+                 << std::string_view(buf.data(), static_cast<std::size_t>(ptr - buf.data()))
                  << '\n';
         }
     }

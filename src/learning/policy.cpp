@@ -1,6 +1,8 @@
 /** @file Greedy policy and Bellman backup. */
 #include "dodge/learning/policy.hpp"
 
+#include "learning/csr_kernel.hpp"
+
 #include <cassert>
 
 namespace dodge::learning {
@@ -37,11 +39,8 @@ StateActionMatrix bellmanQ(const LaplaceModel& model,
     double* q = Q.data();
     const double sumV = V.sum();
     for (std::size_t row = 0; row < S * A; ++row) {
-        double acc = 0.0;
-        for (std::uint32_t k = rowStart[row]; k < rowStart[row + 1]; ++k) {
-            acc += w[k] * v[cols[k]];
-        }
-        q[row] = r[row] + gamma * (acc + base[row] * sumV);
+        const double tv = detail::rowDot(cols, w, v, rowStart[row], rowStart[row + 1]);
+        q[row] = r[row] + gamma * (tv + base[row] * sumV);
     }
     return Q;
 }

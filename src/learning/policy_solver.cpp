@@ -1,6 +1,8 @@
 /** @file solvePolicy: Gauss-Seidel value iteration with the span stopping rule. */
 #include "dodge/learning/policy_solver.hpp"
 
+#include "learning/csr_kernel.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <limits>
@@ -39,12 +41,9 @@ PolicySolution solvePolicy(const LaplaceModel& model,
         for (std::size_t s = 0; s < S; ++s) {
             double best = -kInf;
             for (std::size_t a = 0; a < A; ++a, ++row) {
-                double acc = 0.0;
-                const std::uint32_t end = rowStart[row + 1];
-                for (std::uint32_t k = rowStart[row]; k < end; ++k) {
-                    acc += w[k] * v[cols[k]];
-                }
-                best = std::max(best, r[row] + gamma * (acc + base[row] * sumV));
+                const double tv = detail::rowDot(cols, w, v, rowStart[row], rowStart[row + 1]);
+                const double qa = r[row] + gamma * (tv + base[row] * sumV);
+                best = qa > best ? qa : best;
             }
             const double d = best - v[s];
             lo = std::min(lo, d);

@@ -1,6 +1,9 @@
 /** @file ValueIteration: Jacobi sweeps over the CSR model. */
 #include "dodge/learning/value_iteration.hpp"
 
+#include "learning/csr_kernel.hpp"
+
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -53,23 +56,20 @@ bool ValueIteration::step() {
     const double gamma = settings_.gamma;
     const double sumV = V_.sum();
 
+    // Two passes: every Q first (a branch-free stream over the CSR arrays), then max and argmax.
+    for (std::size_t row = 0; row < S * A; ++row) {
+        const double tv = detail::rowDot(cols, w, v, rowStart[row], rowStart[row + 1]);
+        q[row] = r[row] + gamma * (tv + base[row] * sumV);
+    }
     double residual = 0.0;
-    std::size_t row = 0;
     for (std::size_t s = 0; s < S; ++s) {
-        double best = -kInf;
+        const double* qs = q + s * A;
+        double best = qs[0];
         std::size_t bestA = 0;
-        for (std::size_t a = 0; a < A; ++a, ++row) {
-            double acc = 0.0;
-            const std::uint32_t end = rowStart[row + 1];
-            for (std::uint32_t k = rowStart[row]; k < end; ++k) {
-                acc += w[k] * v[cols[k]];
-            }
-            const double qa = r[row] + gamma * (acc + base[row] * sumV);
-            q[row] = qa;
-            if (qa > best) {
-                best = qa;
-                bestA = a;
-            }
+        for (std::size_t a = 1; a < A; ++a) {
+            const bool better = qs[a] > best; // strict: ties keep the lowest index
+            best = better ? qs[a] : best;
+            bestA = better ? a : bestA;
         }
         out[s] = best;
         policy_[s] = bestA;

@@ -133,7 +133,7 @@ std::string fitItems(const std::vector<Item>& items, const std::string& sep, int
 
 } // namespace
 
-Glyphs Glyphs::unicode() {
+Glyphs Glyphs::makeUnicode() {
     Glyphs g;
     g.unicode = true;
     g.solidWalls = false;
@@ -197,7 +197,10 @@ void Renderer::drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::Wo
             }
         }
     } else {
-        buf.box({r.x, r.y, cw * (arena.width() + 2), arena.height() + 2}, g_.border, kWallStyle);
+        // With two columns per cell a glyph sits in the cell's first column, so the right border
+        // goes one column in from the rectangle's edge: the gaps on both sides match.
+        const int bw = cw * (arena.width() + 2) - (cw > 1 ? 1 : 0);
+        buf.box({r.x, r.y, bw, arena.height() + 2}, g_.border, kWallStyle);
     }
     // Floor and obstacles.
     for (int cy = 0; cy < arena.height(); ++cy) {

@@ -3,6 +3,7 @@
 
 #include "dodge/ui/key_map.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <clocale>

@@ -14,8 +14,8 @@
 
 namespace {
 
-using dodge::control::parseScript;
 using dodge::control::ParseResult;
+using dodge::control::parseScript;
 using dodge::control::Script;
 using dodge::control::ScriptCommand;
 using dodge::control::ScriptController;
@@ -111,6 +111,9 @@ TEST_CASE("script: comments, blank lines, CRLF, tabs, BOM and the version line")
     CHECK(ticks[2].player == cmd(Dir::W));
     CHECK(ticks[2].line == 5);
     CHECK(parseOk("# not a version line, just a comment\ne").tickCount() == 1);
+    CHECK(parseOk("e # dodgeball script 2 (a trailing comment, not a version line)").tickCount() ==
+          1);
+    CHECK(parseOk("\n# dodgeball script 2 (only line 1 is a version line)\ne").tickCount() == 1);
     CHECK(parseOk("").tickCount() == 0);
     CHECK(parseOk("# only comments\n\n").runs().empty());
 }
@@ -148,8 +151,8 @@ TEST_CASE("script: the NPC column, and wait standing both sides") {
     CHECK(ticks[1] == ScriptTick{cmd(Dir::E), cmd(Dir::None), 2});
     CHECK(ticks[2] == ScriptTick{cmd(Dir::E), cmd(Dir::None), 2});
     CHECK(ticks[3] == ScriptTick{cmd(Dir::None), cmd(Dir::None), 3});
-    CHECK(ticks[5] == ScriptTick{cmd(Dir::None, Dir::None, true), cmd(Dir::None, Dir::None, true),
-                                 4});
+    CHECK(ticks[5] ==
+          ScriptTick{cmd(Dir::None, Dir::None, true), cmd(Dir::None, Dir::None, true), 4});
     // A script of only waits has no NPC column.
     CHECK_FALSE(parseOk("wait 3\n").hasNpc());
 }
@@ -222,37 +225,44 @@ TEST_CASE("script: every error names its line and what was expected") {
     struct Case {
         std::string text;
         int line;
-        std::string message;  // the full message after "test.txt:LINE: "
+        std::string message; // the full message after "test.txt:LINE: "
     };
     const std::string limits = "a script gives the NPC's command on every command line or on none";
     const std::vector<Case> cases{
-        {"e\n\n# c\nn\nq\n", 5,
+        {"e\n\n# c\nn\nq\n",
+         5,
          "expected a move (n, e, s, w, .) or a throw (t, tn, te, ts, tw), got 'q'"},
-        {"e | q\n", 1,
+        {"e | q\n",
+         1,
          "expected a move (n, e, s, w, .) or a throw (t, tn, te, ts, tw) for the NPC, got 'q'"},
-        {"e\nnorth\n", 2,
+        {"e\nnorth\n",
+         2,
          "expected a move (n, e, s, w, .) or a throw (t, tn, te, ts, tw), got 'north'"},
         {"e\ntq\n", 2, "expected a move (n, e, s, w, .) or a throw (t, tn, te, ts, tw), got 'tq'"},
         {"e n\n", 1, "expected at most one move, got a second one 'n'"},
         {"tn t\n", 1, "expected at most one throw, got a second one 't'"},
-        {"@seed 1\n@colour red\n", 2,
+        {"@seed 1\n@colour red\n",
+         2,
          "unknown directive '@colour' (known: @seed, @arena, @obstacles, @ticks, @cooldown, "
          "@ball-speed, @max-balls, @score-limit, @time-limit, @tps)"},
-        {"@ seed\n", 1,
+        {"@ seed\n",
+         1,
          "expected a directive name after '@' (@seed, @arena, @obstacles, @ticks, @cooldown, "
          "@ball-speed, @max-balls, @score-limit, @time-limit, @tps)"},
-        {"@seed 1\ne\n# c\n@arena 10x10\n", 4,
+        {"@seed 1\ne\n# c\n@arena 10x10\n",
+         4,
          "directive @arena after the first command (line 2); directives go before the commands"},
-        {"wait 2\n@seed 4\n", 2,
+        {"wait 2\n@seed 4\n",
+         2,
          "directive @seed after the first command (line 1); directives go before the commands"},
         {"@seed 1\n\n@seed 2\n", 3, "directive @seed given twice (first on line 1)"},
         {"@seed\n", 1, "@seed expects an integer 0..18446744073709551615"},
         {"@seed -1\n", 1, "@seed expects an integer 0..18446744073709551615, got '-1'"},
-        {"@seed 18446744073709551616\n", 1,
+        {"@seed 18446744073709551616\n",
+         1,
          "@seed expects an integer 0..18446744073709551615, got '18446744073709551616'"},
         {"@seed 4 2\n", 1, "expected the end of the line after @seed 4, got '2'"},
-        {"@arena 201x10\n", 1,
-         "@arena expects WxH with W in 3..200 and H in 1..200, got '201x10'"},
+        {"@arena 201x10\n", 1, "@arena expects WxH with W in 3..200 and H in 1..200, got '201x10'"},
         {"@arena 2x10\n", 1, "@arena expects WxH with W in 3..200 and H in 1..200, got '2x10'"},
         {"@arena 25\n", 1, "@arena expects WxH with W in 3..200 and H in 1..200, got '25'"},
         {"@arena 25x0\n", 1, "@arena expects WxH with W in 3..200 and H in 1..200, got '25x0'"},
@@ -261,9 +271,11 @@ TEST_CASE("script: every error names its line and what was expected") {
         {"@cooldown +3\n", 1, "@cooldown expects an integer 0..1000000 (ticks), got '+3'"},
         {"@ball-speed 0\n", 1, "@ball-speed expects an integer 1..200 (cells per tick), got '0'"},
         {"@max-balls 0\n", 1, "@max-balls expects an integer 1..100, got '0'"},
-        {"@score-limit 1e3\n", 1,
+        {"@score-limit 1e3\n",
+         1,
          "@score-limit expects an integer 0..1000000 (0 = none), got '1e3'"},
-        {"@time-limit 2147483648\n", 1,
+        {"@time-limit 2147483648\n",
+         1,
          "@time-limit expects an integer 0..2147483647 (ticks, 0 = none), got '2147483648'"},
         {"@tps 0\n", 1, "@tps expects a number greater than 0 and at most 1000, got '0'"},
         {"@tps nan\n", 1, "@tps expects a number greater than 0 and at most 1000, got 'nan'"},
@@ -272,34 +284,44 @@ TEST_CASE("script: every error names its line and what was expected") {
         {"e x-3\n", 1, "expected a repeat count xN with N in 1..10000000, got 'x-3'"},
         {"e x10000001\n", 1, "expected a repeat count xN with N in 1..10000000, got 'x10000001'"},
         {"e x\n", 1, "expected a repeat count xN with N in 1..10000000, got 'x'"},
-        {"x5\n", 1,
+        {"x5\n",
+         1,
          "expected a move (n, e, s, w, .) or a throw (t, tn, te, ts, tw) before the repeat 'x5'"},
-        {"e x2 | s\n", 1,
+        {"e x2 | s\n",
+         1,
          "expected the end of the line after the repeat 'x2' (it repeats the whole line), got "
          "'|'"},
         {"e\nwait 0\n", 2, "expected a tick count 1..10000000 after 'wait', got '0'"},
         {"wait\n", 1, "expected a tick count 1..10000000 after 'wait'"},
-        {"wait 3 | e\n", 1,
+        {"wait 3 | e\n",
+         1,
          "expected the end of the line after 'wait 3' (wait stands both sides), got '|'"},
         {"| e\n", 1, "expected the player's command before '|'"},
         {"e |\n", 1, "expected the NPC's command after '|'"},
         {"e | x4\n", 1, "expected the NPC's command after '|', got 'x4'"},
         {"e | s | w\n", 1, "expected at most one '|' on a line (player | npc)"},
-        {"e\nwait 5\nn | s\n", 3,
+        {"e\nwait 5\nn | s\n",
+         3,
          "unexpected NPC part ('|'): line 1 gives only the player's command; " + limits},
-        {"wait 1\ne | s\n\nn\n", 4,
+        {"wait 1\ne | s\n\nn\n",
+         4,
          "expected '|' and the NPC's command: line 2 gives one; " + limits},
-        {"# dodgeball script 2\ne\n", 1,
+        {"# dodgeball script 2\ne\n",
+         1,
          "script version 2 is not supported (this build reads version 1)"},
         {"# dodgeball script\n", 1, "expected a version number after '# dodgeball script'"},
-        {"# dodgeball script one\n", 1,
+        {"# dodgeball script one\n",
+         1,
          "expected a version number after '# dodgeball script', got 'one'"},
         {"e\n" + std::string(4097, 'e') + "\n", 2, "line is 4097 bytes long; the limit is 4096"},
-        {"e\nn\n" + std::string("e\0x", 3) + "\n", 3,
+        {"e\nn\n" + std::string("e\0x", 3) + "\n",
+         3,
          "unexpected control byte 0x00 at column 2 (a script is UTF-8 text)"},
-        {"e\n# caf\xC3\xA9 ok\n# bad \xFF\n", 3,
+        {"e\n# caf\xC3\xA9 ok\n# bad \xFF\n",
+         3,
          "invalid UTF-8 byte 0xff at column 7 (a script is UTF-8 text)"},
-        {"# overlong \xC0\xAF\n", 1,
+        {"# overlong \xC0\xAF\n",
+         1,
          "invalid UTF-8 byte 0xc0 at column 12 (a script is UTF-8 text)"},
         {"e\r\r\n", 1, "unexpected control byte 0x0d at column 2 (a script is UTF-8 text)"},
     };
@@ -386,7 +408,7 @@ TEST_CASE("script: ScriptController drives the NPC column and stands after the e
         dodge::core::step(w, {p, n});
     }
     CHECK(npcCmds[0] == Command{Dir::N, Dir::None});
-    CHECK(npcCmds[1] == Command{Dir::None, Dir::N});  // resolved against the NPC's facing
+    CHECK(npcCmds[1] == Command{Dir::None, Dir::N}); // resolved against the NPC's facing
     CHECK(playerCmds[2] == Command{Dir::None, Dir::W});
     CHECK(playerCmds[3] == Command{Dir::None, Dir::W});
     CHECK(playerCmds[4] == Command{});
@@ -419,7 +441,7 @@ TEST_CASE("script: ScriptWriter writes compact lines") {
         wr.add({}, {});
         wr.add({}, {});
         CHECK(wr.ticks() == 6);
-    }  // the destructor flushes the last run
+    } // the destructor flushes the last run
     CHECK(out.str() == "# dodgeball script 1\n"
                        "# recorded by a test\n"
                        "# second line?\n"
@@ -471,7 +493,7 @@ TEST_CASE("script: writer -> parser round trip of a random command sequence") {
     const Script s = parseOk(out.str());
     REQUIRE(s.hasNpc());
     REQUIRE(s.tickCount() == static_cast<std::int64_t>(ticks.size()));
-    CHECK(s.runs().size() < ticks.size());  // runs were compressed
+    CHECK(s.runs().size() < ticks.size()); // runs were compressed
     std::size_t i = 0;
     for (const ScriptTick& t : s.ticks()) {
         REQUIRE(t.npc.has_value());
@@ -494,7 +516,7 @@ TEST_CASE("script: record 300 ticks, parse, replay both sides: the same world") 
     config.ballSpeed = 3;
     config.maxBallsPerSide = 2;
     config.scoreLimit = 3;
-    config.timeLimit = 70;  // several matches in 300 ticks
+    config.timeLimit = 70; // several matches in 300 ticks
     dodge::control::RandomController playerBot(dodge::core::deriveSeed(config.seed, 1));
     dodge::control::RandomController npcBot(dodge::core::deriveSeed(config.seed, 2));
 

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "dodge/agent/agent_config.hpp"
+
 namespace dodge::agent {
 class LearningNpc;
 }
@@ -33,6 +35,11 @@ class Session {
 public:
     struct Options {
         core::GameConfig game;
+        agent::AgentConfig agent;
+        agent::Mode mode = agent::Mode::Mdp;
+        std::int64_t trainTicks = 600;   ///< FSM training ticks before the first policy
+        std::int64_t resolveEvery = 300; ///< re-solve period once a policy exists (0 = never)
+        double tps = 10.0;               ///< for showing ages in seconds
     };
 
     explicit Session(Options options);
@@ -63,6 +70,13 @@ public:
     std::vector<KeyHelp> keyHelp() const;
     /** True when quitting now would lose learning that is not saved. */
     bool unsavedLearning() const;
+    /** Mark the learning as saved (the save module calls this after writing). */
+    void markSaved() { unsavedTicks_ = 0; }
+    /** A one-off message for the status line (e.g. "policy computed"), taken once. */
+    std::optional<std::string> takeFlash();
+    /** Compute the NPC's policy now. */
+    void solve();
+    const Options& options() const { return options_; }
 
     /** Record every tick's commands to a script (see control/script.hpp). */
     void setRecorder(Recorder* recorder) { recorder_ = recorder; }
@@ -75,6 +89,9 @@ private:
     control::KeyboardController keyboard_;
     std::unique_ptr<agent::LearningNpc> npc_;
     Recorder* recorder_ = nullptr;
+    std::int64_t lastSolveTick_ = 0;
+    std::int64_t unsavedTicks_ = 0;
+    std::optional<std::string> flash_;
 };
 
 } // namespace dodge::app

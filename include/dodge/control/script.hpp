@@ -40,8 +40,8 @@ inline constexpr double kMaxTps = 1000.0;
  */
 struct ScriptCommand {
     core::Dir move = core::Dir::None;
-    core::Dir throwDir = core::Dir::None;  ///< aimed throw (`tn` ...); None = no aimed throw
-    bool throwFacing = false;              ///< `t`: throw in the facing direction
+    core::Dir throwDir = core::Dir::None; ///< aimed throw (`tn` ...); None = no aimed throw
+    bool throwFacing = false;             ///< `t`: throw in the facing direction
     friend constexpr bool operator==(ScriptCommand, ScriptCommand) = default;
 
     /**
@@ -66,15 +66,15 @@ struct ScriptCommand {
  */
 struct ScriptDirectives {
     std::optional<std::uint64_t> seed;
-    std::optional<int> width, height;  ///< `@arena WxH`: both or neither
+    std::optional<int> width, height; ///< `@arena WxH`: both or neither
     std::optional<int> obstacles;
-    std::optional<int> ticks;  ///< run length for a headless run (not a GameConfig field)
+    std::optional<int> ticks; ///< run length for a headless run (not a GameConfig field)
     std::optional<int> cooldown;
     std::optional<int> ballSpeed;
-    std::optional<int> maxBalls;  ///< `@max-balls`: GameConfig::maxBallsPerSide
+    std::optional<int> maxBalls; ///< `@max-balls`: GameConfig::maxBallsPerSide
     std::optional<int> scoreLimit;
     std::optional<int> timeLimit;
-    std::optional<double> tps;  ///< ticks per second (not a GameConfig field)
+    std::optional<double> tps; ///< ticks per second (not a GameConfig field)
     friend bool operator==(const ScriptDirectives&, const ScriptDirectives&) = default;
 };
 
@@ -92,14 +92,14 @@ ScriptDirectives directivesFromConfig(const core::GameConfig& config);
 struct ScriptTick {
     ScriptCommand player;
     std::optional<ScriptCommand> npc;
-    int line = 0;  ///< 1-based source line; 0 for the standing ticks after the end
+    int line = 0; ///< 1-based source line; 0 for the standing ticks after the end
     friend bool operator==(const ScriptTick&, const ScriptTick&) = default;
 };
 
 /** One command line: the same tick `count` times. Repeats are never expanded in memory. */
 struct ScriptRun {
     ScriptCommand player;
-    ScriptCommand npc;  ///< meaningful only when the script has an NPC column
+    ScriptCommand npc; ///< meaningful only when the script has an NPC column
     std::int64_t count = 1;
     int line = 0;
 };

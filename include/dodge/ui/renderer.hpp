@@ -31,8 +31,8 @@ struct Glyphs {
     BoxGlyphs border = BoxGlyphs::ascii();
     const char* dash = "-";
 
-    static Glyphs ascii() { return {}; }
-    static Glyphs unicode();
+    static Glyphs makeAscii() { return {}; }
+    static Glyphs makeUnicode();
 };
 
 /** One line of the help overlay. */
@@ -61,7 +61,7 @@ struct Hud {
  */
 class Renderer {
 public:
-    explicit Renderer(Glyphs glyphs = Glyphs::ascii()) : g_(std::move(glyphs)) {}
+    explicit Renderer(Glyphs glyphs = Glyphs::makeAscii()) : g_(std::move(glyphs)) {}
 
     /** Clear buf and draw the whole screen for its size; returns the layout used. */
     Layout render(FrameBuffer& buf,

@@ -1,0 +1,27 @@
+/** --headless: the same engine without a screen, as fast as possible, with a JSON summary. */
+#pragma once
+
+#include "dodge/app/options.hpp"
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+namespace dodge::app {
+
+struct HeadlessOptions {
+    std::string script;        ///< script file, "-" for stdin, "" for none
+    std::optional<std::int64_t> ticks;  ///< run length; default: until the first match ends
+    std::string player = "";   ///< a demonstrator driving the player instead of a script
+    std::string record;        ///< --record FILE
+};
+
+/**
+ * Runs a headless game and prints the summary (JSON, one object, keys in README) on `out`.
+ * Script directives fill in what the command line did not set explicitly. Returns the exit code:
+ * 0, or 2 for a bad script / bad value (the message goes to `err`).
+ */
+int runHeadless(GameOptions options, const HeadlessOptions& headless, std::ostream& out,
+                std::ostream& err);
+
+} // namespace dodge::app

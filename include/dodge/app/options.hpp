@@ -1,0 +1,53 @@
+/** Command-line options shared by play, headless runs and experiments (CLI11). */
+#pragma once
+
+#include "dodge/agent/agent_config.hpp"
+#include "dodge/core/world.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace dodge::app {
+
+/** Everything the game and the NPC are configured with, as parsed from flags. */
+struct GameOptions {
+    core::GameConfig game;
+    agent::AgentConfig agent;
+    agent::Mode mode = agent::Mode::Mdp;
+    std::int64_t trainTicks = 600;  ///< about a minute of play at 10 tps
+    double tps = 10.0;
+
+    // Raw flag values, turned into the fields above by finalize().
+    std::string arena = "25x15";
+    std::string state = "ego";
+    std::string modeName = "mdp";
+    std::string observe = "both";
+    std::string zoneRecord = "change";
+    std::string egoRecord = "tick";
+    std::string alpha = "auto";
+    bool noFallback = false;
+
+    /** The options given explicitly on the command line (they beat script directives). */
+    CLI::Option* seedOpt = nullptr;
+    CLI::Option* arenaOpt = nullptr;
+    CLI::Option* obstaclesOpt = nullptr;
+    CLI::Option* cooldownOpt = nullptr;
+    CLI::Option* ballSpeedOpt = nullptr;
+    CLI::Option* scoreLimitOpt = nullptr;
+    CLI::Option* timeLimitOpt = nullptr;
+    CLI::Option* tpsOpt = nullptr;
+};
+
+/** Register the rules flags (--arena, --seed, --obstacles, ...) on `app`. */
+void addGameFlags(CLI::App& app, GameOptions& o);
+/** Register the learner flags (--state, --zones, --mode, --alpha, ...) on `app`. */
+void addAgentFlags(CLI::App& app, GameOptions& o);
+/** Turn raw flag strings into config values and check cross-flag rules (zones vs arena).
+ *  Returns an error message naming the flag, or nullopt. */
+std::optional<std::string> finalize(GameOptions& o);
+/** Parse "WxH". */
+std::optional<std::pair<int, int>> parseSize(const std::string& s);
+
+} // namespace dodge::app

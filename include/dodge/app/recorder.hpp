@@ -1,0 +1,30 @@
+/** --record: writes the session's per-tick commands (both sides) as a replayable script. */
+#pragma once
+
+#include "dodge/control/script.hpp"
+#include "dodge/core/world.hpp"
+
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace dodge::app {
+
+/** Streams every tick to FILE as it happens, so a crash loses at most the pending run. */
+class Recorder {
+public:
+    /** Opens `path` for writing; returns nullptr and sets `error` when it cannot. */
+    static std::unique_ptr<Recorder> open(const std::string& path, const core::GameConfig& config,
+                                          std::optional<double> tps, std::string& error);
+    void add(core::Command player, core::Command npc) { writer_->add(player, npc); }
+    void finish() { writer_->finish(); }
+    bool good() const { return out_.good(); }
+
+private:
+    Recorder() = default;
+    std::ofstream out_;
+    std::unique_ptr<control::ScriptWriter> writer_;
+};
+
+} // namespace dodge::app

@@ -1,0 +1,213 @@
+// --headless: scripted or bot-driven runs with a deterministic JSON summary.
+#include "dodge/app/headless.hpp"
+
+#include "dodge/agent/learning_npc.hpp"
+#include "dodge/app/recorder.hpp"
+#include "dodge/control/demonstrators.hpp"
+#include "dodge/control/script_controller.hpp"
+#include "dodge/control/simple_controllers.hpp"
+#include "dodge/version.hpp"
+
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace dodge::app {
+
+namespace {
+
+bool readAll(const std::string& path, std::string& text, std::string& error) {
+    if (path == "-") {
+        text.assign(std::istreambuf_iterator<char>(std::cin), {});
+        return true;
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        error = "cannot read script '" + path + "'";
+        return false;
+    }
+    text.assign(std::istreambuf_iterator<char>(in), {});
+    return true;
+}
+
+/** Script directives fill in only what the command line did not set. */
+void applyScriptDefaults(const control::ScriptDirectives& d, GameOptions& o) {
+    core::GameConfig fromScript = o.game;
+    control::applyDirectives(d, fromScript);
+    auto given = [](CLI::Option* opt) { return opt != nullptr && opt->count() > 0; };
+    if (!given(o.seedOpt)) {
+        o.game.seed = fromScript.seed;
+    }
+    if (!given(o.arenaOpt)) {
+        o.game.width = fromScript.width;
+        o.game.height = fromScript.height;
+    }
+    if (!given(o.obstaclesOpt)) {
+        o.game.obstacles = fromScript.obstacles;
+    }
+    if (!given(o.cooldownOpt)) {
+        o.game.throwCooldown = fromScript.throwCooldown;
+    }
+    if (!given(o.ballSpeedOpt)) {
+        o.game.ballSpeed = fromScript.ballSpeed;
+    }
+    if (!given(o.scoreLimitOpt)) {
+        o.game.scoreLimit = fromScript.scoreLimit;
+    }
+    if (!given(o.timeLimitOpt)) {
+        o.game.timeLimit = fromScript.timeLimit;
+    }
+    o.game.maxBallsPerSide = fromScript.maxBallsPerSide;
+    if (d.tps && !given(o.tpsOpt)) {
+        o.tps = *d.tps;
+    }
+}
+
+nlohmann::ordered_json configJson(const GameOptions& o) {
+    const auto& g = o.game;
+    const auto& a = o.agent;
+    return {{"arena", {g.width, g.height}},
+            {"obstacles", g.obstacles},
+            {"ball_speed", g.ballSpeed},
+            {"cooldown", g.throwCooldown},
+            {"max_balls", g.maxBallsPerSide},
+            {"score_limit", g.scoreLimit},
+            {"time_limit", g.timeLimit},
+            {"state", agent::stateKindName(a.state)},
+            {"zones", a.zones},
+            {"mode", agent::modeName(o.mode)},
+            {"train_ticks", o.trainTicks}};
+}
+
+} // namespace
+
+int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std::ostream& err) {
+    std::shared_ptr<const control::Script> script;
+    if (!h.script.empty()) {
+        std::string text;
+        std::string error;
+        if (!readAll(h.script, text, error)) {
+            err << "dodgeball: " << error << "\n";
+            return 2;
+        }
+        auto parsed = control::parseScript(text, h.script == "-" ? "<stdin>" : h.script);
+        if (!parsed) {
+            err << "dodgeball: " << parsed.error().message << "\n";
+            return 2;
+        }
+        script = std::make_shared<const control::Script>(std::move(parsed).script());
+        applyScriptDefaults(script->directives(), o);
+    }
+    if (const auto e = finalize(o)) {
+        err << "dodgeball: " << *e << "\n";
+        return 2;
+    }
+    std::optional<std::int64_t> ticks = h.ticks;
+    if (!ticks && script && script->directives().ticks) {
+        ticks = *script->directives().ticks;
+    }
+
+    core::World world = core::makeWorld(o.game);
+    std::unique_ptr<control::Controller> player;
+    if (!h.player.empty()) {
+        player = control::makeDemonstrator(h.player, core::deriveSeed(o.game.seed, 0xbe));
+        if (!player) {
+            err << "dodgeball: --player: unknown demonstrator '" << h.player << "'\n";
+            return 2;
+        }
+    } else if (script) {
+        player = std::make_unique<control::ScriptController>(script);
+    } else {
+        player = std::make_unique<control::IdleController>();
+    }
+    agent::LearningNpc learner(o.agent, world.arena, o.game.seed);
+    learner.setMode(o.mode);
+    std::unique_ptr<control::ScriptController> scriptedNpc;
+    if (script && script->hasNpc()) {
+        scriptedNpc = std::make_unique<control::ScriptController>(script);
+    }
+    control::Controller& npc = scriptedNpc ? static_cast<control::Controller&>(*scriptedNpc)
+                                           : static_cast<control::Controller&>(learner);
+
+    std::unique_ptr<Recorder> recorder;
+    if (!h.record.empty()) {
+        std::string error;
+        recorder = Recorder::open(h.record, o.game, o.tps, error);
+        if (!recorder) {
+            err << "dodgeball: " << error << "\n";
+            return 2;
+        }
+    }
+
+    std::array<std::int64_t, 2> thrown{};
+    std::array<std::int64_t, 2> hits{};
+    std::int64_t matches = 0;
+    std::int64_t t = 0;
+    const std::int64_t limit = ticks.value_or(std::int64_t{1} << 62);
+    for (; t < limit; ++t) {
+        if (world.matchOver) {
+            if (!ticks) {
+                break;  // no --ticks: the run is one match
+            }
+            core::startNextMatch(world);
+            player->reset();
+            learner.reset();
+        }
+        const std::array<core::Command, 2> cmds{player->decide(world, core::kPlayer),
+                                                npc.decide(world, core::kNpc)};
+        learner.beginTick(world);
+        const core::TickEvents ev = core::step(world, cmds);
+        learner.endTick(world, cmds, ev);
+        if (recorder) {
+            recorder->add(cmds[0], cmds[1]);
+        }
+        for (std::size_t i = 0; i < 2; ++i) {
+            thrown[i] += ev.threw[i] ? 1 : 0;
+            hits[i] += ev.hitsTaken[i];
+        }
+        matches += ev.matchOver ? 1 : 0;
+        if (!learner.hasPolicy() && o.trainTicks > 0 && learner.ticksObserved() >= o.trainTicks) {
+            learner.computePolicy(world.tick);
+        }
+        if (!ticks && world.matchOver) {
+            ++t;
+            break;
+        }
+    }
+    if (recorder) {
+        recorder->finish();
+        if (!recorder->good()) {
+            err << "dodgeball: --record: writing '" << h.record << "' failed\n";
+            return 1;
+        }
+    }
+
+    nlohmann::ordered_json j;
+    j["program"] = "dodgeball";
+    j["version"] = kVersion;
+    j["seed"] = o.game.seed;
+    j["config"] = configJson(o);
+    j["ticks"] = t;
+    j["matches_finished"] = matches;
+    j["match"] = world.match;
+    j["match_over"] = world.matchOver;
+    j["winner"] = world.winner == core::kPlayer ? "player" : world.winner == core::kNpc ? "npc" : "none";
+    j["score"] = {{"player", world.chars[0].score}, {"npc", world.chars[1].score}};
+    j["thrown"] = {{"player", thrown[0]}, {"npc", thrown[1]}};
+    j["hits"] = {{"player", hits[1]}, {"npc", hits[0]}};
+    j["hits_taken"] = {{"player", hits[0]}, {"npc", hits[1]}};
+    j["npc"] = {{"driver", scriptedNpc ? "script" : "learner"},
+                {"mode", agent::modeName(learner.effectiveMode())},
+                {"observations", learner.observations()},
+                {"has_policy", learner.hasPolicy()}};
+    j["final"] = {{"player", {world.chars[0].pos.x, world.chars[0].pos.y}},
+                  {"npc", {world.chars[1].pos.x, world.chars[1].pos.y}},
+                  {"balls", world.balls.size()},
+                  {"rng", world.rng.state()}};
+    out << j.dump(2) << "\n";
+    return 0;
+}
+
+} // namespace dodge::app

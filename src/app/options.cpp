@@ -1,0 +1,157 @@
+// Shared command-line flags for the game rules and the learning NPC.
+#include "dodge/app/options.hpp"
+
+#include "dodge/agent/zones.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace dodge::app {
+
+std::optional<std::pair<int, int>> parseSize(const std::string& s) {
+    const auto x = s.find_first_of("xX");
+    if (x == std::string::npos) {
+        return std::nullopt;
+    }
+    int w = 0;
+    int h = 0;
+    const char* b = s.data();
+    const char* e = s.data() + s.size();
+    auto r1 = std::from_chars(b, b + x, w);
+    auto r2 = std::from_chars(b + x + 1, e, h);
+    if (r1.ec != std::errc{} || r1.ptr != b + x || r2.ec != std::errc{} || r2.ptr != e) {
+        return std::nullopt;
+    }
+    return std::pair{w, h};
+}
+
+void addGameFlags(CLI::App& app, GameOptions& o) {
+    auto& g = o.game;
+    o.arenaOpt = app.add_option("--arena", o.arena, "Arena size in cells, WxH (8..200 x 6..200)")
+                     ->capture_default_str();
+    o.seedOpt = app.add_option("--seed", g.seed, "Random seed (layout, FSM, learner)")
+                    ->capture_default_str();
+    o.obstaclesOpt =
+        app.add_option("--obstacles", g.obstacles, "Obstacle blocks placed from the seed (0 = none)")
+            ->check(CLI::Range(0, 200))
+            ->capture_default_str();
+    o.cooldownOpt = app.add_option("--cooldown", g.throwCooldown, "Ticks between two throws")
+                        ->check(CLI::Range(1, 1000))
+                        ->capture_default_str();
+    o.ballSpeedOpt = app.add_option("--ball-speed", g.ballSpeed, "Ball speed, cells per tick")
+                         ->check(CLI::Range(1, 10))
+                         ->capture_default_str();
+    o.scoreLimitOpt =
+        app.add_option("--score-limit", g.scoreLimit, "Hits that win a match (0 = no limit)")
+            ->check(CLI::Range(0, 1000000))
+            ->capture_default_str();
+    o.timeLimitOpt =
+        app.add_option("--time-limit", g.timeLimit, "Ticks per match (0 = no limit)")
+            ->check(CLI::Range(0, 1000000000))
+            ->capture_default_str();
+    o.tpsOpt = app.add_option("--tps", o.tps, "Ticks per second")
+                   ->check(CLI::Range(1.0, 1000.0))
+                   ->capture_default_str();
+}
+
+void addAgentFlags(CLI::App& app, GameOptions& o) {
+    auto& a = o.agent;
+    app.add_option("--state", o.state, "State encoder: ego (ours, default) or paper")
+        ->check(CLI::IsMember({"ego", "paper"}))
+        ->capture_default_str();
+    app.add_option("--zones", a.zones, "Zones per side, G (paper state has 2*G^4 states)")
+        ->check(CLI::Range(2, 100))
+        ->capture_default_str();
+    app.add_option("--mode", o.modeName, "NPC mode once a policy exists: fsm, mdp, mdp-fsm, hybrid")
+        ->check(CLI::IsMember({"fsm", "mdp", "mdp-fsm", "hybrid"}))
+        ->capture_default_str();
+    app.add_option("--train-ticks", o.trainTicks,
+                   "Ticks of FSM training before the policy is computed (0 = only by key)")
+        ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40))
+        ->capture_default_str();
+    app.add_option("--alpha", o.alpha,
+                   "Laplace prior per successor: a number >= 0, or auto = 1/|S|")
+        ->capture_default_str();
+    app.add_option("--gamma", a.gamma, "Discount factor in (0, 1]")
+        ->check(CLI::Range(1e-9, 1.0))
+        ->capture_default_str();
+    app.add_option("--epsilon", a.epsilon, "Value iteration stops when the max change <= epsilon")
+        ->check(CLI::Range(1e-15, 1.0))
+        ->capture_default_str();
+    app.add_option("--imitation", a.imitation,
+                   "lambda: R'(s,a) = R(s,a) + lambda * log pi_human(a|s) (0 = the paper)")
+        ->check(CLI::Range(0.0, 100.0))
+        ->capture_default_str();
+    app.add_option("--half-life", a.halfLife, "Fade old observations, half-life in ticks (0 = off)")
+        ->check(CLI::Range(0.0, 1e12))
+        ->capture_default_str();
+    app.add_option("--observe", o.observe,
+                   "Observation source: own (NPC's moves), human (role-swapped), both")
+        ->check(CLI::IsMember({"own", "human", "both"}))
+        ->capture_default_str();
+    app.add_option("--record-rule", o.zoneRecord,
+                   "When the zone level records a transition: change (state changed) or tick")
+        ->check(CLI::IsMember({"change", "tick"}))
+        ->capture_default_str();
+    app.add_option("--ego-record-rule", o.egoRecord, "Same for the egocentric level")
+        ->check(CLI::IsMember({"change", "tick"}))
+        ->capture_default_str();
+    app.add_flag("--no-fallback", o.noFallback,
+                 "Never fall back to the FSM in barely-seen states (the paper's pure conditions)");
+    app.add_option("--confidence", a.confidence, "Visits before a state's policy is trusted")
+        ->check(CLI::Range(0, 1000000))
+        ->capture_default_str();
+    app.add_option("--replan", a.replan, "Ticks between zone goals (mdp-fsm; ego zone level)")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
+    app.add_option("--mdp-share", a.mdpShare, "hybrid: share of ticks the MDP steers")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    app.add_option("--mistakes", a.mistakes,
+                   "Difficulty: share of the learned NPC's moves replaced by random ones")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    app.add_flag("--ego-opponent", a.egoOpponent,
+                 "Add the opponent's direction and distance band to the ego state (9600 states)");
+    app.add_option("--reward-hit", a.rewards.hit, "Penalty for being hit")->capture_default_str();
+    app.add_option("--reward-near", a.rewards.near, "Penalty for a ball near")
+        ->capture_default_str();
+    app.add_option("--reward-distance", a.rewards.distance, "Bonus for keeping the safe distance")
+        ->capture_default_str();
+}
+
+std::optional<std::string> finalize(GameOptions& o) {
+    const auto size = parseSize(o.arena);
+    if (!size || size->first < 8 || size->second < 6 || size->first > 200 || size->second > 200) {
+        return fmt::format("--arena: expected WxH with W in 8..200 and H in 6..200, got '{}'",
+                           o.arena);
+    }
+    o.game.width = size->first;
+    o.game.height = size->second;
+    o.agent.state = *agent::parseStateKind(o.state);
+    o.mode = *agent::parseMode(o.modeName);
+    o.agent.source = *agent::parseSource(o.observe);
+    o.agent.zoneRecord = *agent::parseRecordRule(o.zoneRecord);
+    o.agent.egoRecord = *agent::parseRecordRule(o.egoRecord);
+    o.agent.fallback = !o.noFallback;
+    if (o.alpha == "auto") {
+        o.agent.alpha.reset();
+    } else {
+        double v = -1;
+        const char* e = o.alpha.data() + o.alpha.size();
+        const auto r = std::from_chars(o.alpha.data(), e, v);
+        if (r.ec != std::errc{} || r.ptr != e || !(v >= 0) || !std::isfinite(v)) {
+            return fmt::format("--alpha: expected a number >= 0 or 'auto', got '{}'", o.alpha);
+        }
+        o.agent.alpha = v;
+    }
+    const int maxG = agent::ZoneGrid::maxZones(o.game.width, o.game.height);
+    if (o.agent.zones > maxG) {
+        return fmt::format("--zones: {} zones per side do not fit a {}x{} arena (at most {})",
+                           o.agent.zones, o.game.width, o.game.height, maxG);
+    }
+    return std::nullopt;
+}
+
+} // namespace dodge::app

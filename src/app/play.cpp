@@ -1,0 +1,318 @@
+// The interactive loop: fixed ticks from a steady deadline, keys drained each wake, one frame each.
+#include "dodge/app/play.hpp"
+
+#include "dodge/app/session.hpp"
+#include "dodge/ui/frame_buffer.hpp"
+#include "dodge/ui/key_map.hpp"
+#include "dodge/ui/layout.hpp"
+#include "dodge/ui/renderer.hpp"
+#include "dodge/ui/signals.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <optional>
+
+namespace dodge::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+/** Largest frame we allocate; a bigger terminal just shows the top-left of the screen. */
+constexpr int kMaxFrameSide = 4096;
+
+Clock::duration seconds(double s) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+/** Milliseconds from now until t, rounded up so we never wake just before a deadline. */
+int msUntil(Clock::time_point t, Clock::time_point now) {
+    if (t <= now) {
+        return 0;
+    }
+    const auto ms = std::chrono::ceil<milliseconds>(t - now).count();
+    return static_cast<int>(std::min<long long>(ms, 24LL * 3600 * 1000));
+}
+
+/** The loop's own state besides the session. */
+class Loop {
+public:
+    Loop(Session& session, const PlayOptions& options, ui::Terminal& term, ui::SignalGuard& signals)
+        : session_(session), options_(options), term_(term), signals_(signals),
+          renderer_(term.unicode() ? ui::Glyphs::makeUnicode() : ui::Glyphs::makeAscii()) {
+        const double tps = std::isfinite(options.tps) && options.tps > 0
+                               ? std::clamp(options.tps, 0.01, 1000.0)
+                               : 10.0;
+        tps_ = tps;
+        tick_ = seconds(1.0 / tps);
+        nextMatchDelay_ = seconds(std::max(0.0, options.nextMatchDelay));
+        flashFor_ = seconds(std::max(0.0, options.flashSeconds));
+    }
+
+    PlayResult run();
+
+private:
+    enum class KeyResult { Continue, Quit };
+
+    bool blocked() const { return paused_ || help_ || confirmQuit_ || tooSmall_; }
+    KeyResult handleKey(int key, Clock::time_point now);
+    KeyResult requestQuit();
+    void startNextMatch();
+    void flash(std::string text, Clock::time_point now);
+    void draw(Clock::time_point now);
+
+    Session& session_;
+    const PlayOptions& options_;
+    ui::Terminal& term_;
+    ui::SignalGuard& signals_;
+    ui::Renderer renderer_;
+    ui::FrameBuffer frame_;
+    double tps_ = 10.0;
+    Clock::duration tick_{};
+    Clock::duration nextMatchDelay_{};
+    Clock::duration flashFor_{};
+
+    bool paused_ = false;
+    bool help_ = false;
+    bool confirmQuit_ = false;
+    bool tooSmall_ = false;
+    std::string flash_;
+    Clock::time_point flashUntil_{};
+    std::optional<Clock::time_point> nextMatchAt_;  ///< set while a match is over
+};
+
+void Loop::flash(std::string text, Clock::time_point now) {
+    flash_ = std::move(text);
+    flashUntil_ = now + flashFor_;
+}
+
+void Loop::startNextMatch() {
+    session_.startNextMatch();
+    session_.keyboard().clear();
+    nextMatchAt_.reset();
+}
+
+Loop::KeyResult Loop::requestQuit() {
+    if (session_.unsavedLearning()) {
+        confirmQuit_ = true;
+        session_.keyboard().clear();
+        return KeyResult::Continue;
+    }
+    return KeyResult::Quit;
+}
+
+Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
+    using ui::Action;
+    const ui::KeyAction a = ui::mapKey(key);
+    if (a.action == Action::Resize) {
+        return KeyResult::Continue;  // the terminal repaints; the next frame uses the new size
+    }
+    if (confirmQuit_) {
+        if (key == 'y' || key == 'Y') {
+            return KeyResult::Quit;
+        }
+        confirmQuit_ = false;  // any other key cancels
+        return KeyResult::Continue;
+    }
+    if (tooSmall_) {
+        return a.action == Action::Quit ? requestQuit() : KeyResult::Continue;
+    }
+    const bool playing = !paused_ && !help_ && !session_.world().matchOver;
+    switch (a.action) {
+    case Action::Quit: return requestQuit();
+    case Action::Help:
+        help_ = !help_;
+        session_.keyboard().clear();
+        break;
+    case Action::Pause:
+        if (help_) {
+            help_ = false;  // p and ESC also close the help
+        } else {
+            paused_ = !paused_;
+            session_.keyboard().clear();
+        }
+        break;
+    case Action::Enter:
+        if (help_) {
+            help_ = false;
+        } else if (session_.world().matchOver) {
+            paused_ = false;
+            startNextMatch();
+        }
+        break;
+    case Action::Move:
+        if (playing) {
+            session_.keyboard().pressMove(a.dir);  // the last move before the tick wins
+        }
+        break;
+    case Action::Throw:
+        if (playing) {
+            session_.keyboard().pressThrow();
+        }
+        break;
+    case Action::Other:
+        if (std::optional<std::string> msg = session_.handleKey(key)) {
+            flash(std::move(*msg), now);
+        }
+        break;
+    case Action::None:
+    case Action::Resize: break;
+    }
+    return KeyResult::Continue;
+}
+
+void Loop::draw(Clock::time_point now) {
+    const int w = std::clamp(term_.width(), 0, kMaxFrameSide);
+    const int h = std::clamp(term_.height(), 0, kMaxFrameSide);
+    if (frame_.width() != w || frame_.height() != h) {
+        frame_.reset(w, h);
+    }
+    ui::Hud hud;
+    hud.mode = session_.modeName();
+    hud.items = session_.statusItems();
+    if (help_) {
+        for (const KeyHelp& k : session_.keyHelp()) {
+            hud.sessionKeys.push_back({k.keys, k.what});
+        }
+    }
+    hud.flash = flash_;
+    hud.tps = tps_;
+    hud.paused = paused_;
+    hud.help = help_;
+    hud.confirmQuit = confirmQuit_;
+    if (nextMatchAt_ && !blocked()) {
+        hud.nextMatchIn = static_cast<int>(
+            std::chrono::ceil<std::chrono::seconds>(std::max(Clock::duration{}, *nextMatchAt_ - now))
+                .count());
+    }
+    renderer_.render(frame_, session_.world(), hud);
+    term_.present(frame_);
+}
+
+PlayResult Loop::run() {
+    Clock::time_point next = Clock::now() + tick_;
+    bool wasRunning = false;
+    for (;;) {
+        if (const int sig = signals_.terminateSignal(); sig != 0) {
+            term_.restore();
+            return {0, PlayResult::Reason::Signal, sig, ""};
+        }
+        if (signals_.takeStop()) {
+            term_.suspend();
+            signals_.stopProcess();  // returns after fg / SIGCONT
+            term_.resume();
+            paused_ = true;
+        }
+        if (signals_.takeContinue()) {
+            term_.resume();  // someone else stopped and continued us: repaint, stay paused
+            paused_ = true;
+        }
+        if (term_.inputClosed()) {
+            term_.restore();
+            return {0, PlayResult::Reason::InputClosed, 0, ""};
+        }
+
+        Clock::time_point now = Clock::now();
+        const core::World& world = session_.world();
+        tooSmall_ = !ui::computeLayout(term_.width(),
+                                       term_.height(),
+                                       world.arena.width(),
+                                       world.arena.height(),
+                                       false)
+                         .fits;
+        const bool running = !blocked() && !world.matchOver;
+        if (running && !wasRunning) {
+            next = now + tick_;  // after a pause: no burst of catch-up ticks
+        }
+        wasRunning = running;
+        if (running && now >= next) {
+            session_.tick();
+            if (std::optional<std::string> msg = session_.takeFlash()) {
+                flash(std::move(*msg), now);
+            }
+            next += tick_;
+            if (next <= now) {
+                next = now + tick_;  // fell behind (slow machine, suspend): drop missed ticks
+            }
+        }
+        if (session_.world().matchOver) {
+            if (!nextMatchAt_) {
+                nextMatchAt_ = now + nextMatchDelay_;
+            }
+            if (blocked()) {
+                nextMatchAt_ = std::max(*nextMatchAt_, now + nextMatchDelay_);
+            } else if (now >= *nextMatchAt_) {
+                startNextMatch();
+                wasRunning = false;
+                continue;
+            }
+        }
+        if (!flash_.empty() && now >= flashUntil_) {
+            flash_.clear();
+        }
+
+        draw(now);
+
+        // Sleep until the next thing that changes the screen: the tick deadline, the match
+        // countdown's next second, the flash expiring; with none of them, until a key or signal.
+        std::optional<Clock::time_point> wake;
+        auto earliest = [&](Clock::time_point t) { wake = wake ? std::min(*wake, t) : t; };
+        if (running) {
+            earliest(next);
+        }
+        if (nextMatchAt_ && !blocked()) {
+            const auto left = *nextMatchAt_ - now;
+            earliest(now + left % std::chrono::seconds(1) + milliseconds(1));
+            earliest(*nextMatchAt_);
+        }
+        if (!flash_.empty()) {
+            earliest(flashUntil_);
+        }
+        const int timeout = wake ? msUntil(*wake, Clock::now()) : -1;
+        if (term_.wait(timeout, &signals_.waitMask()) == ui::WaitResult::Closed) {
+            continue;
+        }
+        now = Clock::now();
+        for (int key = term_.readKey(); key != ui::kNoKey; key = term_.readKey()) {
+            if (handleKey(key, now) == KeyResult::Quit) {
+                term_.restore();
+                return {0, PlayResult::Reason::Quit, 0, ""};
+            }
+        }
+    }
+}
+
+} // namespace
+
+PlayResult playInteractive(Session& session, const PlayOptions& options) {
+    ui::SignalGuard signals;  // before the terminal, so curses leaves INT/TERM/TSTP to us
+    std::string error;
+    std::unique_ptr<ui::Terminal> term = ui::Terminal::open({options.color, options.ascii}, error);
+    if (!term) {
+        return {1, PlayResult::Reason::NoTerminal, 0, error};
+    }
+    try {
+        Loop loop(session, options, *term, signals);
+        return loop.run();
+    } catch (const std::exception& e) {
+        term->restore();
+        return {1, PlayResult::Reason::Error, 0, std::string("fatal error: ") + e.what()};
+    } catch (...) {
+        term->restore();
+        return {1, PlayResult::Reason::Error, 0, "fatal error"};
+    }
+}
+
+int runInteractive(Session& session, const PlayOptions& options) {
+    const PlayResult r = playInteractive(session, options);
+    if (!r.message.empty()) {
+        std::fprintf(stderr, "dodgeball: %s\n", r.message.c_str());
+    }
+    return r.exitCode;
+}
+
+} // namespace dodge::app

@@ -1,0 +1,26 @@
+// --record: a script writer on a file.
+#include "dodge/app/recorder.hpp"
+
+#include "dodge/version.hpp"
+
+#include <cerrno>
+#include <cstring>
+
+namespace dodge::app {
+
+std::unique_ptr<Recorder> Recorder::open(const std::string& path, const core::GameConfig& config,
+                                         std::optional<double> tps, std::string& error) {
+    std::unique_ptr<Recorder> r(new Recorder());
+    r->out_.open(path, std::ios::out | std::ios::trunc);
+    if (!r->out_) {
+        error = "--record: cannot write '" + path + "': " + std::strerror(errno);
+        return nullptr;
+    }
+    r->writer_ = std::make_unique<control::ScriptWriter>(r->out_);
+    control::ScriptDirectives d = control::directivesFromConfig(config);
+    d.tps = tps;
+    r->writer_->header(d, std::string("recorded by dodgeball ") + kVersion);
+    return r;
+}
+
+} // namespace dodge::app
