@@ -108,6 +108,9 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
     if (!ticks && script && script->directives().ticks) {
         ticks = *script->directives().ticks;
     }
+    if (!ticks && script && script->hasNpc()) {
+        ticks = script->tickCount();  // a recording replays exactly as long as it was recorded
+    }
 
     core::World world = core::makeWorld(o.game);
     std::unique_ptr<control::Controller> player;
