@@ -1,0 +1,150 @@
+// State encoders: round trips over every state, symmetry of "self", rewards that tell a hit
+// from a dodge, and the zone decomposition.
+#include "dodge/agent/ego_encoder.hpp"
+#include "dodge/agent/mdp_level.hpp"
+#include "dodge/agent/paper_encoder.hpp"
+#include "dodge/agent/zones.hpp"
+
+#include <doctest/doctest.h>
+#include <set>
+
+using namespace dodge;
+
+namespace {
+core::World openWorld(int w = 25, int h = 15) {
+    core::GameConfig c;
+    c.width = w;
+    c.height = h;
+    c.obstacles = 0;
+    return core::makeWorld(c);
+}
+} // namespace
+
+TEST_CASE("zones: every cell in exactly one zone, zones differ by at most one cell") {
+    for (auto [w, h, G] : {std::tuple{25, 15, 5}, {25, 15, 2}, {40, 30, 12}, {9, 7, 7}}) {
+        const core::Arena arena(w, h);
+        const agent::ZoneGrid zones(arena, G);
+        std::vector<int> size(static_cast<std::size_t>(zones.count()), 0);
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                const int z = zones.zoneOf({x, y});
+                REQUIRE(z >= 0);
+                REQUIRE(z < zones.count());
+                ++size[static_cast<std::size_t>(z)];
+            }
+        }
+        const auto [lo, hi] = std::minmax_element(size.begin(), size.end());
+        CHECK(*lo > 0);
+        // Rows and columns split evenly, so zone areas differ by at most one row and column.
+        CHECK(*hi - *lo <= (w / G + 1) + (h / G + 1) + 1);
+        for (int z = 0; z < zones.count(); ++z) {
+            CHECK(zones.zoneOf(zones.target(z)) == z);
+        }
+    }
+}
+
+TEST_CASE("zones: G out of range is refused with the allowed range") {
+    const core::Arena arena(25, 15);
+    CHECK_THROWS_WITH_AS(agent::ZoneGrid(arena, 1), doctest::Contains("[2, 15]"),
+                         std::invalid_argument);
+    CHECK_THROWS_AS(agent::ZoneGrid(arena, 16), std::invalid_argument);
+    CHECK_NOTHROW(agent::ZoneGrid(arena, 15));
+}
+
+TEST_CASE("paper encoder: |S| = 2 G^4 and every state round-trips") {
+    for (int G : {2, 3, 5, 7}) {
+        const core::Arena arena(25, 15);
+        const agent::PaperEncoder enc(arena, G);
+        CHECK(enc.numStates() == 2 * G * G * G * G);
+        for (int s = 0; s < enc.numStates(); ++s) {
+            const auto f = enc.decode(s);
+            REQUIRE(enc.compose(f) == s);
+            CHECK(f.selfZone < G * G);
+            CHECK(f.opponentZone < G * G);
+        }
+    }
+}
+
+TEST_CASE("ego encoder: every state round-trips, with and without opponent features") {
+    for (bool opp : {false, true}) {
+        const agent::EgoEncoder enc(opp);
+        CHECK(enc.numStates() == (opp ? 9600 : 800));
+        std::set<std::string> descriptions;
+        for (int s = 0; s < enc.numStates(); ++s) {
+            const auto f = enc.decode(s);
+            REQUIRE(enc.compose(f) == s);
+            descriptions.insert(enc.describe(s));
+        }
+        CHECK(descriptions.size() == static_cast<std::size_t>(enc.numStates()));
+    }
+}
+
+TEST_CASE("encoders are the same function for either self (role swap)") {
+    core::World w = openWorld();
+    w.chars[0].pos = {5, 7};
+    w.chars[1].pos = {15, 7};
+    w.balls.push_back(core::Ball{{11, 7}, core::Dir::W, core::kNpc, 0, 10});   // at the player
+    core::World swapped = w;
+    std::swap(swapped.chars[0], swapped.chars[1]);
+    swapped.balls[0].owner = core::kPlayer;
+    const agent::EgoEncoder ego(true);
+    const agent::PaperEncoder paper(w.arena, 5);
+    CHECK(ego.encode(w, core::kPlayer) == ego.encode(swapped, core::kNpc));
+    CHECK(ego.encode(w, core::kNpc) == ego.encode(swapped, core::kPlayer));
+    CHECK(paper.encode(w, core::kPlayer) == paper.encode(swapped, core::kNpc));
+    const auto f = ego.features(w, core::kPlayer);
+    CHECK(f.ball >= 2);
+    CHECK(f.ballDir == core::Dir::W);
+    CHECK(f.offset == 0);
+    CHECK(f.eta == 3);  // 6 cells at 2 cells per tick
+    CHECK(ego.features(w, core::kNpc).ball == 0);  // its own ball is no threat to the NPC
+}
+
+TEST_CASE("ego encoder: walls bits and the hit value") {
+    core::World w = openWorld();
+    w.chars[1].pos = {0, 0};
+    w.chars[0].pos = {1, 0};  // the opponent blocks the east move
+    const agent::EgoEncoder ego;
+    const auto f = ego.features(w, core::kNpc);
+    CHECK(f.walls == ((1 << 0) | (1 << 1) | (1 << 3)));  // N, E (opponent), W
+    w.chars[1].hit = true;
+    CHECK(ego.features(w, core::kNpc).ball == 1);
+}
+
+TEST_CASE("a hit is penalised more than a dodge, in the reward and in the learned R(s,a)") {
+    // NPC at (10,7); a player ball 2 cells east flying west. Stepping north dodges; standing is hit.
+    auto scenario = [] {
+        core::World w = openWorld();
+        w.chars[0].pos = {20, 2};
+        w.chars[1].pos = {10, 7};
+        w.balls.push_back(core::Ball{{12, 7}, core::Dir::W, core::kPlayer, 0, 2});
+        return w;
+    };
+    agent::AgentConfig cfg;
+    for (int kind = 0; kind < 2; ++kind) {
+        core::World probe = scenario();
+        std::unique_ptr<agent::StateEncoder> enc;
+        if (kind == 0) {
+            enc = std::make_unique<agent::EgoEncoder>();
+        } else {
+            enc = std::make_unique<agent::PaperEncoder>(probe.arena, 5);
+        }
+        CAPTURE(enc->name());
+        agent::MdpLevel level(std::move(enc), agent::RecordRule::Tick, cfg);
+        double rewardDodge = 0;
+        double rewardHit = 0;
+        for (core::Dir move : {core::Dir::N, core::Dir::E}) {
+            core::World w = scenario();
+            level.beginTick(w);
+            const auto ev = core::step(w, {core::Command{}, core::Command{move, core::Dir::None}});
+            (move == core::Dir::N ? rewardDodge : rewardHit) =
+                level.encoder().reward(w, core::kNpc, cfg.rewards);
+            CHECK(ev.hitsTaken[1] == (move == core::Dir::E ? 1 : 0));
+            level.endTick(w, {core::Dir::None, move}, {false, true});
+        }
+        CHECK(rewardHit < rewardDodge - 5.0);
+        const int s = level.encoder().encode(scenario(), core::kNpc);
+        const auto R = level.solverRewards();
+        CHECK(R(s, core::index(core::Dir::E)) < R(s, core::index(core::Dir::N)) - 5.0);
+    }
+}
