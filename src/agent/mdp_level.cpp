@@ -2,6 +2,7 @@
 #include "dodge/agent/mdp_level.hpp"
 
 #include "dodge/learning/laplace_model.hpp"
+#include "dodge/learning/policy_solver.hpp"
 
 #include <chrono>
 
@@ -11,7 +12,15 @@ MdpLevel::MdpLevel(std::unique_ptr<StateEncoder> encoder, RecordRule rule,
                    const AgentConfig& config)
     : encoder_(std::move(encoder)), rule_(rule), config_(&config),
       experience_(static_cast<std::size_t>(encoder_->numStates()), kActions),
-      humanActions_(learning::StateActionMatrix::Zero(encoder_->numStates(), kActions)) {}
+      humanActions_(learning::StateActionMatrix::Zero(encoder_->numStates(), kActions)),
+      divergence_(static_cast<std::size_t>(encoder_->numStates()), kActions) {}
+
+void MdpLevel::record(int s, int a, int s1, double reward) {
+    divergence_.beforeRecord(experience_, static_cast<std::size_t>(s), static_cast<std::size_t>(a));
+    experience_.record(static_cast<std::size_t>(s), static_cast<std::size_t>(a),
+                       static_cast<std::size_t>(s1), reward);
+    journal(JournalEntry::Kind::Transition, s, a, s1, reward);
+}
 
 double MdpLevel::alpha() const {
     return config_->alpha ? *config_->alpha : 1.0 / static_cast<double>(numStates());
@@ -36,12 +45,11 @@ void MdpLevel::endTick(const core::World& world, const std::array<core::Dir, 2>&
         const bool hit = world.chars[i].hit;
         if (side == core::kPlayer && move != core::Dir::None) {
             humanActions_(s0, core::index(move)) += 1.0;
+            journal(JournalEntry::Kind::HumanAction, s0, core::index(move), 0, 1.0);
         }
         if (rule_ == RecordRule::Tick) {
             if (move != core::Dir::None) {
-                experience_.record(static_cast<std::size_t>(s0),
-                                   static_cast<std::size_t>(core::index(move)),
-                                   static_cast<std::size_t>(s1), r);
+                record(s0, core::index(move), s1, r);
             }
             continue;
         }
@@ -56,10 +64,7 @@ void MdpLevel::endTick(const core::World& world, const std::array<core::Dir, 2>&
         (hit ? seg.hitReward : seg.rewardSum) += r;
         if (s1 != seg.start) {
             if (seg.action >= 0) {
-                experience_.record(static_cast<std::size_t>(seg.start),
-                                   static_cast<std::size_t>(seg.action),
-                                   static_cast<std::size_t>(s1),
-                                   seg.rewardSum / seg.ticks + seg.hitReward);
+                record(seg.start, seg.action, s1, seg.rewardSum / seg.ticks + seg.hitReward);
             }
             seg = Segment{s1, -1, 0, 0, 0};
         }
@@ -87,29 +92,79 @@ learning::ValueIterationSettings MdpLevel::solverSettings() const {
 }
 
 void MdpLevel::solve(std::int64_t tick) {
+    markSolving();
+    solved_ = solveExperience(experience_, humanActions_, *config_, false, nullptr, tick);
+}
+
+SolvedPolicy solveExperience(const learning::Experience& experience,
+                             const learning::StateActionMatrix& humanActions,
+                             const AgentConfig& config, bool fast, const Eigen::VectorXd* warm,
+                             std::int64_t tick) {
+    const auto S = static_cast<int>(experience.stateCount());
+    const double alpha = config.alpha ? *config.alpha : 1.0 / S;
     const auto t0 = std::chrono::steady_clock::now();
-    learning::ValueIteration vi(model(), solverRewards(), solverSettings());
-    vi.solve();
-    const auto t1 = std::chrono::steady_clock::now();
+    learning::LaplaceModel model(experience, alpha);
+    learning::Rewards R = learning::buildRewards(
+        experience, config.imitation,
+        config.imitation != 0.0 ? humanActions : learning::StateActionMatrix());
     SolvedPolicy p;
-    p.values = vi.values();
-    p.q = vi.q();
-    p.policy = vi.policy();
-    p.sweeps = vi.sweeps();
-    p.residual = vi.residual();
-    p.bound = vi.bound();
-    p.converged = vi.converged();
-    p.solveMs = std::chrono::duration<double, std::milli>(t1 - t0).count();
-    p.visits = learning::StateActionMatrix::Zero(numStates(), kActions);
-    for (int st = 0; st < numStates(); ++st) {
+    if (fast) {
+        learning::PolicySolverSettings settings;
+        settings.gamma = config.gamma;
+        settings.epsilon = config.epsilon;
+        learning::PolicySolution sol = learning::solvePolicy(
+            model, R, warm != nullptr && warm->size() == S ? *warm : Eigen::VectorXd(), settings);
+        p.q = learning::bellmanQ(model, R, config.gamma, sol.values);
+        p.values = std::move(sol.values);
+        p.policy = std::move(sol.policy);
+        p.sweeps = sol.sweeps;
+        p.residual = sol.span;
+        p.bound = 2 * config.epsilon * config.gamma / (1 - config.gamma);
+        p.converged = sol.converged;
+    } else {
+        learning::ValueIterationSettings settings;
+        settings.gamma = config.gamma;
+        settings.epsilon = config.epsilon;
+        learning::ValueIteration vi(std::move(model), std::move(R), settings);
+        vi.solve();
+        p.values = vi.values();
+        p.q = vi.q();
+        p.policy = vi.policy();
+        p.sweeps = vi.sweeps();
+        p.residual = vi.residual();
+        p.bound = vi.bound();
+        p.converged = vi.converged();
+    }
+    p.visits = learning::StateActionMatrix::Zero(S, kActions);
+    for (int st = 0; st < S; ++st) {
         for (int a = 0; a < kActions; ++a) {
             p.visits(st, a) =
-                experience_.visits(static_cast<std::size_t>(st), static_cast<std::size_t>(a));
+                experience.visits(static_cast<std::size_t>(st), static_cast<std::size_t>(a));
         }
     }
-    p.observationsAtSolve = experience_.recordCount();
+    p.solveMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                    .count();
+    p.observationsAtSolve = experience.recordCount();
     p.tickAtSolve = tick;
-    solved_ = std::move(p);
+    return p;
+}
+
+void applyJournal(const JournalEntry& e, learning::Experience& experience,
+                  learning::StateActionMatrix& humanActions) {
+    switch (e.kind) {
+    case JournalEntry::Kind::Transition: experience.record(e.s, e.a, e.s1, e.value); break;
+    case JournalEntry::Kind::HumanAction:
+        humanActions(static_cast<Eigen::Index>(e.s), static_cast<Eigen::Index>(e.a)) += e.value;
+        break;
+    case JournalEntry::Kind::Decay:
+        experience.decay(e.value);
+        humanActions *= e.value;
+        break;
+    case JournalEntry::Kind::Clear:
+        experience.clear();
+        humanActions.setZero();
+        break;
+    }
 }
 
 double MdpLevel::stateVisits(int s) const {
@@ -144,6 +199,8 @@ core::Dir MdpLevel::act(int s, bool fallback) const {
 }
 
 void MdpLevel::clear() {
+    journal(JournalEntry::Kind::Clear, 0, 0, 0, 0);
+    divergence_.reset();
     experience_.clear();
     humanActions_.setZero();
     breakSegments();
@@ -151,6 +208,7 @@ void MdpLevel::clear() {
 }
 
 void MdpLevel::decay(double factor) {
+    journal(JournalEntry::Kind::Decay, 0, 0, 0, factor);
     experience_.decay(factor);
     humanActions_ *= factor;
 }

@@ -82,7 +82,7 @@ private:
     bool tooSmall_ = false;
     std::string flash_;
     Clock::time_point flashUntil_{};
-    std::optional<Clock::time_point> nextMatchAt_;  ///< set while a match is over
+    std::optional<Clock::time_point> nextMatchAt_; ///< set while a match is over
 };
 
 void Loop::flash(std::string text, Clock::time_point now) {
@@ -109,13 +109,13 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
     using ui::Action;
     const ui::KeyAction a = ui::mapKey(key);
     if (a.action == Action::Resize) {
-        return KeyResult::Continue;  // the terminal repaints; the next frame uses the new size
+        return KeyResult::Continue; // the terminal repaints; the next frame uses the new size
     }
     if (confirmQuit_) {
         if (key == 'y' || key == 'Y') {
             return KeyResult::Quit;
         }
-        confirmQuit_ = false;  // any other key cancels
+        confirmQuit_ = false; // any other key cancels
         return KeyResult::Continue;
     }
     if (tooSmall_) {
@@ -123,14 +123,15 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
     }
     const bool playing = !paused_ && !help_ && !session_.world().matchOver;
     switch (a.action) {
-    case Action::Quit: return requestQuit();
+    case Action::Quit:
+        return requestQuit();
     case Action::Help:
         help_ = !help_;
         session_.keyboard().clear();
         break;
     case Action::Pause:
         if (help_) {
-            help_ = false;  // p and ESC also close the help
+            help_ = false; // p and ESC also close the help
         } else {
             paused_ = !paused_;
             session_.keyboard().clear();
@@ -146,7 +147,7 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
         break;
     case Action::Move:
         if (playing) {
-            session_.keyboard().pressMove(a.dir);  // the last move before the tick wins
+            session_.keyboard().pressMove(a.dir); // the last move before the tick wins
         }
         break;
     case Action::Throw:
@@ -160,7 +161,8 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
         }
         break;
     case Action::None:
-    case Action::Resize: break;
+    case Action::Resize:
+        break;
     }
     return KeyResult::Continue;
 }
@@ -185,9 +187,9 @@ void Loop::draw(Clock::time_point now) {
     hud.help = help_;
     hud.confirmQuit = confirmQuit_;
     if (nextMatchAt_ && !blocked()) {
-        hud.nextMatchIn = static_cast<int>(
-            std::chrono::ceil<std::chrono::seconds>(std::max(Clock::duration{}, *nextMatchAt_ - now))
-                .count());
+        hud.nextMatchIn = static_cast<int>(std::chrono::ceil<std::chrono::seconds>(
+                                               std::max(Clock::duration{}, *nextMatchAt_ - now))
+                                               .count());
     }
     renderer_.render(frame_, session_.world(), hud);
     term_.present(frame_);
@@ -203,12 +205,12 @@ PlayResult Loop::run() {
         }
         if (signals_.takeStop()) {
             term_.suspend();
-            signals_.stopProcess();  // returns after fg / SIGCONT
+            signals_.stopProcess(); // returns after fg / SIGCONT
             term_.resume();
             paused_ = true;
         }
         if (signals_.takeContinue()) {
-            term_.resume();  // someone else stopped and continued us: repaint, stay paused
+            term_.resume(); // someone else stopped and continued us: repaint, stay paused
             paused_ = true;
         }
         if (term_.inputClosed()) {
@@ -218,15 +220,13 @@ PlayResult Loop::run() {
 
         Clock::time_point now = Clock::now();
         const core::World& world = session_.world();
-        tooSmall_ = !ui::computeLayout(term_.width(),
-                                       term_.height(),
-                                       world.arena.width(),
-                                       world.arena.height(),
-                                       false)
-                         .fits;
+        tooSmall_ =
+            !ui::computeLayout(
+                 term_.width(), term_.height(), world.arena.width(), world.arena.height(), false)
+                 .fits;
         const bool running = !blocked() && !world.matchOver;
         if (running && !wasRunning) {
-            next = now + tick_;  // after a pause: no burst of catch-up ticks
+            next = now + tick_; // after a pause: no burst of catch-up ticks
         }
         wasRunning = running;
         if (running && now >= next) {
@@ -236,7 +236,7 @@ PlayResult Loop::run() {
             }
             next += tick_;
             if (next <= now) {
-                next = now + tick_;  // fell behind (slow machine, suspend): drop missed ticks
+                next = now + tick_; // fell behind (slow machine, suspend): drop missed ticks
             }
         }
         if (session_.world().matchOver) {
@@ -289,7 +289,7 @@ PlayResult Loop::run() {
 } // namespace
 
 PlayResult playInteractive(Session& session, const PlayOptions& options) {
-    ui::SignalGuard signals;  // before the terminal, so curses leaves INT/TERM/TSTP to us
+    ui::SignalGuard signals; // before the terminal, so curses leaves INT/TERM/TSTP to us
     std::string error;
     std::unique_ptr<ui::Terminal> term = ui::Terminal::open({options.color, options.ascii}, error);
     if (!term) {

@@ -35,6 +35,18 @@ core::TickEvents Session::tick() {
         recorder_->add(cmds[0], cmds[1]);
     }
     ++unsavedTicks_;
+    for (int i = 0; i < ev.endedCount; ++i) {
+        const core::BallEnd& end = ev.ended[static_cast<std::size_t>(i)];
+        if (end.owner != core::kPlayer) {
+            continue;
+        }
+        if (curveFill_ == 100) {
+            curve_.push_back(0);
+            curveFill_ = 0;
+        }
+        ++curveFill_;
+        curve_.back() += end.hit ? 1 : 0;
+    }
     if (!npc_->hasPolicy()) {
         if (options_.trainTicks > 0 && npc_->ticksObserved() >= options_.trainTicks) {
             solve();
@@ -133,6 +145,15 @@ std::vector<KeyHelp> Session::keyHelp() const {
             {"c", "compute the policy from what was observed"},
             {"X", "forget everything learned"},
             {"+ / -", "easier / harder: NPC mistakes +-5%"}};
+}
+
+OnlineStatus Session::onlineStatus() const {
+    OnlineStatus st;
+    if (npc_->hasPolicy()) {
+        st.policyTick = npc_->zoneLevel().solved()->tickAtSolve;
+        st.lastSolveMs = npc_->zoneLevel().solved()->solveMs;
+    }
+    return st;
 }
 
 bool Session::unsavedLearning() const { return unsavedTicks_ > 0 && npc_->observations() > 0; }

@@ -46,7 +46,7 @@ std::u32string decodeUtf8(std::string_view text) {
             continue;
         }
         if (i + static_cast<std::size_t>(extra) >= text.size()) {
-            out.push_back(kReplacement);  // truncated sequence at the end
+            out.push_back(kReplacement); // truncated sequence at the end
             break;
         }
         bool ok = true;
@@ -91,7 +91,9 @@ std::string encodeUtf8(char32_t c) {
     return out;
 }
 
-FrameBuffer::FrameBuffer(int width, int height) { reset(width, height); }
+FrameBuffer::FrameBuffer(int width, int height) {
+    reset(width, height);
+}
 
 void FrameBuffer::reset(int width, int height) {
     width_ = std::max(0, width);
@@ -100,9 +102,13 @@ void FrameBuffer::reset(int width, int height) {
     clip_ = bounds();
 }
 
-void FrameBuffer::clear(Style style) { std::fill(cells_.begin(), cells_.end(), Cell{U' ', style}); }
+void FrameBuffer::clear(Style style) {
+    std::fill(cells_.begin(), cells_.end(), Cell{U' ', style});
+}
 
-void FrameBuffer::setClip(Rect r) { clip_ = intersect(r, bounds()); }
+void FrameBuffer::setClip(Rect r) {
+    clip_ = intersect(r, bounds());
+}
 
 const Cell& FrameBuffer::at(int x, int y) const {
     if (!inBounds(x, y)) {

@@ -32,7 +32,9 @@ constexpr Style kPromptStyle{Color::Red, Color::Default, kBold | kReverse};
 constexpr Style kBannerStyle{Color::Default, Color::Default, kBold};
 constexpr Style kHintStyle{Color::Default, Color::Default, kDim};
 
-int columns(const std::string& s) { return static_cast<int>(decodeUtf8(s).size()); }
+int columns(const std::string& s) {
+    return static_cast<int>(decodeUtf8(s).size());
+}
 
 /** The first alternative that fits in `width` columns, else the last (shortest) one. */
 const std::string& pick(const std::vector<std::string>& alternatives, int width) {
@@ -45,7 +47,7 @@ const std::string& pick(const std::vector<std::string>& alternatives, int width)
 }
 
 struct BannerLine {
-    std::vector<std::string> alternatives;  ///< longest first
+    std::vector<std::string> alternatives; ///< longest first
     Style style;
 };
 
@@ -95,7 +97,7 @@ void drawBanner(FrameBuffer& buf,
  *  until the line fits. */
 struct Item {
     std::string text;
-    int priority;  ///< 0 = always kept
+    int priority; ///< 0 = always kept
 };
 
 std::string fitItems(const std::vector<Item>& items, const std::string& sep, int width) {
@@ -118,7 +120,8 @@ std::string fitItems(const std::vector<Item>& items, const std::string& sep, int
         int worst = -1;
         for (std::size_t i = 0; i < items.size(); ++i) {
             if (keep[i] && items[i].priority > 0 &&
-                (worst < 0 || items[i].priority >= items[static_cast<std::size_t>(worst)].priority)) {
+                (worst < 0 ||
+                 items[i].priority >= items[static_cast<std::size_t>(worst)].priority)) {
                 worst = static_cast<int>(i);
             }
         }
@@ -137,9 +140,9 @@ Glyphs Glyphs::makeUnicode() {
     Glyphs g;
     g.unicode = true;
     g.solidWalls = false;
-    g.wall = U'\u2588';      // full block (only used if solidWalls is turned back on)
-    g.obstacle = U'\u2592';  // medium shade
-    g.floor = U'\u00b7';     // middle dot
+    g.wall = U'\u2588';     // full block (only used if solidWalls is turned back on)
+    g.obstacle = U'\u2592'; // medium shade
+    g.floor = U'\u00b7';    // middle dot
     g.border = BoxGlyphs::unicode();
     g.dash = "\u2014";
     return g;
@@ -229,15 +232,17 @@ void Renderer::drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::Wo
         if (p == world.chars[kPlayer].pos || p == world.chars[kNpc].pos) {
             return true;
         }
-        return std::any_of(
-            world.balls.begin(), world.balls.end(), [&](const core::Ball& b) { return b.pos == p; });
+        return std::any_of(world.balls.begin(), world.balls.end(), [&](const core::Ball& b) {
+            return b.pos == p;
+        });
     };
     for (int who : {kNpc, kPlayer}) {
         const core::Character& c = world.chars[static_cast<std::size_t>(who)];
         const Style st = who == kPlayer ? kPlayerStyle : kNpcStyle;
         const char32_t glyph = who == kPlayer ? g_.player : g_.npc;
-        const char32_t arrow =
-            c.facing == Dir::None ? U' ' : g_.facing[static_cast<std::size_t>(core::index(c.facing))];
+        const char32_t arrow = c.facing == Dir::None
+                                   ? U' '
+                                   : g_.facing[static_cast<std::size_t>(core::index(c.facing))];
         Style arrowStyle = kFacingStyle;
         arrowStyle.fg = st.fg;
         if (cw > 1) {
@@ -253,7 +258,10 @@ void Renderer::drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::Wo
     buf.setClip(old);
 }
 
-void Renderer::drawStatus(FrameBuffer& buf, Rect r, const core::World& world, const Hud& hud) const {
+void Renderer::drawStatus(FrameBuffer& buf,
+                          Rect r,
+                          const core::World& world,
+                          const Hud& hud) const {
     if (r.empty()) {
         return;
     }
@@ -275,12 +283,12 @@ void Renderer::drawStatus(FrameBuffer& buf, Rect r, const core::World& world, co
     // Row 2: the quit prompt, or the flash message and the learner's items; key hints right.
     if (r.h >= 2) {
         const int y = r.y + 1;
-        std::string hint = hud.paused || hud.help ? "p resume  ? help  q quit"
-                                                  : "p pause  ? help  q quit";
+        std::string hint =
+            hud.paused || hud.help ? "p resume  ? help  q quit" : "p pause  ? help  q quit";
         int x = r.x + 1;
         if (hud.confirmQuit) {
-            x += buf.text(x, y, " Quit? Unsaved learning will be lost. y/n ", kPromptStyle,
-                          r.w - 1);
+            x +=
+                buf.text(x, y, " Quit? Unsaved learning will be lost. y/n ", kPromptStyle, r.w - 1);
         } else {
             if (!hud.flash.empty()) {
                 x += buf.text(x, y, hud.flash, kFlashStyle, r.right() - x);
@@ -316,7 +324,8 @@ void Renderer::drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const {
         keyW = std::max(keyW, columns(k.keys));
         whatW = std::max(whatW, columns(k.what));
     }
-    const Rect area = intersect(buf.clip(), {0, kStatusRows, buf.width(), buf.height() - kStatusRows});
+    const Rect area =
+        intersect(buf.clip(), {0, kStatusRows, buf.width(), buf.height() - kStatusRows});
     const Rect usable = area.empty() ? buf.clip() : area;
     std::vector<BannerLine> lines;
     const bool wide = keyW + 2 + whatW + 4 <= usable.w;
@@ -338,7 +347,8 @@ void Renderer::drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const {
 }
 
 void Renderer::drawPaused(FrameBuffer& buf, Rect around) const {
-    const Rect area = intersect(buf.clip(), {0, kStatusRows, buf.width(), buf.height() - kStatusRows});
+    const Rect area =
+        intersect(buf.clip(), {0, kStatusRows, buf.width(), buf.height() - kStatusRows});
     drawBanner(buf,
                around,
                area.empty() ? buf.clip() : area,
@@ -362,16 +372,17 @@ void Renderer::drawMatchOver(FrameBuffer& buf,
     if (hud.nextMatchIn >= 0) {
         when = " (starts in " + std::to_string(hud.nextMatchIn) + " s)";
     }
-    const Rect area = intersect(buf.clip(), {0, kStatusRows, buf.width(), buf.height() - kStatusRows});
-    drawBanner(buf,
-               around,
-               area.empty() ? buf.clip() : area,
-               g_.border,
-               "Match " + std::to_string(world.match) + " over",
-               {{{result}, kBannerStyle},
-                {{"press Enter for the next match" + when, "Enter: next match" + when,
-                  "Enter: next"},
-                 kTextStyle}});
+    const Rect area =
+        intersect(buf.clip(), {0, kStatusRows, buf.width(), buf.height() - kStatusRows});
+    drawBanner(
+        buf,
+        around,
+        area.empty() ? buf.clip() : area,
+        g_.border,
+        "Match " + std::to_string(world.match) + " over",
+        {{{result}, kBannerStyle},
+         {{"press Enter for the next match" + when, "Enter: next match" + when, "Enter: next"},
+          kTextStyle}});
 }
 
 void Renderer::drawTooSmall(FrameBuffer& buf, const Layout& layout, const Hud& hud) const {
@@ -390,8 +401,8 @@ void Renderer::drawTooSmall(FrameBuffer& buf, const Layout& layout, const Hud& h
     const int top = std::max(0, (buf.height() - static_cast<int>(lines.size())) / 2);
     for (std::size_t i = 0; i < lines.size(); ++i) {
         const int x = std::max(0, (buf.width() - columns(lines[i])) / 2);
-        const Style st = i + 1 == lines.size() ? (hud.confirmQuit ? kPromptStyle : kHintStyle)
-                                               : kBoldStyle;
+        const Style st =
+            i + 1 == lines.size() ? (hud.confirmQuit ? kPromptStyle : kHintStyle) : kBoldStyle;
         buf.text(x, top + static_cast<int>(i), lines[i], st);
     }
 }
@@ -402,8 +413,8 @@ Layout Renderer::render(FrameBuffer& buf,
                         bool paneWanted) const {
     buf.resetClip();
     buf.clear();
-    const Layout layout =
-        computeLayout(buf.width(), buf.height(), world.arena.width(), world.arena.height(), paneWanted);
+    const Layout layout = computeLayout(
+        buf.width(), buf.height(), world.arena.width(), world.arena.height(), paneWanted);
     if (!layout.fits) {
         drawTooSmall(buf, layout, hud);
         return layout;

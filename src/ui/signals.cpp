@@ -15,8 +15,12 @@ constexpr int kSignals[5] = {SIGINT, SIGTERM, SIGHUP, SIGTSTP, SIGCONT};
 
 extern "C" void onSignal(int sig) {
     switch (sig) {
-    case SIGTSTP: gStop = 1; break;
-    case SIGCONT: gContinue = 1; break;
+    case SIGTSTP:
+        gStop = 1;
+        break;
+    case SIGCONT:
+        gContinue = 1;
+        break;
     default:
         if (gTerminate == 0) {
             gTerminate = sig;
@@ -34,11 +38,16 @@ void blockedSet(sigset_t& set) {
 }
 
 void install(int sig, struct sigaction* old) {
+    sigaction(sig, nullptr, old);
+    // A signal ignored on entry (nohup, a shell without job control) stays ignored.
+    if (old->sa_handler == SIG_IGN && sig != SIGCONT) {
+        return;
+    }
     struct sigaction sa {};
     sa.sa_handler = onSignal;
     sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0;  // no SA_RESTART: a signal must interrupt the wait
-    sigaction(sig, &sa, old);
+    sa.sa_flags = 0; // no SA_RESTART: a signal must interrupt the wait
+    sigaction(sig, &sa, nullptr);
 }
 
 } // namespace
@@ -68,7 +77,9 @@ SignalGuard::~SignalGuard() {
     }
 }
 
-int SignalGuard::terminateSignal() const { return static_cast<int>(gTerminate); }
+int SignalGuard::terminateSignal() const {
+    return static_cast<int>(gTerminate);
+}
 
 bool SignalGuard::takeStop() {
     if (gStop == 0) {
@@ -96,9 +107,9 @@ void SignalGuard::stopProcess() {
     sigset_t tstp;
     sigemptyset(&tstp);
     sigaddset(&tstp, SIGTSTP);
-    raise(SIGTSTP);  // pending while blocked
-    sigprocmask(SIG_UNBLOCK, &tstp, nullptr);  // delivered now: the process stops here
-    sigprocmask(SIG_BLOCK, &tstp, nullptr);    // ...and resumes here after SIGCONT
+    raise(SIGTSTP);                           // pending while blocked
+    sigprocmask(SIG_UNBLOCK, &tstp, nullptr); // delivered now: the process stops here
+    sigprocmask(SIG_BLOCK, &tstp, nullptr);   // ...and resumes here after SIGCONT
     sigaction(SIGTSTP, &mine, nullptr);
     gStop = 0;
     errno = saved;

@@ -91,15 +91,24 @@ void removeCrashHandlers() {
 
 short curses(Color c, bool defaultOk, bool background) {
     switch (c) {
-    case Color::Default: return defaultOk ? short{-1} : (background ? COLOR_BLACK : COLOR_WHITE);
-    case Color::Black: return COLOR_BLACK;
-    case Color::Red: return COLOR_RED;
-    case Color::Green: return COLOR_GREEN;
-    case Color::Yellow: return COLOR_YELLOW;
-    case Color::Blue: return COLOR_BLUE;
-    case Color::Magenta: return COLOR_MAGENTA;
-    case Color::Cyan: return COLOR_CYAN;
-    case Color::White: return COLOR_WHITE;
+    case Color::Default:
+        return defaultOk ? short{-1} : (background ? COLOR_BLACK : COLOR_WHITE);
+    case Color::Black:
+        return COLOR_BLACK;
+    case Color::Red:
+        return COLOR_RED;
+    case Color::Green:
+        return COLOR_GREEN;
+    case Color::Yellow:
+        return COLOR_YELLOW;
+    case Color::Blue:
+        return COLOR_BLUE;
+    case Color::Magenta:
+        return COLOR_MAGENTA;
+    case Color::Cyan:
+        return COLOR_CYAN;
+    case Color::White:
+        return COLOR_WHITE;
     }
     return -1;
 }
@@ -107,14 +116,22 @@ short curses(Color c, bool defaultOk, bool background) {
 int translate(int r, wint_t wch) {
     if (r == KEY_CODE_YES) {
         switch (wch) {
-        case KEY_UP: return key::kUp;
-        case KEY_DOWN: return key::kDown;
-        case KEY_LEFT: return key::kLeft;
-        case KEY_RIGHT: return key::kRight;
-        case KEY_RESIZE: return key::kResize;
-        case KEY_ENTER: return key::kEnter;
-        case KEY_BACKSPACE: return key::kBackspace;
-        default: break;
+        case KEY_UP:
+            return key::kUp;
+        case KEY_DOWN:
+            return key::kDown;
+        case KEY_LEFT:
+            return key::kLeft;
+        case KEY_RIGHT:
+            return key::kRight;
+        case KEY_RESIZE:
+            return key::kResize;
+        case KEY_ENTER:
+            return key::kEnter;
+        case KEY_BACKSPACE:
+            return key::kBackspace;
+        default:
+            break;
         }
         if (wch >= static_cast<wint_t>(KEY_F(1)) && wch <= static_cast<wint_t>(KEY_F(63))) {
             return key::kF1 + static_cast<int>(wch - static_cast<wint_t>(KEY_F(1)));
@@ -177,10 +194,10 @@ std::string Terminal::checkUsable() {
     }
     int err = 0;
     if (setupterm(term, STDOUT_FILENO, &err) != OK) {
-        std::string why = err == -1 ? "the terminfo database was not found"
-                          : err == 1 ? std::string("TERM=") + term + " is a hardcopy terminal"
-                                     : std::string("unknown terminal type TERM=") + term +
-                                           " (no terminfo entry)";
+        std::string why =
+            err == -1  ? "the terminfo database was not found"
+            : err == 1 ? std::string("TERM=") + term + " is a hardcopy terminal"
+                       : std::string("unknown terminal type TERM=") + term + " (no terminfo entry)";
         return why + kHeadlessHint;
     }
     del_curterm(cur_term);
@@ -189,6 +206,9 @@ std::string Terminal::checkUsable() {
 
 std::unique_ptr<Terminal> Terminal::open(const TerminalOptions& options, std::string& error) {
     std::setlocale(LC_ALL, "");
+    // Curses needs the user's character set; numbers printed or saved later must not change
+    // their decimal point with the user's locale.
+    std::setlocale(LC_NUMERIC, "C");
     error = checkUsable();
     if (!error.empty()) {
         return nullptr;
@@ -212,17 +232,17 @@ std::unique_ptr<Terminal> Terminal::open(const TerminalOptions& options, std::st
     nonl();
     intrflush(stdscr, FALSE);
     keypad(stdscr, TRUE);
-    nodelay(stdscr, TRUE);  // readKey never blocks; wait() does the blocking, in ppoll
+    nodelay(stdscr, TRUE); // readKey never blocks; wait() does the blocking, in ppoll
     leaveok(stdscr, TRUE);
     curs_set(0);
     if (std::getenv("ESCDELAY") == nullptr) {
-        set_escdelay(25);  // long enough for arrow keys over SSH, short enough to feel instant
+        set_escdelay(25); // long enough for arrow keys over SSH, short enough to feel instant
     }
 
     const char* noColor = std::getenv("NO_COLOR");
     const bool noColorSet = noColor != nullptr && *noColor != '\0';
-    const bool want = options.color == ColorMode::Always ||
-                      (options.color == ColorMode::Auto && !noColorSet);
+    const bool want =
+        options.color == ColorMode::Always || (options.color == ColorMode::Auto && !noColorSet);
     if (want && has_colors()) {
         start_color();
         t->impl_->defaultColors = use_default_colors() == OK;
@@ -236,7 +256,9 @@ std::unique_ptr<Terminal> Terminal::open(const TerminalOptions& options, std::st
     return t;
 }
 
-Terminal::~Terminal() { restore(); }
+Terminal::~Terminal() {
+    restore();
+}
 
 void Terminal::restore() {
     if (restored_) {
@@ -252,8 +274,12 @@ void Terminal::restore() {
     removeCrashHandlers();
 }
 
-int Terminal::width() const { return restored_ ? 0 : getmaxx(stdscr); }
-int Terminal::height() const { return restored_ ? 0 : getmaxy(stdscr); }
+int Terminal::width() const {
+    return restored_ ? 0 : getmaxx(stdscr);
+}
+int Terminal::height() const {
+    return restored_ ? 0 : getmaxy(stdscr);
+}
 
 void Terminal::present(const FrameBuffer& frame) {
     if (restored_) {
@@ -269,7 +295,7 @@ void Terminal::present(const FrameBuffer& frame) {
         for (int x = 0; x < w; ++x) {
             const Cell& c = frame.at(x, y);
             if (c.glyph == U' ' && c.style == Style{}) {
-                continue;  // erase already left a blank
+                continue; // erase already left a blank
             }
             attr_t attrs = A_NORMAL;
             if ((c.style.attrs & kBold) != 0) {
@@ -288,7 +314,7 @@ void Terminal::present(const FrameBuffer& frame) {
             }
             cchar_t cc;
             setcchar(&cc, wc, attrs, pair, nullptr);
-            mvwadd_wch(stdscr, y, x, &cc);  // ERR at the bottom-right corner is harmless
+            mvwadd_wch(stdscr, y, x, &cc); // ERR at the bottom-right corner is harmless
         }
     }
     if (forceRedraw_) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "dodge/agent/agent_config.hpp"
+#include "dodge/agent/model_divergence.hpp"
 #include "dodge/agent/state_encoder.hpp"
 #include "dodge/learning/experience.hpp"
 #include "dodge/learning/policy.hpp"
@@ -33,6 +34,27 @@ struct SolvedPolicy {
     std::uint64_t observationsAtSolve = 0;
     std::int64_t tickAtSolve = 0;
 };
+
+/** One change to a level's experience, replayed by a background solver on its own copy. */
+struct JournalEntry {
+    enum class Kind : std::uint8_t { Transition, HumanAction, Decay, Clear };
+    Kind kind = Kind::Transition;
+    std::uint8_t level = 0;
+    std::uint32_t s = 0;
+    std::uint32_t a = 0;
+    std::uint32_t s1 = 0;
+    double value = 0;  ///< reward (Transition) or factor (Decay)
+};
+
+/** Solve one level's experience: the paper's Jacobi value iteration from V = 0 (`fast` false),
+ *  or the fast Gauss-Seidel span-rule solver warm-started from `warm` (`fast` true). */
+SolvedPolicy solveExperience(const learning::Experience& experience,
+                             const learning::StateActionMatrix& humanActions,
+                             const AgentConfig& config, bool fast, const Eigen::VectorXd* warm,
+                             std::int64_t tick);
+/** Apply a journal entry to an experience copy. */
+void applyJournal(const JournalEntry& entry, learning::Experience& experience,
+                  learning::StateActionMatrix& humanActions);
 
 /**
  * Observation and solving for one encoder. Two observation streams (side 0 = the player seen as
@@ -84,6 +106,17 @@ public:
     void clear();
     void decay(double factor);
 
+    /** Mirror every change into `journal` (tagged with `levelIndex`), for a background solver. */
+    void setJournal(std::vector<JournalEntry>* journal, int levelIndex) {
+        journal_ = journal;
+        levelIndex_ = static_cast<std::uint8_t>(levelIndex);
+    }
+    /** How far the model has moved since the last markSolving(). */
+    double divergence() const { return divergence_.divergence(experience_, alpha()); }
+    std::size_t changedPairs() const { return divergence_.changedPairs(); }
+    /** The current model is being solved: count changes from now on. */
+    void markSolving() { divergence_.reset(); }
+
 private:
     struct Segment {
         int start = -1;  ///< state at the start of the open segment, -1 = none
@@ -93,6 +126,15 @@ private:
         int ticks = 0;
     };
 
+    void record(int s, int a, int s1, double reward);
+    void journal(JournalEntry::Kind kind, int s, int a, int s1, double value) {
+        if (journal_ != nullptr) {
+            journal_->push_back({kind, levelIndex_, static_cast<std::uint32_t>(s),
+                                 static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(s1),
+                                 value});
+        }
+    }
+
     std::unique_ptr<StateEncoder> encoder_;
     RecordRule rule_;
     const AgentConfig* config_;
@@ -101,6 +143,9 @@ private:
     std::array<int, 2> before_{-1, -1};
     std::array<Segment, 2> segments_{};
     std::optional<SolvedPolicy> solved_;
+    ModelDivergence divergence_;
+    std::vector<JournalEntry>* journal_ = nullptr;
+    std::uint8_t levelIndex_ = 0;
 };
 
 } // namespace dodge::agent

@@ -12,20 +12,20 @@ class Session;
 using ColorMode = ui::ColorMode;
 
 struct PlayOptions {
-    double tps = 10.0;         ///< ticks per second (values <= 0 or not finite mean 10)
-    bool ascii = false;        ///< ASCII glyphs even under a UTF-8 locale
+    double tps = 10.0;  ///< ticks per second (values <= 0 or not finite mean 10)
+    bool ascii = false; ///< ASCII glyphs even under a UTF-8 locale
     ColorMode color = ColorMode::Auto;
-    double nextMatchDelay = 5.0;  ///< seconds after a match ends before the next starts by itself
-    double flashSeconds = 2.0;    ///< how long a session message stays on the status line
+    double nextMatchDelay = 5.0; ///< seconds after a match ends before the next starts by itself
+    double flashSeconds = 2.0;   ///< how long a session message stays on the status line
 };
 
 /** How the interactive game ended. */
 struct PlayResult {
     enum class Reason { Quit, Signal, InputClosed, NoTerminal, Error };
-    int exitCode = 0;        ///< 0 after q, a signal or a closed input; 1 when it could not run
+    int exitCode = 0; ///< 0 after q, a signal or a closed input; 1 when it could not run
     Reason reason = Reason::Quit;
-    int signal = 0;          ///< for Reason::Signal: SIGINT, SIGTERM or SIGHUP
-    std::string message;     ///< one line for stderr (no "dodgeball:" prefix), "" when none
+    int signal = 0;      ///< for Reason::Signal: SIGINT, SIGTERM or SIGHUP
+    std::string message; ///< one line for stderr (no "dodgeball:" prefix), "" when none
 };
 
 /**

@@ -25,6 +25,16 @@ struct KeyHelp {
     std::string what;
 };
 
+/** The online re-solve's state, for the status line and the debug pane. */
+struct OnlineStatus {
+    double divergence = 0;       ///< D: visit-weighted KL of the model now vs the last solve
+    double threshold = 0;        ///< a re-solve starts when D reaches it
+    bool solving = false;        ///< a background solve is running
+    std::int64_t policyTick = -1;  ///< tick of the model the current policy was solved on
+    std::int64_t solves = 0;     ///< policies computed so far
+    double lastSolveMs = 0;      ///< wall-clock of the last solve
+};
+
 /**
  * The game the terminal front end plays: it owns the world, the keyboard controller that drives
  * the player, and the NPC (a learning agent). The UI feeds keys into keyboard() or handleKey(),
@@ -77,6 +87,14 @@ public:
     /** Compute the NPC's policy now. */
     void solve();
     const Options& options() const { return options_; }
+    /**
+     * The learning curve: for each block of 100 balls the player threw (in the order their
+     * flights ended), how many hit the NPC; the last entry is the block in progress, with
+     * `curveBlockFill()` balls so far.
+     */
+    const std::vector<int>& hitsPer100Balls() const { return curve_; }
+    int curveBlockFill() const { return curveFill_; }
+    OnlineStatus onlineStatus() const;
 
     /** Record every tick's commands to a script (see control/script.hpp). */
     void setRecorder(Recorder* recorder) { recorder_ = recorder; }
@@ -92,6 +110,8 @@ private:
     std::int64_t lastSolveTick_ = 0;
     std::int64_t unsavedTicks_ = 0;
     std::optional<std::string> flash_;
+    std::vector<int> curve_{0};
+    int curveFill_ = 0;
 };
 
 } // namespace dodge::app

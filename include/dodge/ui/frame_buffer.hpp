@@ -45,8 +45,8 @@ struct Rect {
     int w = 0;
     int h = 0;
     constexpr bool empty() const { return w <= 0 || h <= 0; }
-    constexpr int right() const { return x + w; }   ///< one past the last column
-    constexpr int bottom() const { return y + h; }  ///< one past the last row
+    constexpr int right() const { return x + w; }  ///< one past the last column
+    constexpr int bottom() const { return y + h; } ///< one past the last row
     constexpr bool contains(int px, int py) const {
         return px >= x && py >= y && px < right() && py < bottom();
     }

@@ -14,16 +14,16 @@ namespace dodge::ui {
  */
 namespace key {
 inline constexpr int kEscape = 27;
-inline constexpr int kEnter = '\n';  ///< Enter, Return (CR and LF) and the keypad Enter
+inline constexpr int kEnter = '\n'; ///< Enter, Return (CR and LF) and the keypad Enter
 inline constexpr int kSpecial = 0x110000;
 inline constexpr int kUp = kSpecial + 1;
 inline constexpr int kDown = kSpecial + 2;
 inline constexpr int kLeft = kSpecial + 3;
 inline constexpr int kRight = kSpecial + 4;
-inline constexpr int kResize = kSpecial + 5;     ///< the terminal changed size (curses KEY_RESIZE)
+inline constexpr int kResize = kSpecial + 5; ///< the terminal changed size (curses KEY_RESIZE)
 inline constexpr int kBackspace = kSpecial + 6;
-inline constexpr int kUnknown = kSpecial + 7;    ///< any other function key
-inline constexpr int kF1 = kSpecial + 0x100;     ///< kF1 + n - 1 is Fn
+inline constexpr int kUnknown = kSpecial + 7; ///< any other function key
+inline constexpr int kF1 = kSpecial + 0x100;  ///< kF1 + n - 1 is Fn
 } // namespace key
 
 /** What a key means to the loop; Other keys go to the session (Session::handleKey). */
@@ -31,7 +31,7 @@ enum class Action { None, Move, Throw, Pause, Help, Quit, Enter, Resize, Other }
 
 struct KeyAction {
     Action action = Action::None;
-    core::Dir dir = core::Dir::None;  ///< for Action::Move
+    core::Dir dir = core::Dir::None; ///< for Action::Move
 };
 
 /**

@@ -23,19 +23,20 @@ inline constexpr int kPaneGap = 1;
  */
 struct Layout {
     bool fits = false;
-    int minWidth = 0;   ///< smallest terminal that shows the game (one column per cell, no pane)
+    int minWidth = 0; ///< smallest terminal that shows the game (one column per cell, no pane)
     int minHeight = 0;
-    int cellWidth = 1;  ///< terminal columns per arena cell: 2 looks square, 1 when short of room
-    Rect status;        ///< kStatusRows rows, full width, at the top
-    Rect arena;         ///< below the status line; centred when there is no pane
-    Rect pane;          ///< beside the arena (preferred) or below it; empty when not wanted/no room
+    int cellWidth = 1; ///< terminal columns per arena cell: 2 looks square, 1 when short of room
+    Rect status;       ///< kStatusRows rows, full width, at the top
+    Rect arena;        ///< below the status line; centred when there is no pane
+    Rect pane;         ///< beside the arena (preferred) or below it; empty when not wanted/no room
 };
 
 /**
  * Lay out a terminal of termW x termH for an arena of arenaW x arenaH interior cells (walls
  * excluded, as in core::GameConfig). Priorities when room runs short: the game first, then square
- * cells, then the pane (beside the arena before below it). For the default 25 x 15 arena an
- * 80 x 24 terminal gets square cells and a 25-column pane beside the arena.
+ * cells (two columns per cell whenever they fit), then the pane (beside the arena, else below
+ * it, else dropped). For the default 25 x 15 arena an 80 x 24 terminal gets square cells and a
+ * 25-column pane beside the arena.
  */
 Layout computeLayout(int termW, int termH, int arenaW, int arenaH, bool paneWanted);
 

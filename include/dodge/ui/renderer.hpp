@@ -6,8 +6,8 @@
 #include "dodge/ui/layout.hpp"
 
 #include <array>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dodge::ui {
@@ -19,7 +19,7 @@ namespace dodge::ui {
  */
 struct Glyphs {
     bool unicode = false;
-    bool solidWalls = true;  ///< fill wall cells with `wall` (ASCII) rather than a box border
+    bool solidWalls = true; ///< fill wall cells with `wall` (ASCII) rather than a box border
     char32_t wall = U'#';
     char32_t obstacle = U'%';
     char32_t floor = U'.';
@@ -27,7 +27,7 @@ struct Glyphs {
     char32_t npc = U'N';
     char32_t playerBall = U'o';
     char32_t npcBall = U'*';
-    std::array<char32_t, 4> facing{U'^', U'>', U'v', U'<'};  ///< indexed by core::Dir N E S W
+    std::array<char32_t, 4> facing{U'^', U'>', U'v', U'<'}; ///< indexed by core::Dir N E S W
     BoxGlyphs border = BoxGlyphs::ascii();
     const char* dash = "-";
 
@@ -43,15 +43,15 @@ struct HelpLine {
 
 /** Everything the screen shows besides the world; filled by the loop each frame. */
 struct Hud {
-    std::string mode;                    ///< what drives the NPC (Session::modeName())
-    std::vector<std::string> items;      ///< learner status items (Session::statusItems())
-    std::vector<HelpLine> sessionKeys;   ///< extra help lines (Session::keyHelp())
-    std::string flash;                   ///< a short message on the status line, "" for none
-    double tps = 10.0;                   ///< ticks per second, to show the clock in seconds
+    std::string mode;                  ///< what drives the NPC (Session::modeName())
+    std::vector<std::string> items;    ///< learner status items (Session::statusItems())
+    std::vector<HelpLine> sessionKeys; ///< extra help lines (Session::keyHelp())
+    std::string flash;                 ///< a short message on the status line, "" for none
+    double tps = 10.0;                 ///< ticks per second, to show the clock in seconds
     bool paused = false;
     bool help = false;
-    bool confirmQuit = false;            ///< asking "Quit? y/n"
-    int nextMatchIn = -1;                ///< seconds until the next match starts by itself
+    bool confirmQuit = false; ///< asking "Quit? y/n"
+    int nextMatchIn = -1;     ///< seconds until the next match starts by itself
 };
 
 /**
@@ -76,7 +76,8 @@ public:
     /** A boxed list of every key, centred on `around`. */
     void drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const;
     void drawPaused(FrameBuffer& buf, Rect around) const;
-    void drawMatchOver(FrameBuffer& buf, Rect around, const core::World& world, const Hud& hud) const;
+    void
+    drawMatchOver(FrameBuffer& buf, Rect around, const core::World& world, const Hud& hud) const;
     /** "terminal too small: need WxH, have wxh" centred on the whole buffer. */
     void drawTooSmall(FrameBuffer& buf, const Layout& layout, const Hud& hud) const;
 

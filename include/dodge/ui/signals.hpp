@@ -13,7 +13,8 @@ namespace dodge::ui {
  *
  * Create it before the Terminal, so curses sees our handlers and does not install its own for
  * SIGINT/SIGTERM/SIGTSTP (it still installs its SIGWINCH handler, which produces KEY_RESIZE).
- * Only one may exist at a time. The destructor restores the previous handlers and signal mask.
+ * A signal other than SIGCONT that was ignored on entry (nohup) stays ignored. Only one guard may
+ * exist at a time. The destructor restores the previous handlers and signal mask.
  */
 class SignalGuard {
 public:

@@ -20,10 +20,10 @@ struct TerminalOptions {
 };
 
 enum class WaitResult {
-    Input,        ///< input is ready: call readKey() until it returns kNoKey
-    Timeout,      ///< the timeout passed with no input
-    Interrupted,  ///< a signal arrived (check the SignalGuard; a resize shows up as a key)
-    Closed,       ///< the input is gone (pty closed, EOF): end the game
+    Input,       ///< input is ready: call readKey() until it returns kNoKey
+    Timeout,     ///< the timeout passed with no input
+    Interrupted, ///< a signal arrived (check the SignalGuard; a resize shows up as a key)
+    Closed,      ///< the input is gone (pty closed, EOF): end the game
 };
 
 /** readKey()'s "nothing pending". */
@@ -40,7 +40,7 @@ class Terminal {
 public:
     /** "" when stdin/stdout are ttys and TERM is set, not "dumb" and known to terminfo. */
     static std::string checkUsable();
-    /** setlocale(LC_ALL, ""), checkUsable(), then curses setup. */
+    /** setlocale(LC_ALL, "") (LC_NUMERIC stays "C"), checkUsable(), then curses setup. */
     static std::unique_ptr<Terminal> open(const TerminalOptions& options, std::string& error);
 
     ~Terminal();
@@ -89,7 +89,7 @@ private:
     bool forceRedraw_ = true;
     bool closed_ = false;
     bool restored_ = false;
-    bool expectInput_ = false;  ///< wait() said input is ready and readKey() has not seen any
+    bool expectInput_ = false; ///< wait() said input is ready and readKey() has not seen any
     bool hangup_ = false;
     int emptyReads_ = 0;
 };
