@@ -108,7 +108,9 @@ Dir LearningNpc::zoneGoalMove(const core::World& world, int self) {
         goalZone_ = pickGoal(world, self);
         goalTimer_ = config_->replan;
     }
-    if (goalZone_ < 0) {
+    if (goalZone_ < 0 || (goalZone_ == zones.zoneOf(pos) && pos == zones.target(goalZone_))) {
+        // No confident goal, or the policy keeps us in this zone and we stand at its centre:
+        // the FSM moves about meanwhile (keeps its distance, wanders) instead of freezing.
         ++fallbackMoves_;
         return fsm_.chooseMove(world, self);
     }

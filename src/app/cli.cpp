@@ -33,6 +33,9 @@ int play(GameOptions& o, const std::string& color, bool ascii, const std::string
     so.mode = o.mode;
     so.trainTicks = o.trainTicks;
     so.tps = o.tps;
+    so.background = true;
+    so.klThreshold = o.klThreshold;
+    so.minSolveInterval = o.minSolveInterval;
     Session session(so);
     std::unique_ptr<Recorder> recorder;
     if (!record.empty()) {

@@ -114,6 +114,14 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
         ->capture_default_str();
     app.add_flag("--ego-opponent", a.egoOpponent,
                  "Add the opponent's direction and distance band to the ego state (9600 states)");
+    app.add_option("--kl-threshold", o.klThreshold,
+                   "Play: re-solve in the background when the model's divergence D reaches this")
+        ->check(CLI::Range(0.0, 1e9))
+        ->capture_default_str();
+    app.add_option("--min-solve-interval", o.minSolveInterval,
+                   "Play: ticks between two background re-solves")
+        ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40))
+        ->capture_default_str();
     app.add_option("--reward-hit", a.rewards.hit, "Penalty for being hit")->capture_default_str();
     app.add_option("--reward-near", a.rewards.near, "Penalty for a ball near")
         ->capture_default_str();

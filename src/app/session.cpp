@@ -1,6 +1,7 @@
 // Session: world + keyboard player + learning NPC, ticked by the interactive loop.
 #include "dodge/app/session.hpp"
 
+#include "dodge/agent/background_solver.hpp"
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/app/recorder.hpp"
 
@@ -18,6 +19,9 @@ Session::Session(Options options, std::unique_ptr<agent::LearningNpc> npc)
                                                     options_.game.seed);
     }
     npc_->setMode(options_.mode);
+    if (options_.background) {
+        solver_ = std::make_unique<agent::BackgroundSolver>(*npc_);
+    }
 }
 
 Session::~Session() = default;
@@ -25,6 +29,9 @@ Session::~Session() = default;
 core::TickEvents Session::tick() {
     if (world_.matchOver) {
         return {};
+    }
+    if (solver_ && solver_->install()) {
+        lastSolveTick_ = world_.tick;  // a finished background solve, swapped in between ticks
     }
     const std::array<core::Command, 2> cmds{keyboard_.decide(world_, core::kPlayer),
                                             npc_->decide(world_, core::kNpc)};
@@ -53,15 +60,43 @@ core::TickEvents Session::tick() {
             flash_ = fmt::format("policy computed: the NPC now plays {}",
                                  agent::modeName(npc_->mode()));
         }
-    } else if (options_.resolveEvery > 0 && world_.tick - lastSolveTick_ >= options_.resolveEvery) {
-        solve();
+    } else {
+        online();
     }
     return ev;
 }
 
+void Session::online() {
+    if (!solver_) {
+        return;
+    }
+    // D costs O(changed pairs); every 10 ticks is plenty at 10 tps.
+    if (world_.tick % 10 == 0) {
+        divergence_ = npc_->zoneLevel().divergence();
+        if (npc_->egoLevel() != nullptr) {
+            divergence_ = std::max(divergence_, npc_->egoLevel()->divergence());
+        }
+        const bool due = divergence_ >= options_.klThreshold &&
+                         world_.tick - lastSubmitTick_ >= options_.minSolveInterval;
+        if (due && solver_->submit(true, world_.tick)) {
+            lastSubmitTick_ = world_.tick;
+            divergence_ = 0;
+        } else if (world_.tick % 100 == 0) {
+            solver_->submit(false, world_.tick);  // keep the worker's copy (and the journal) short
+        }
+    }
+}
+
 void Session::solve() {
+    // The paper's Jacobi value iteration, on the game thread: used for the first policy and the
+    // `c` key (a few milliseconds at the default sizes). The background solver then warm-starts.
     npc_->computePolicy(world_.tick);
+    if (solver_) {
+        solver_->submit(false, world_.tick);
+    }
+    ++syncSolves_;
     lastSolveTick_ = world_.tick;
+    divergence_ = 0;
 }
 
 void Session::startNextMatch() {
@@ -90,6 +125,10 @@ std::vector<std::string> Session::statusItems() const {
         const double ageSeconds =
             static_cast<double>(world_.tick - lastSolveTick_) / std::max(1.0, options_.tps);
         items.push_back(fmt::format("policy {:.0f}s old", ageSeconds));
+        if (solver_) {
+            items.push_back(fmt::format("D {:.3f}/{:.3f}{}", divergence_, options_.klThreshold,
+                                        solver_->solving() ? " solving" : ""));
+        }
     }
     if (npc_->config().mistakes > 0) {
         items.push_back(fmt::format("mistakes {:.0f}%", npc_->config().mistakes * 100));
@@ -149,9 +188,16 @@ std::vector<KeyHelp> Session::keyHelp() const {
 
 OnlineStatus Session::onlineStatus() const {
     OnlineStatus st;
+    st.divergence = divergence_;
+    st.threshold = options_.klThreshold;
+    st.solving = solver_ && solver_->solving();
+    st.solves = syncSolves_ + (solver_ ? solver_->solves() : 0);
     if (npc_->hasPolicy()) {
         st.policyTick = npc_->zoneLevel().solved()->tickAtSolve;
         st.lastSolveMs = npc_->zoneLevel().solved()->solveMs;
+        if (npc_->egoLevel() != nullptr) {
+            st.lastSolveMs += npc_->egoLevel()->solved()->solveMs;
+        }
     }
     return st;
 }

@@ -53,14 +53,22 @@ Dir stepToward(const core::World& w, int self, Vec2 goal, core::Rng& rng) {
 Dir stepAway(const core::World& w, int self, Vec2 from, core::Rng& rng) {
     const Vec2 p = me(w, self).pos;
     const int now = core::manhattan(p, from);
-    Dir options[4];
-    int n = 0;
-    for (Dir d : core::kDirs) {
-        if (core::canMove(w, self, d) && core::manhattan(core::stepFrom(p, d), from) > now) {
-            options[n++] = d;
+    // Prefer moves that increase the distance; cornered, slide along the wall (distance kept);
+    // boxed in, any legal move: standing still in a corner forever helps nobody.
+    for (int need = 1; need >= -1; --need) {
+        Dir options[4];
+        int n = 0;
+        for (Dir d : core::kDirs) {
+            if (core::canMove(w, self, d) &&
+                core::manhattan(core::stepFrom(p, d), from) - now >= need) {
+                options[n++] = d;
+            }
+        }
+        if (n > 0) {
+            return options[rng.below(n)];
         }
     }
-    return n == 0 ? Dir::None : options[rng.below(n)];
+    return Dir::None;
 }
 
 bool safeMove(const core::World& w, int self, Dir d, int horizon) {

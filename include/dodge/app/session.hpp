@@ -13,6 +13,7 @@
 
 namespace dodge::agent {
 class LearningNpc;
+class BackgroundSolver;
 }
 
 namespace dodge::app {
@@ -48,8 +49,13 @@ public:
         agent::AgentConfig agent;
         agent::Mode mode = agent::Mode::Mdp;
         std::int64_t trainTicks = 600;   ///< FSM training ticks before the first policy
-        std::int64_t resolveEvery = 300; ///< re-solve period once a policy exists (0 = never)
         double tps = 10.0;               ///< for showing ages in seconds
+        /** Re-solve on a worker thread when the model has moved by klThreshold (D, see
+         *  agent::ModelDivergence), at most every minSolveInterval ticks. Off: solve only on
+         *  the training deadline and the key, on the game thread. */
+        bool background = false;
+        double klThreshold = 0.02;
+        std::int64_t minSolveInterval = 20;
     };
 
     explicit Session(Options options);
@@ -107,6 +113,12 @@ private:
     control::KeyboardController keyboard_;
     std::unique_ptr<agent::LearningNpc> npc_;
     Recorder* recorder_ = nullptr;
+    void online();
+
+    std::unique_ptr<agent::BackgroundSolver> solver_;
+    double divergence_ = 0;
+    std::int64_t lastSubmitTick_ = 0;
+    std::int64_t syncSolves_ = 0;
     std::int64_t lastSolveTick_ = 0;
     std::int64_t unsavedTicks_ = 0;
     std::optional<std::string> flash_;

@@ -13,7 +13,8 @@ namespace dodge::control {
  */
 core::Dir stepToward(const core::World& world, int self, core::Vec2 goal, core::Rng& rng);
 
-/** A legal move of `self` that increases the Manhattan distance to `from`, or None. */
+/** A legal move of `self` that increases the Manhattan distance to `from`; cornered, one that
+ *  keeps it; boxed in, any legal move; None only when no move is legal. */
 core::Dir stepAway(const core::World& world, int self, core::Vec2 from, core::Rng& rng);
 
 /** True when `self` may step in d and the cell it lands on is not in an approaching ball's path

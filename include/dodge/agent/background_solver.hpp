@@ -1,0 +1,67 @@
+/** Re-solving the NPC's policy on a worker thread while the game goes on. */
+#pragma once
+
+#include "dodge/agent/learning_npc.hpp"
+
+#include <array>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+namespace dodge::agent {
+
+/**
+ * The worker owns its own copy of each level's experience and brings it up to date from the
+ * journal the levels write (JournalEntry), so the game thread never copies a model: it appends
+ * O(1) entries per observation and hands the journal over by swapping two vectors under a
+ * mutex. A solve uses the fast exact solver (Gauss-Seidel, warm-started from the previous V,
+ * span stopping rule: the same greedy policy as the paper's Jacobi run up to near-ties); the
+ * result is installed by the game thread between ticks (install()), so a tick never waits.
+ * Headless and experiment runs solve synchronously instead: wall-clock must not decide results.
+ */
+class BackgroundSolver {
+public:
+    /** Starts the worker with a copy of the npc's current experience and journals its levels. */
+    explicit BackgroundSolver(LearningNpc& npc);
+    ~BackgroundSolver();
+    BackgroundSolver(const BackgroundSolver&) = delete;
+    BackgroundSolver& operator=(const BackgroundSolver&) = delete;
+
+    /** Game thread: pass the journal on; with `solve`, also start a solve (if none running).
+     *  Returns false when a solve was asked for while one is still running. */
+    bool submit(bool solve, std::int64_t tick);
+    /** Game thread: install a finished solve into the npc; returns true when one was installed. */
+    bool install();
+    bool solving() const;
+    std::int64_t solves() const { return solves_; }
+    double lastSolveMs() const { return lastSolveMs_; }
+
+private:
+    struct Level {
+        learning::Experience experience;
+        learning::StateActionMatrix humanActions;
+        Eigen::VectorXd warm;
+    };
+    void run();
+
+    LearningNpc& npc_;
+    std::vector<JournalEntry> journal_;  // written by the game thread only
+    mutable std::mutex mutex_;
+    std::condition_variable wake_;
+    std::vector<JournalEntry> inbox_;  // guarded by mutex_
+    bool solveRequested_ = false;      // guarded
+    bool busy_ = false;                // guarded
+    bool stop_ = false;                // guarded
+    std::int64_t requestTick_ = 0;     // guarded
+    std::array<std::optional<SolvedPolicy>, 2> done_;  // guarded
+    bool hasDone_ = false;             // guarded
+    std::vector<Level> levels_;        // worker thread only, after construction
+    AgentConfig config_;               // copy, worker thread only
+    std::int64_t solves_ = 0;
+    double lastSolveMs_ = 0;
+    std::thread thread_;
+};
+
+} // namespace dodge::agent

@@ -1,0 +1,139 @@
+// The background policy solver: journal replay on a worker thread, install between ticks.
+#include "dodge/agent/background_solver.hpp"
+
+namespace dodge::agent {
+
+namespace {
+std::vector<MdpLevel*> levelsOf(LearningNpc& npc) {
+    std::vector<MdpLevel*> v{&npc.zoneLevel()};
+    if (npc.egoLevel() != nullptr) {
+        v.push_back(npc.egoLevel());
+    }
+    return v;
+}
+} // namespace
+
+BackgroundSolver::BackgroundSolver(LearningNpc& npc) : npc_(npc), config_(npc.config()) {
+    const auto levels = levelsOf(npc);
+    for (std::size_t i = 0; i < levels.size(); ++i) {
+        MdpLevel& l = *levels[i];
+        Level copy{l.experience(), l.humanActions(), {}};
+        if (l.solved()) {
+            copy.warm = l.solved()->values;
+        }
+        levels_.push_back(std::move(copy));
+        l.setJournal(&journal_, static_cast<int>(i));
+    }
+    journal_.reserve(4096);
+    inbox_.reserve(4096);
+    thread_ = std::thread([this] { run(); });
+}
+
+BackgroundSolver::~BackgroundSolver() {
+    {
+        std::lock_guard lock(mutex_);
+        stop_ = true;
+    }
+    wake_.notify_one();
+    thread_.join();
+    for (MdpLevel* l : levelsOf(npc_)) {
+        l->setJournal(nullptr, 0);
+    }
+}
+
+bool BackgroundSolver::submit(bool solve, std::int64_t tick) {
+    bool accepted = true;
+    {
+        std::lock_guard lock(mutex_);
+        if (inbox_.empty()) {
+            inbox_.swap(journal_);  // O(1); the emptied inbox keeps its capacity for the next
+        } else {
+            inbox_.insert(inbox_.end(), journal_.begin(), journal_.end());
+            journal_.clear();
+        }
+        if (solve) {
+            if (busy_ || solveRequested_) {
+                accepted = false;
+            } else {
+                solveRequested_ = true;
+                requestTick_ = tick;
+            }
+        }
+    }
+    if (solve && accepted) {
+        // The model the worker will solve is the one as of now: count changes from here.
+        for (MdpLevel* l : levelsOf(npc_)) {
+            l->markSolving();
+        }
+    }
+    wake_.notify_one();
+    return accepted;
+}
+
+bool BackgroundSolver::install() {
+    std::array<std::optional<SolvedPolicy>, 2> done;
+    {
+        std::lock_guard lock(mutex_);
+        if (!hasDone_) {
+            return false;
+        }
+        done = std::move(done_);
+        hasDone_ = false;
+    }
+    const auto levels = levelsOf(npc_);
+    for (std::size_t i = 0; i < levels.size(); ++i) {
+        if (done[i]) {
+            lastSolveMs_ = done[i]->solveMs;
+            levels[i]->setSolved(std::move(*done[i]));
+        }
+    }
+    ++solves_;
+    return true;
+}
+
+bool BackgroundSolver::solving() const {
+    std::lock_guard lock(mutex_);
+    return busy_ || solveRequested_;
+}
+
+void BackgroundSolver::run() {
+    std::vector<JournalEntry> work;
+    work.reserve(4096);
+    for (;;) {
+        bool solve = false;
+        std::int64_t tick = 0;
+        {
+            std::unique_lock lock(mutex_);
+            wake_.wait(lock, [&] { return stop_ || !inbox_.empty() || solveRequested_; });
+            if (stop_) {
+                return;
+            }
+            work.swap(inbox_);
+            solve = solveRequested_;
+            solveRequested_ = false;
+            busy_ = solve;
+            tick = requestTick_;
+        }
+        for (const JournalEntry& e : work) {
+            Level& l = levels_[e.level];
+            applyJournal(e, l.experience, l.humanActions);
+        }
+        work.clear();
+        if (!solve) {
+            continue;
+        }
+        std::array<std::optional<SolvedPolicy>, 2> result;
+        for (std::size_t i = 0; i < levels_.size(); ++i) {
+            Level& l = levels_[i];
+            result[i] = solveExperience(l.experience, l.humanActions, config_, true,
+                                        l.warm.size() > 0 ? &l.warm : nullptr, tick);
+            l.warm = result[i]->values;
+        }
+        std::lock_guard lock(mutex_);
+        done_ = std::move(result);
+        hasDone_ = true;
+        busy_ = false;
+    }
+}
+
+} // namespace dodge::agent

@@ -1,0 +1,114 @@
+// The online re-solve: the divergence trigger is exact and behaves, the worker's journal-replayed
+// copy matches the game's counts, and its fast policy agrees with the paper's Jacobi solve.
+#include "dodge/agent/background_solver.hpp"
+#include "dodge/agent/model_divergence.hpp"
+#include "dodge/agent/simulation.hpp"
+#include "dodge/control/demonstrators.hpp"
+#include "dodge/learning/laplace_model.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <doctest/doctest.h>
+#include <thread>
+
+using namespace dodge;
+
+namespace {
+/** Dense KL(T_now(s,a,.) || T_then(s,a,.)) straight from the definition. */
+double denseKl(const learning::Experience& now, const learning::Experience& then, std::size_t s,
+               std::size_t a, double alpha) {
+    const learning::LaplaceModel mNow(now, alpha);
+    const learning::LaplaceModel mThen(then, alpha);
+    double kl = 0;
+    for (std::size_t s1 = 0; s1 < now.stateCount(); ++s1) {
+        const double p = mNow.prob(s, a, s1);
+        kl += p * std::log(p / mThen.prob(s, a, s1));
+    }
+    return kl;
+}
+} // namespace
+
+TEST_CASE("divergence: exact against the dense definition, zero when nothing changed") {
+    const std::size_t S = 30;
+    learning::Experience e(S, 4);
+    core::Rng rng(7);
+    for (int i = 0; i < 300; ++i) {
+        e.record(static_cast<std::size_t>(rng.below(30)), static_cast<std::size_t>(rng.below(4)),
+                 static_cast<std::size_t>(rng.below(30)), 0.0);
+    }
+    const learning::Experience then = e;
+    agent::ModelDivergence d(S, 4);
+    CHECK(d.divergence(e, 0.1) == 0.0);
+    // Change two pairs: one seen before, one new.
+    for (auto [s, a, s1] : {std::tuple{3u, 1u, 4u}, {3u, 1u, 29u}, {3u, 1u, 4u}, {11u, 2u, 0u}}) {
+        d.beforeRecord(e, s, a);
+        e.record(s, a, s1, 0.0);
+    }
+    CHECK(d.changedPairs() == 2);
+    for (double alpha : {0.1, 1.0 / S, 1.0}) {
+        const double total = static_cast<double>(e.recordCount());
+        const double expected = e.visits(3, 1) / total * denseKl(e, then, 3, 1, alpha) +
+                                e.visits(11, 2) / total * denseKl(e, then, 11, 2, alpha);
+        CAPTURE(alpha);
+        CHECK(d.divergence(e, alpha) == doctest::Approx(expected).epsilon(1e-10));
+        CHECK(d.divergence(e, alpha) > 0);
+    }
+    // alpha = 0 is smoothed with 1/S for the trigger: finite.
+    CHECK(std::isfinite(d.divergence(e, 0.0)));
+    d.reset();
+    CHECK(d.changedPairs() == 0);
+    CHECK(d.divergence(e, 0.1) == 0.0);
+}
+
+TEST_CASE("background solver: the worker's copy follows the journal and its policy matches") {
+    core::GameConfig gc;
+    gc.seed = 12;
+    core::World w = core::makeWorld(gc);
+    agent::LearningNpc npc(agent::AgentConfig{}, w.arena, 12);
+    control::Sidestepper player(3);
+    npc.setMode(agent::Mode::Fsm);
+    agent::play(w, player, npc, &npc, 2000);
+    npc.computePolicy(w.tick);
+    agent::BackgroundSolver solver(npc);
+    agent::play(w, player, npc, &npc, 3000);
+    REQUIRE(npc.zoneLevel().divergence() > 0);
+    REQUIRE(solver.submit(true, w.tick));
+    CHECK(npc.zoneLevel().changedPairs() == 0);  // counted from the submitted model on
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!solver.install() && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    REQUIRE(npc.zoneLevel().solved()->tickAtSolve == w.tick);
+    for (agent::MdpLevel* level : {&npc.zoneLevel(), npc.egoLevel()}) {
+        const auto& got = *level->solved();
+        // The worker replayed every observation: its visit counts are the game's.
+        for (int s = 0; s < level->numStates(); ++s) {
+            for (int a = 0; a < agent::kActions; ++a) {
+                REQUIRE(got.visits(s, a) ==
+                        level->experience().visits(static_cast<std::size_t>(s),
+                                                   static_cast<std::size_t>(a)));
+            }
+        }
+        // The fast solve agrees with the paper's Jacobi solve wherever the Q gap is clear.
+        const agent::SolvedPolicy fast = got;
+        level->solve(w.tick);
+        const auto& ref = *level->solved();
+        int clear = 0;
+        for (int s = 0; s < level->numStates(); ++s) {
+            auto row = ref.q.row(s);
+            double best = row.maxCoeff();
+            double second = -1e300;
+            for (int a = 0; a < agent::kActions; ++a) {
+                if (static_cast<std::size_t>(a) != ref.policy[static_cast<std::size_t>(s)]) {
+                    second = std::max(second, row(a));
+                }
+            }
+            if (best - second > 2 * ref.bound) {
+                ++clear;
+                CHECK(fast.policy[static_cast<std::size_t>(s)] ==
+                      ref.policy[static_cast<std::size_t>(s)]);
+            }
+        }
+        CHECK(clear >= 50);  // unvisited states tie on every action; the visited ones count
+    }
+}
