@@ -62,6 +62,8 @@ public:
     std::uint64_t observations() const;
     /** Ticks observed since the start (or the last clear). */
     std::int64_t ticksObserved() const { return ticksObserved_; }
+    /** For a loader restoring a saved NPC (persist::restore). */
+    void setTicksObserved(std::int64_t ticks) { ticksObserved_ = ticks; }
     /** Moves decided by the learned policy / by the FSM fallback since the last reset. */
     std::int64_t policyMoves() const { return policyMoves_; }
     std::int64_t fallbackMoves() const { return fallbackMoves_; }
