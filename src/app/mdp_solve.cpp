@@ -125,12 +125,13 @@ int runMdpSolve(const MdpSolveOptions& options, std::ostream& out, std::ostream&
     for (std::size_t s = 0; s < mdp.states; ++s) {
         text_out += fmt::format("{} {:.9g} {}\n", s, V[static_cast<Eigen::Index>(s)], pi[s]);
     }
-    text_out += fmt::format("# sweeps {} residual {:.9g} bound {:.9g} time_ms {:.3f} converged {}\n",
-                            vi.sweeps(),
-                            vi.residual(),
-                            vi.bound(),
-                            ms,
-                            converged ? "yes" : "no");
+    text_out +=
+        fmt::format("# sweeps {} residual {:.9g} bound {:.9g} time_ms {:.3f} converged {}\n",
+                    vi.sweeps(),
+                    vi.residual(),
+                    vi.bound(),
+                    ms,
+                    converged ? "yes" : "no");
     out << text_out;
     return 0;
 }

@@ -1,6 +1,10 @@
-/** @file The inner loop every solver shares: one CSR row of the model dotted with V. */
+/** @file The inner loops every solver shares: CSR rows of the model dotted with V. */
 #pragma once
 
+#include "dodge/learning/laplace_model.hpp"
+#include "dodge/learning/rewards.hpp"
+
+#include <cstddef>
 #include <cstdint>
 
 namespace dodge::learning::detail {
@@ -26,5 +30,12 @@ inline double rowDot(const std::uint32_t* cols,
     }
     return a0 + a1;
 }
+
+/**
+ * q[s*A + a] = R(s, a) + gamma * sum_s1 T(s, a, s1) v[s1] for every row: one branch-free stream
+ * over the CSR arrays, O(nnz + S*A). Out of line so that every solver runs the same code.
+ */
+void backupAll(
+    const LaplaceModel& model, const Rewards& R, double gamma, const double* v, double* q);
 
 } // namespace dodge::learning::detail

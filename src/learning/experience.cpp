@@ -10,8 +10,7 @@ constexpr double kScaleLow = 1e-150;
 constexpr double kScaleHigh = 1e150;
 } // namespace
 
-Experience::Experience(std::size_t S, std::size_t A)
-    : S_(S), A_(A), rows_(S * A), pairs_(S * A) {
+Experience::Experience(std::size_t S, std::size_t A) : S_(S), A_(A), rows_(S * A), pairs_(S * A) {
     assert(S < (std::size_t{1} << 32));
 }
 

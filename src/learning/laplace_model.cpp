@@ -23,14 +23,15 @@ LaplaceModel::LaplaceModel(std::size_t S,
 
 void LaplaceModel::build(std::vector<TransitionCount> counts) {
     assert(alpha_ >= 0.0 && std::isfinite(alpha_));
-    assert(S_ < (std::size_t{1} << 32));
+    assert(S_ >= 1 && A_ >= 1 && S_ < (std::size_t{1} << 32));
     const std::size_t rows = S_ * A_;
     std::erase_if(counts, [](const TransitionCount& c) { return !(c.n > 0.0); });
-    std::sort(counts.begin(), counts.end(), [this](const TransitionCount& x, const TransitionCount& y) {
-        const std::size_t rx = x.s * A_ + x.a;
-        const std::size_t ry = y.s * A_ + y.a;
-        return rx != ry ? rx < ry : x.s1 < y.s1;
-    });
+    std::sort(
+        counts.begin(), counts.end(), [this](const TransitionCount& x, const TransitionCount& y) {
+            const std::size_t rx = x.s * A_ + x.a;
+            const std::size_t ry = y.s * A_ + y.a;
+            return rx != ry ? rx < ry : x.s1 < y.s1;
+        });
 
     rowStart_.assign(rows + 1, 0);
     visits_.assign(rows, 0.0);
@@ -49,7 +50,7 @@ void LaplaceModel::build(std::vector<TransitionCount> counts) {
         for (; i < counts.size() && counts[i].s * A_ + counts[i].a == r; ++i) {
             assert(counts[i].s < S_ && counts[i].a < A_ && counts[i].s1 < S_);
             const auto s1 = static_cast<std::uint32_t>(counts[i].s1);
-            if (!cols_.empty() && cols_.size() > rowStart_[r] && cols_.back() == s1) {
+            if (cols_.size() > rowStart_[r] && cols_.back() == s1) { // a repeat: add up
                 counts_.back() += counts[i].n;
             } else {
                 cols_.push_back(s1);
@@ -84,7 +85,8 @@ double LaplaceModel::prob(std::size_t s, std::size_t a, std::size_t s1) const {
     const auto first = cols_.begin() + rowStart_[r];
     const auto last = cols_.begin() + rowStart_[r + 1];
     const auto it = std::lower_bound(first, last, static_cast<std::uint32_t>(s1));
-    const double w = (it != last && *it == s1) ? weights_[static_cast<std::size_t>(it - cols_.begin())] : 0.0;
+    const double w =
+        (it != last && *it == s1) ? weights_[static_cast<std::size_t>(it - cols_.begin())] : 0.0;
     return w + base_[r];
 }
 

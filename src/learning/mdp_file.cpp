@@ -29,7 +29,9 @@ struct Fields {
     std::string_view operator[](std::size_t i) const { return tok[i]; }
 };
 
-bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+bool isSpace(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
 
 Fields split(std::string_view line) {
     Fields f;
@@ -82,7 +84,8 @@ private:
                     std::string_view tok,
                     std::size_t limit,
                     std::size_t& out);
-    bool parseNumber(std::string_view key, std::string_view what, std::string_view tok, double& out);
+    bool
+    parseNumber(std::string_view key, std::string_view what, std::string_view tok, double& out);
     bool parseSetting(const Fields& f, std::optional<double>& slot, std::size_t& seenLine);
     bool needDimensions(std::string_view key);
 
@@ -149,7 +152,8 @@ bool Parser::parseLine(const Fields& f) {
         const bool isStates = key == "states";
         std::size_t& seen = isStates ? statesLine_ : actionsLine_;
         if (seen != 0) {
-            return fail("duplicate " + quoted(key) + " (first on line " + std::to_string(seen) + ")");
+            return fail("duplicate " + quoted(key) + " (first on line " + std::to_string(seen) +
+                        ")");
         }
         if (dataSeen_) {
             return fail(quoted(key) + " must come before any count or reward line");
@@ -387,7 +391,9 @@ void writeImpl(std::ostream& out,
 
 } // namespace
 
-MdpParseResult parseMdp(std::string_view text) { return Parser().run(text); }
+MdpParseResult parseMdp(std::string_view text) {
+    return Parser().run(text);
+}
 
 MdpParseResult parseMdp(std::istream& in) {
     const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};

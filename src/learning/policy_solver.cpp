@@ -1,4 +1,4 @@
-/** @file solvePolicy: Gauss-Seidel value iteration with the span stopping rule. */
+/** @file solvePolicy: Jacobi or Gauss-Seidel value iteration with the span stopping rule. */
 #include "dodge/learning/policy_solver.hpp"
 
 #include "learning/csr_kernel.hpp"
@@ -6,53 +6,101 @@
 #include <algorithm>
 #include <cassert>
 #include <limits>
+#include <vector>
 
 namespace dodge::learning {
 
-PolicySolution solvePolicy(const LaplaceModel& model,
-                           const Rewards& R,
-                           const Eigen::VectorXd& warmStart,
-                           PolicySolverSettings settings) {
-    constexpr double kInf = std::numeric_limits<double>::infinity();
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/** V_t into `out` from V_{t-1} = v, q (S*A) as scratch; returns span(V_t - V_{t-1}). */
+double jacobiSweep(const LaplaceModel& model,
+                   const Rewards& R,
+                   double gamma,
+                   const double* v,
+                   double* out,
+                   double* q) {
     const std::size_t S = model.stateCount();
     const std::size_t A = model.actionCount();
-    assert(settings.gamma > 0.0 && settings.gamma <= 1.0 && settings.epsilon > 0.0);
-    assert(static_cast<std::size_t>(R.rows()) == S && static_cast<std::size_t>(R.cols()) == A);
-    assert(warmStart.size() == 0 || static_cast<std::size_t>(warmStart.size()) == S);
+    detail::backupAll(model, R, gamma, v, q);
+    double lo = kInf;
+    double hi = -kInf;
+    for (std::size_t s = 0; s < S; ++s) {
+        const double* qs = q + s * A;
+        double best = qs[0];
+        for (std::size_t a = 1; a < A; ++a) {
+            best = qs[a] > best ? qs[a] : best;
+        }
+        const double d = best - v[s];
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+        out[s] = best;
+    }
+    return hi - lo;
+}
 
-    PolicySolution sol;
-    sol.values = warmStart.size() == 0 ? Eigen::VectorXd::Zero(static_cast<Eigen::Index>(S))
-                                       : warmStart;
-    sol.span = kInf;
+/** One in-place sweep over v; returns span(V_t - V_{t-1}). */
+double gaussSeidelSweep(const LaplaceModel& model, const Rewards& R, double gamma, double* v) {
+    const std::size_t S = model.stateCount();
+    const std::size_t A = model.actionCount();
     const std::uint32_t* rowStart = model.rowStart().data();
     const std::uint32_t* cols = model.cols().data();
     const double* w = model.weights().data();
     const double* base = model.base().data();
     const double* r = R.data();
-    double* v = sol.values.data();
+    double sumV = 0.0; // exact at the start of each sweep, then updated incrementally
+    for (std::size_t s = 0; s < S; ++s) {
+        sumV += v[s];
+    }
+    double lo = kInf;
+    double hi = -kInf;
+    std::size_t row = 0;
+    for (std::size_t s = 0; s < S; ++s) {
+        double best = -kInf;
+        for (std::size_t a = 0; a < A; ++a, ++row) {
+            const double tv = detail::rowDot(cols, w, v, rowStart[row], rowStart[row + 1]);
+            const double qa = r[row] + gamma * (tv + base[row] * sumV);
+            best = qa > best ? qa : best;
+        }
+        const double d = best - v[s];
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+        sumV += d;
+        v[s] = best;
+    }
+    return hi - lo;
+}
+
+} // namespace
+
+PolicySolution solvePolicy(const LaplaceModel& model,
+                           const Rewards& R,
+                           const Eigen::VectorXd& warmStart,
+                           PolicySolverSettings settings) {
+    const std::size_t S = model.stateCount();
+    const std::size_t A = model.actionCount();
+    assert(settings.gamma > 0.0 && settings.gamma <= 1.0 && settings.epsilon > 0.0);
+    assert(static_cast<std::size_t>(R.rows()) == S && static_cast<std::size_t>(R.cols()) == A);
+    assert(warmStart.size() == 0 || static_cast<std::size_t>(warmStart.size()) == S);
     const double gamma = settings.gamma;
     const double threshold = settings.epsilon * (1.0 - gamma) / gamma;
 
+    PolicySolution sol;
+    sol.values =
+        warmStart.size() == 0 ? Eigen::VectorXd::Zero(static_cast<Eigen::Index>(S)) : warmStart;
+    sol.span = kInf;
+    const bool jacobi = settings.sweep == PolicySweep::Jacobi;
+    Eigen::VectorXd next(jacobi ? sol.values.size() : 0);
+    std::vector<double> q(jacobi ? S * A : 0);
     while (sol.sweeps < settings.maxSweeps) {
-        double sumV = sol.values.sum(); // exact each sweep; updated incrementally within it
-        double lo = kInf;
-        double hi = -kInf;
-        std::size_t row = 0;
-        for (std::size_t s = 0; s < S; ++s) {
-            double best = -kInf;
-            for (std::size_t a = 0; a < A; ++a, ++row) {
-                const double tv = detail::rowDot(cols, w, v, rowStart[row], rowStart[row + 1]);
-                const double qa = r[row] + gamma * (tv + base[row] * sumV);
-                best = qa > best ? qa : best;
-            }
-            const double d = best - v[s];
-            lo = std::min(lo, d);
-            hi = std::max(hi, d);
-            sumV += d;
-            v[s] = best;
+        if (jacobi) {
+            sol.span = jacobiSweep(model, R, gamma, sol.values.data(), next.data(), q.data());
+            sol.values.swap(next);
+        } else {
+            sol.span = gaussSeidelSweep(model, R, gamma, sol.values.data());
         }
         ++sol.sweeps;
-        sol.span = hi - lo;
         if (sol.span < threshold) {
             sol.converged = true;
             break;

@@ -14,7 +14,8 @@ Rewards meanRewards(const Experience& experience) {
     Rewards R(S, A);
     for (Eigen::Index s = 0; s < S; ++s) {
         for (Eigen::Index a = 0; a < A; ++a) {
-            R(s, a) = experience.meanReward(static_cast<std::size_t>(s), static_cast<std::size_t>(a));
+            R(s, a) =
+                experience.meanReward(static_cast<std::size_t>(s), static_cast<std::size_t>(a));
         }
     }
     return R;
@@ -34,9 +35,8 @@ StateActionMatrix imitationLogPolicy(const StateActionMatrix& actionCounts) {
     return L;
 }
 
-Rewards buildRewards(const Experience& experience,
-                     double lambda,
-                     const StateActionMatrix& actionCounts) {
+Rewards
+buildRewards(const Experience& experience, double lambda, const StateActionMatrix& actionCounts) {
     Rewards R = meanRewards(experience);
     if (lambda != 0.0 && actionCounts.size() > 0) {
         assert(actionCounts.rows() == R.rows() && actionCounts.cols() == R.cols());

@@ -24,7 +24,9 @@ ValueIteration::ValueIteration(LaplaceModel model, Rewards R, ValueIterationSett
     reset();
 }
 
-void ValueIteration::reset() { setValues(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model_.stateCount()))); }
+void ValueIteration::reset() {
+    setValues(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model_.stateCount())));
+}
 
 void ValueIteration::setValues(const Eigen::VectorXd& V) {
     assert(static_cast<std::size_t>(V.size()) == model_.stateCount());
@@ -45,22 +47,11 @@ double ValueIteration::bound() const {
 bool ValueIteration::step() {
     const std::size_t S = model_.stateCount();
     const std::size_t A = model_.actionCount();
-    const std::uint32_t* rowStart = model_.rowStart().data();
-    const std::uint32_t* cols = model_.cols().data();
-    const double* w = model_.weights().data();
-    const double* base = model_.base().data();
-    const double* r = R_.data();
     const double* v = V_.data();
     double* q = Q_.data();
     double* out = next_.data();
-    const double gamma = settings_.gamma;
-    const double sumV = V_.sum();
-
     // Two passes: every Q first (a branch-free stream over the CSR arrays), then max and argmax.
-    for (std::size_t row = 0; row < S * A; ++row) {
-        const double tv = detail::rowDot(cols, w, v, rowStart[row], rowStart[row + 1]);
-        q[row] = r[row] + gamma * (tv + base[row] * sumV);
-    }
+    detail::backupAll(model_, R_, settings_.gamma, v, q);
     double residual = 0.0;
     for (std::size_t s = 0; s < S; ++s) {
         const double* qs = q + s * A;

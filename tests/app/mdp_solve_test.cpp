@@ -4,10 +4,10 @@
 #include <doctest/doctest.h>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
-#include <regex>
 #include <sstream>
 #include <string>
+#include <unistd.h>
+#include <vector>
 
 using dodge::app::MdpSolveOptions;
 using dodge::app::runMdpSolve;
@@ -48,8 +48,26 @@ reward 1 0 1
 reward 2 0 4
 )";
 
-const std::regex kSummary(
-    R"(# sweeps (\d+) residual (\S+) bound (\S+) time_ms [0-9]+\.[0-9]{3} converged (yes|no)\n$)");
+/** The fields of the last line, which must read "# sweeps N residual R bound B time_ms T converged
+ * C". */
+std::vector<std::string> summaryFields(const std::string& text) {
+    REQUIRE(text.size() > 1);
+    REQUIRE(text.back() == '\n');
+    const std::size_t start = text.rfind('\n', text.size() - 2) + 1;
+    std::istringstream line(text.substr(start));
+    std::vector<std::string> fields;
+    for (std::string f; line >> f;) {
+        fields.push_back(f);
+    }
+    REQUIRE(fields.size() == 11);
+    CHECK(fields[0] == "#");
+    CHECK(fields[1] == "sweeps");
+    CHECK(fields[3] == "residual");
+    CHECK(fields[5] == "bound");
+    CHECK(fields[7] == "time_ms");
+    CHECK(fields[9] == "converged");
+    return fields;
+}
 
 } // namespace
 
@@ -62,10 +80,15 @@ TEST_CASE("runMdpSolve prints values, policy and a summary") {
     CHECK(err.str().empty());
     const std::string text = out.str();
     CHECK(text.rfind("0 0 0\n1 2 1\n2 4 0\n# sweeps 3 residual 0 bound 2e-06 time_ms ", 0) == 0);
-    std::smatch m;
-    REQUIRE(std::regex_search(text, m, kSummary));
-    CHECK(m[1] == "3");
-    CHECK(m[4] == "yes");
+    const std::vector<std::string> f = summaryFields(text);
+    CHECK(f[2] == "3");
+    CHECK(f[4] == "0");
+    CHECK(f[6] == "2e-06");
+    const std::size_t dot = f[8].find('.');
+    REQUIRE(dot != std::string::npos);
+    CHECK(f[8].size() == dot + 4); // milliseconds with three decimals
+    CHECK(std::stod(f[8]) >= 0.0);
+    CHECK(f[10] == "yes");
 }
 
 TEST_CASE("runMdpSolve --trace prints one line per sweep first") {
@@ -75,9 +98,10 @@ TEST_CASE("runMdpSolve --trace prints one line per sweep first") {
     options.trace = true;
     std::ostringstream out, err;
     REQUIRE(runMdpSolve(options, out, err) == 0);
-    CHECK(out.str().rfind("# sweep 1 residual 4\n# sweep 2 residual 1\n# sweep 3 residual 0\n0 0 0\n"
-                          "1 2 1\n2 4 0\n# sweeps 3 ",
-                          0) == 0);
+    CHECK(
+        out.str().rfind("# sweep 1 residual 4\n# sweep 2 residual 1\n# sweep 3 residual 0\n0 0 0\n"
+                        "1 2 1\n2 4 0\n# sweeps 3 ",
+                        0) == 0);
 }
 
 TEST_CASE("runMdpSolve flags override the file; gamma 1 has an infinite bound") {

@@ -46,8 +46,10 @@ inline RandomModel randomModel(std::size_t S, std::size_t A, unsigned seed, doub
 }
 
 /** Dense T: one S x S matrix per action, straight from the formula (N + alpha) / (N + alpha S). */
-inline std::vector<Eigen::MatrixXd>
-denseTransitions(std::size_t S, std::size_t A, const std::vector<TransitionCount>& counts, double alpha) {
+inline std::vector<Eigen::MatrixXd> denseTransitions(std::size_t S,
+                                                     std::size_t A,
+                                                     const std::vector<TransitionCount>& counts,
+                                                     double alpha) {
     const auto n = static_cast<Eigen::Index>(S);
     std::vector<Eigen::MatrixXd> N(A, Eigen::MatrixXd::Zero(n, n));
     for (const TransitionCount& c : counts) {
@@ -68,8 +70,10 @@ denseTransitions(std::size_t S, std::size_t A, const std::vector<TransitionCount
 }
 
 /** The dense reference of one Jacobi sweep: Q = R + gamma T_a V. */
-inline StateActionMatrix
-denseQ(const std::vector<Eigen::MatrixXd>& T, const Rewards& R, double gamma, const Eigen::VectorXd& V) {
+inline StateActionMatrix denseQ(const std::vector<Eigen::MatrixXd>& T,
+                                const Rewards& R,
+                                double gamma,
+                                const Eigen::VectorXd& V) {
     StateActionMatrix Q(R.rows(), R.cols());
     for (std::size_t a = 0; a < T.size(); ++a) {
         Q.col(static_cast<Eigen::Index>(a)) =

@@ -89,7 +89,9 @@ TEST_CASE("Experience stays exact through extreme decay and renormalisation") {
         }
     }
     // Relative error 1e-12, absolute 1e-300 for the ones that faded into denormals.
-    const auto close = [](double x, double v) { return std::abs(x - v) <= 1e-12 * std::abs(v) + 1e-300; };
+    const auto close = [](double x, double v) {
+        return std::abs(x - v) <= 1e-12 * std::abs(v) + 1e-300;
+    };
     for (const auto& [k, v] : ref) {
         const auto [s, a, s1] = k;
         CAPTURE(v);

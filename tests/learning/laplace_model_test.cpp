@@ -26,7 +26,8 @@ TEST_CASE("LaplaceModel matches the dense formula on random models") {
                     double rowSum = 0.0;
                     for (std::size_t s1 = 0; s1 < m.S; ++s1) {
                         const double p = model.prob(s, a, s1);
-                        CHECK(p == doctest::Approx(T[a](Eigen::Index(s), Eigen::Index(s1))).epsilon(1e-13));
+                        CHECK(p == doctest::Approx(T[a](Eigen::Index(s), Eigen::Index(s1)))
+                                       .epsilon(1e-13));
                         if (alpha > 0.0) {
                             CHECK(p > 0.0);
                         }

@@ -99,7 +99,8 @@ TEST_CASE("ValueIteration equals the dense reference on random models") {
                 CAPTURE(alpha);
                 const auto T = t::denseTransitions(m.S, m.A, m.counts, alpha);
                 const t::DenseResult ref = t::denseValueIteration(T, m.R, 0.9, 1e-6, 100000);
-                ValueIteration vi(LaplaceModel(m.S, m.A, m.counts, alpha), m.R, {0.9, 1e-6, 100000});
+                ValueIteration vi(
+                    LaplaceModel(m.S, m.A, m.counts, alpha), m.R, {0.9, 1e-6, 100000});
                 REQUIRE(vi.solve());
                 CHECK(vi.sweeps() == ref.sweeps);
                 CHECK((vi.values() - ref.V).cwiseAbs().maxCoeff() <= 1e-9);

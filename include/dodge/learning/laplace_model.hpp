@@ -51,7 +51,9 @@ public:
             using reference = Successor;
 
             Iterator() = default;
-            Successor operator*() const { return {m_->cols_[k_], m_->counts_[k_], m_->weights_[k_] + base_}; }
+            Successor operator*() const {
+                return {m_->cols_[k_], m_->counts_[k_], m_->weights_[k_] + base_};
+            }
             Iterator& operator++() {
                 ++k_;
                 return *this;
@@ -65,7 +67,8 @@ public:
 
         private:
             friend class SuccessorRange;
-            Iterator(const LaplaceModel* m, std::size_t k, double base) : m_(m), k_(k), base_(base) {}
+            Iterator(const LaplaceModel* m, std::size_t k, double base)
+                : m_(m), k_(k), base_(base) {}
             const LaplaceModel* m_ = nullptr;
             std::size_t k_ = 0;
             double base_ = 0.0;
@@ -92,7 +95,10 @@ public:
      * From a list of counts (any order; repeats add up; zero counts are dropped). S < 2^32,
      * every index in range, every n >= 0 and finite, alpha >= 0.
      */
-    LaplaceModel(std::size_t S, std::size_t A, std::span<const TransitionCount> counts, double alpha);
+    LaplaceModel(std::size_t S,
+                 std::size_t A,
+                 std::span<const TransitionCount> counts,
+                 double alpha);
 
     std::size_t stateCount() const { return S_; }
     std::size_t actionCount() const { return A_; }

@@ -17,9 +17,7 @@ using Policy = std::vector<std::size_t>;
 Policy greedyPolicy(const StateActionMatrix& Q);
 
 /** Q(s, a) = R(s, a) + gamma * sum_s1 T(s, a, s1) V(s1), in O(nnz + S * A). */
-StateActionMatrix bellmanQ(const LaplaceModel& model,
-                           const Rewards& R,
-                           double gamma,
-                           const Eigen::VectorXd& V);
+StateActionMatrix
+bellmanQ(const LaplaceModel& model, const Rewards& R, double gamma, const Eigen::VectorXd& V);
 
 } // namespace dodge::learning

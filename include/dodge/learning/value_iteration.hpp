@@ -25,7 +25,7 @@ struct ValueIterationSettings {
  *
  * This is the reference path, the one the CLI's `mdp solve` runs and the debug pane steps
  * (step() is one sweep, so a pane can show V_t, Q and the residual as they evolve). For play,
- * solvePolicy() (policy_solver.hpp) is faster: Gauss-Seidel, warm-started, span stopping rule.
+ * solvePolicy() (policy_solver.hpp) is faster: warm-started, with the span stopping rule.
  *
  * Owns its model and rewards (moved or copied in), so nothing dangles after a re-solve.
  * One sweep costs O(nnz + S * A). Before the first sweep: V = 0, Q = 0, policy 0 everywhere,
