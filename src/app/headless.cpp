@@ -41,8 +41,8 @@ void applyScriptDefaults(const control::ScriptDirectives& d, GameOptions& o) {
         o.game.seed = fromScript.seed;
     }
     if (!given(o.arenaOpt)) {
-        o.game.width = fromScript.width;
-        o.game.height = fromScript.height;
+        // finalize() reads the size from the flag's text, so the script's size goes there.
+        o.arena = std::to_string(fromScript.width) + "x" + std::to_string(fromScript.height);
     }
     if (!given(o.obstaclesOpt)) {
         o.game.obstacles = fromScript.obstacles;

@@ -2,6 +2,7 @@
 #include "dodge/app/options.hpp"
 
 #include "dodge/agent/zones.hpp"
+#include "dodge/core/limits.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -131,9 +132,11 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
 
 std::optional<std::string> finalize(GameOptions& o) {
     const auto size = parseSize(o.arena);
-    if (!size || size->first < 8 || size->second < 6 || size->first > 200 || size->second > 200) {
-        return fmt::format("--arena: expected WxH with W in 8..200 and H in 6..200, got '{}'",
-                           o.arena);
+    if (!size || size->first < core::kMinArenaWidth || size->second < core::kMinArenaHeight ||
+        size->first > core::kMaxArenaSide || size->second > core::kMaxArenaSide) {
+        return fmt::format("--arena: expected WxH with W in {}..{} and H in {}..{}, got '{}'",
+                           core::kMinArenaWidth, core::kMaxArenaSide, core::kMinArenaHeight,
+                           core::kMaxArenaSide, o.arena);
     }
     o.game.width = size->first;
     o.game.height = size->second;

@@ -98,11 +98,26 @@ core::Command Kiter::decide(const core::World& w, int self) {
     } else if (d < range_ - 2) {
         move = stepAway(w, self, o, rng_);
     } else {
+        // Circle: step sideways to the opponent (clockwise until blocked). When the sideways
+        // step would come too close, step back along the main axis instead; when that is walled
+        // off, turn round. When it would go too far, step in.
         const Dir toward = core::dominantDir(p, o);
-        move = clockwise_ ? core::turnRight(toward) : core::turnLeft(toward);
-        if (!core::canMove(w, self, move)) {
+        Dir side = clockwise_ ? core::turnRight(toward) : core::turnLeft(toward);
+        if (!core::canMove(w, self, side)) {
             clockwise_ = !clockwise_;
-            move = core::opposite(move);
+            side = core::opposite(side);
+        }
+        move = side;
+        const int after = core::manhattan(core::stepFrom(p, side), o);
+        if (after < range_ - 1) {
+            if (core::canMove(w, self, core::opposite(toward))) {
+                move = core::opposite(toward);
+            } else {
+                clockwise_ = !clockwise_;
+                move = core::opposite(side);
+            }
+        } else if (after > range_ + 1 && core::canMove(w, self, toward)) {
+            move = toward;
         }
     }
     return withThrow(w, self, guard(w, self, move));

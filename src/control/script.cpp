@@ -242,12 +242,12 @@ struct DirectiveInfo {
 
 constexpr std::array<DirectiveInfo, static_cast<std::size_t>(DirectiveId::Count)> kDirectives{{
     {"seed", "an integer 0..18446744073709551615"},
-    {"arena", "WxH with W in 3..200 and H in 1..200"},
+    {"arena", "WxH with W in 8..200 and H in 6..200"},
     {"obstacles", "an integer 0..10000"},
     {"ticks", "an integer 1..2147483647"},
     {"cooldown", "an integer 0..1000000 (ticks)"},
     {"ball-speed", "an integer 1..200 (cells per tick)"},
-    {"max-balls", "an integer 1..100"},
+    {"max-balls", "an integer 1..7"},
     {"score-limit", "an integer 0..1000000 (0 = none)"},
     {"time-limit", "an integer 0..2147483647 (ticks, 0 = none)"},
     {"tps", "a number greater than 0 and at most 1000"},

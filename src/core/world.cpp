@@ -1,6 +1,8 @@
 // The tick rule: movement, ball flight, hits, throws, match clock.
 #include "dodge/core/world.hpp"
 
+#include <algorithm>
+
 namespace dodge::core {
 
 namespace {
@@ -64,6 +66,11 @@ Vec2 spawnPoint(const Arena& arena, int who) {
 World makeWorld(const GameConfig& config) {
     World w;
     w.config = config;
+    // Inputs are validated where they enter (flags, scripts, saves); clamp here so the fixed
+    // event arrays can never overflow whatever a caller passes.
+    if (w.config.maxBallsPerSide > kMaxBallsPerSide) {
+        w.config.maxBallsPerSide = kMaxBallsPerSide;
+    }
     w.arena = Arena(config.width, config.height);
     Rng layout(deriveSeed(config.seed, kArenaStream));
     placeObstacles(w.arena, config.obstacles, layout);
@@ -147,7 +154,7 @@ TickEvents step(World& w, const std::array<Command, 2>& cmd) {
         for (const Ball& b : w.balls) {
             inFlight += b.owner == static_cast<int>(i) ? 1 : 0;
         }
-        if (inFlight >= w.config.maxBallsPerSide) {
+        if (inFlight >= std::min(w.config.maxBallsPerSide, kMaxBallsPerSide)) {
             continue;
         }
         c.cooldown = w.config.throwCooldown;

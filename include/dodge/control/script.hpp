@@ -2,6 +2,7 @@
 #pragma once
 
 #include "dodge/core/command.hpp"
+#include "dodge/core/limits.hpp"
 #include "dodge/core/geometry.hpp"
 #include "dodge/core/world.hpp"
 
@@ -23,13 +24,13 @@ inline constexpr std::int64_t kMaxRepeat = 10'000'000;
 /** Longest line in bytes, line terminator excluded. */
 inline constexpr std::size_t kMaxLineBytes = 4096;
 /** Directive limits (`@arena WxH`, ...), shared with the command line so both refuse alike. */
-inline constexpr int kMinArenaWidth = 3;
-inline constexpr int kMinArenaHeight = 1;
+inline constexpr int kMinArenaWidth = core::kMinArenaWidth;
+inline constexpr int kMinArenaHeight = core::kMinArenaHeight;
 inline constexpr int kMaxArenaSide = 200;
 inline constexpr int kMaxObstacles = 10'000;
 inline constexpr int kMaxCooldown = 1'000'000;
 inline constexpr int kMaxBallSpeed = 200;
-inline constexpr int kMaxBallsLimit = 100;
+inline constexpr int kMaxBallsLimit = core::kMaxBallsPerSide;
 inline constexpr int kMaxScoreLimit = 1'000'000;
 inline constexpr double kMaxTps = 1000.0;
 

@@ -4,6 +4,7 @@
 #include "dodge/core/arena.hpp"
 #include "dodge/core/command.hpp"
 #include "dodge/core/geometry.hpp"
+#include "dodge/core/limits.hpp"
 #include "dodge/core/rng.hpp"
 
 #include <array>
@@ -25,7 +26,7 @@ struct GameConfig {
     std::uint64_t seed = 1;
     int ballSpeed = 2;        ///< cells per tick (a character walks 1)
     int throwCooldown = 8;    ///< ticks between two throws of one character
-    int maxBallsPerSide = 3;  ///< live balls one character may have in flight
+    int maxBallsPerSide = 3;  ///< live balls one character may have in flight (<= kMaxBallsPerSide)
     int scoreLimit = 10;      ///< a match ends when one side reaches it (0 = no limit)
     int timeLimit = 1800;     ///< ticks per match (0 = no limit); 1800 = 3 minutes at 10 tps
     friend bool operator==(const GameConfig&, const GameConfig&) = default;
@@ -62,7 +63,8 @@ struct TickEvents {
     std::array<bool, 2> moved{};      ///< the character changed cell
     std::array<bool, 2> threw{};      ///< a ball was thrown
     std::array<int, 2> hitsTaken{};   ///< balls that hit this character this tick
-    std::array<BallEnd, 16> ended{};  ///< balls whose flight ended this tick
+    /** Balls whose flight ended this tick: at most every live ball, so 2 * kMaxBallsPerSide. */
+    std::array<BallEnd, 2 * kMaxBallsPerSide> ended{};
     int endedCount = 0;
     bool matchOver = false;
     int winner = -1;  ///< when matchOver: kPlayer, kNpc, or -1 for a draw
