@@ -37,13 +37,29 @@ constexpr std::array<std::pair<std::string_view, Source>, 3> kSources{
     {{"own", Source::Own}, {"human", Source::Human}, {"both", Source::Both}}};
 } // namespace
 
-std::string_view modeName(Mode m) { return nameOf(kModes, m); }
-std::optional<Mode> parseMode(std::string_view s) { return lookup(kModes, s); }
-std::string_view stateKindName(StateKind k) { return nameOf(kKinds, k); }
-std::optional<StateKind> parseStateKind(std::string_view s) { return lookup(kKinds, s); }
-std::string_view recordRuleName(RecordRule r) { return nameOf(kRules, r); }
-std::optional<RecordRule> parseRecordRule(std::string_view s) { return lookup(kRules, s); }
-std::string_view sourceName(Source s) { return nameOf(kSources, s); }
-std::optional<Source> parseSource(std::string_view s) { return lookup(kSources, s); }
+std::string_view modeName(Mode m) {
+    return nameOf(kModes, m);
+}
+std::optional<Mode> parseMode(std::string_view s) {
+    return lookup(kModes, s);
+}
+std::string_view stateKindName(StateKind k) {
+    return nameOf(kKinds, k);
+}
+std::optional<StateKind> parseStateKind(std::string_view s) {
+    return lookup(kKinds, s);
+}
+std::string_view recordRuleName(RecordRule r) {
+    return nameOf(kRules, r);
+}
+std::optional<RecordRule> parseRecordRule(std::string_view s) {
+    return lookup(kRules, s);
+}
+std::string_view sourceName(Source s) {
+    return nameOf(kSources, s);
+}
+std::optional<Source> parseSource(std::string_view s) {
+    return lookup(kSources, s);
+}
 
 } // namespace dodge::agent

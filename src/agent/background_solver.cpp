@@ -46,7 +46,7 @@ bool BackgroundSolver::submit(bool solve, std::int64_t tick) {
     {
         std::lock_guard lock(mutex_);
         if (inbox_.empty()) {
-            inbox_.swap(journal_);  // O(1); the emptied inbox keeps its capacity for the next
+            inbox_.swap(journal_); // O(1); the emptied inbox keeps its capacity for the next
         } else {
             inbox_.insert(inbox_.end(), journal_.begin(), journal_.end());
             journal_.clear();
@@ -125,8 +125,12 @@ void BackgroundSolver::run() {
         std::array<std::optional<SolvedPolicy>, 2> result;
         for (std::size_t i = 0; i < levels_.size(); ++i) {
             Level& l = levels_[i];
-            result[i] = solveExperience(l.experience, l.humanActions, config_, true,
-                                        l.warm.size() > 0 ? &l.warm : nullptr, tick);
+            result[i] = solveExperience(l.experience,
+                                        l.humanActions,
+                                        config_,
+                                        true,
+                                        l.warm.size() > 0 ? &l.warm : nullptr,
+                                        tick);
             l.warm = result[i]->values;
         }
         std::lock_guard lock(mutex_);

@@ -11,7 +11,9 @@
 namespace dodge::agent {
 
 namespace {
-int band(int distance) { return distance < 4 ? 0 : (distance <= 9 ? 1 : 2); }
+int band(int distance) {
+    return distance < 4 ? 0 : (distance <= 9 ? 1 : 2);
+}
 } // namespace
 
 int EgoEncoder::compose(const Features& f) const {
@@ -74,7 +76,9 @@ EgoEncoder::Features EgoEncoder::features(const core::World& w, int self) const 
     return f;
 }
 
-int EgoEncoder::encode(const core::World& w, int self) const { return compose(features(w, self)); }
+int EgoEncoder::encode(const core::World& w, int self) const {
+    return compose(features(w, self));
+}
 
 std::string EgoEncoder::describe(int s) const {
     const Features f = decode(s);
@@ -84,8 +88,9 @@ std::string EgoEncoder::describe(int s) const {
     } else if (f.ball == 1) {
         out = "hit";
     } else {
-        out = std::string("ball flying ") + static_cast<char>(std::toupper(core::dirLetter(f.ballDir))) +
-              ", offset " + std::to_string(f.offset) + ", eta " + std::to_string(f.eta);
+        out = std::string("ball flying ") +
+              static_cast<char>(std::toupper(core::dirLetter(f.ballDir))) + ", offset " +
+              std::to_string(f.offset) + ", eta " + std::to_string(f.eta);
     }
     out += ", blocked ";
     for (core::Dir d : core::kDirs) {
@@ -111,7 +116,7 @@ double EgoEncoder::reward(const core::World& after, int self, const RewardWeight
     if (f.ball == 1) {
         r -= w.hit;
     } else if (f.ball >= 2 && f.offset == 0) {
-        r -= w.near;  // a ball on my line, coming at me
+        r -= w.near; // a ball on my line, coming at me
     }
     if (withOpponent_) {
         const auto& me = after.chars[static_cast<std::size_t>(self)];

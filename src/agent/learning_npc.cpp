@@ -13,11 +13,11 @@ using core::Dir;
 LearningNpc::LearningNpc(const AgentConfig& config, const core::Arena& arena, std::uint64_t seed)
     : config_(std::make_unique<AgentConfig>(config)),
       fsm_(core::deriveSeed(seed, 0xf5), config.fsm), rng_(core::deriveSeed(seed, 0x1ea)) {
-    zone_ = std::make_unique<MdpLevel>(std::make_unique<PaperEncoder>(arena, config.zones),
-                                       config.zoneRecord, *config_);
+    zone_ = std::make_unique<MdpLevel>(
+        std::make_unique<PaperEncoder>(arena, config.zones), config.zoneRecord, *config_);
     if (config.state == StateKind::Ego) {
-        ego_ = std::make_unique<MdpLevel>(std::make_unique<EgoEncoder>(config.egoOpponent),
-                                          config.egoRecord, *config_);
+        ego_ = std::make_unique<MdpLevel>(
+            std::make_unique<EgoEncoder>(config.egoOpponent), config.egoRecord, *config_);
     }
     if (config.halfLife > 0) {
         decayPerTick_ = std::pow(0.5, 1.0 / config.halfLife);
@@ -69,7 +69,8 @@ void LearningNpc::beginTick(const core::World& world) {
     }
 }
 
-void LearningNpc::endTick(const core::World& world, const std::array<core::Command, 2>& commands,
+void LearningNpc::endTick(const core::World& world,
+                          const std::array<core::Command, 2>& commands,
                           const core::TickEvents& events) {
     const std::array<Dir, 2> moves{commands[0].move, commands[1].move};
     const Source src = config_->source;
@@ -95,7 +96,7 @@ int LearningNpc::pickGoal(const core::World& world, int self) {
     const Dir a = zone_->act(s, config_->fallback);
     const int here = zoneEncoder().zones().zoneOf(world.chars[static_cast<std::size_t>(self)].pos);
     if (a == Dir::None) {
-        return -1;  // not confident here: let the FSM choose
+        return -1; // not confident here: let the FSM choose
     }
     const int next = zoneEncoder().zones().neighbour(here, a);
     return next < 0 ? here : next;

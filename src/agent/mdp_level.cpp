@@ -8,7 +8,8 @@
 
 namespace dodge::agent {
 
-MdpLevel::MdpLevel(std::unique_ptr<StateEncoder> encoder, RecordRule rule,
+MdpLevel::MdpLevel(std::unique_ptr<StateEncoder> encoder,
+                   RecordRule rule,
                    const AgentConfig& config)
     : encoder_(std::move(encoder)), rule_(rule), config_(&config),
       experience_(static_cast<std::size_t>(encoder_->numStates()), kActions),
@@ -17,8 +18,10 @@ MdpLevel::MdpLevel(std::unique_ptr<StateEncoder> encoder, RecordRule rule,
 
 void MdpLevel::record(int s, int a, int s1, double reward) {
     divergence_.beforeRecord(experience_, static_cast<std::size_t>(s), static_cast<std::size_t>(a));
-    experience_.record(static_cast<std::size_t>(s), static_cast<std::size_t>(a),
-                       static_cast<std::size_t>(s1), reward);
+    experience_.record(static_cast<std::size_t>(s),
+                       static_cast<std::size_t>(a),
+                       static_cast<std::size_t>(s1),
+                       reward);
     journal(JournalEntry::Kind::Transition, s, a, s1, reward);
 }
 
@@ -31,7 +34,8 @@ void MdpLevel::beginTick(const core::World& world) {
     before_[1] = encoder_->encode(world, core::kNpc);
 }
 
-void MdpLevel::endTick(const core::World& world, const std::array<core::Dir, 2>& moves,
+void MdpLevel::endTick(const core::World& world,
+                       const std::array<core::Dir, 2>& moves,
                        const std::array<bool, 2>& observeSide) {
     for (int side = 0; side < 2; ++side) {
         const auto i = static_cast<std::size_t>(side);
@@ -77,12 +81,15 @@ void MdpLevel::breakSegments() {
 }
 
 learning::Rewards MdpLevel::solverRewards() const {
-    return learning::buildRewards(experience_, config_->imitation,
+    return learning::buildRewards(experience_,
+                                  config_->imitation,
                                   config_->imitation != 0.0 ? humanActions_
                                                             : learning::StateActionMatrix());
 }
 
-learning::LaplaceModel MdpLevel::model() const { return {experience_, alpha()}; }
+learning::LaplaceModel MdpLevel::model() const {
+    return {experience_, alpha()};
+}
 
 learning::ValueIterationSettings MdpLevel::solverSettings() const {
     learning::ValueIterationSettings s;
@@ -98,14 +105,17 @@ void MdpLevel::solve(std::int64_t tick) {
 
 SolvedPolicy solveExperience(const learning::Experience& experience,
                              const learning::StateActionMatrix& humanActions,
-                             const AgentConfig& config, bool fast, const Eigen::VectorXd* warm,
+                             const AgentConfig& config,
+                             bool fast,
+                             const Eigen::VectorXd* warm,
                              std::int64_t tick) {
     const auto S = static_cast<int>(experience.stateCount());
     const double alpha = config.alpha ? *config.alpha : 1.0 / S;
     const auto t0 = std::chrono::steady_clock::now();
     learning::LaplaceModel model(experience, alpha);
     learning::Rewards R = learning::buildRewards(
-        experience, config.imitation,
+        experience,
+        config.imitation,
         config.imitation != 0.0 ? humanActions : learning::StateActionMatrix());
     SolvedPolicy p;
     if (fast) {
@@ -142,17 +152,20 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
                 experience.visits(static_cast<std::size_t>(st), static_cast<std::size_t>(a));
         }
     }
-    p.solveMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                    .count();
+    p.solveMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     p.observationsAtSolve = experience.recordCount();
     p.tickAtSolve = tick;
     return p;
 }
 
-void applyJournal(const JournalEntry& e, learning::Experience& experience,
+void applyJournal(const JournalEntry& e,
+                  learning::Experience& experience,
                   learning::StateActionMatrix& humanActions) {
     switch (e.kind) {
-    case JournalEntry::Kind::Transition: experience.record(e.s, e.a, e.s1, e.value); break;
+    case JournalEntry::Kind::Transition:
+        experience.record(e.s, e.a, e.s1, e.value);
+        break;
     case JournalEntry::Kind::HumanAction:
         humanActions(static_cast<Eigen::Index>(e.s), static_cast<Eigen::Index>(e.a)) += e.value;
         break;

@@ -5,8 +5,7 @@
 
 namespace dodge::agent {
 
-ModelDivergence::ModelDivergence(std::size_t S, std::size_t A)
-    : S_(S), A_(A), slot_(S * A, -1) {}
+ModelDivergence::ModelDivergence(std::size_t S, std::size_t A) : S_(S), A_(A), slot_(S * A, -1) {}
 
 void ModelDivergence::beforeRecord(const learning::Experience& e, std::size_t s, std::size_t a) {
     const std::size_t row = s * A_ + a;

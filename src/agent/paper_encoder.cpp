@@ -24,8 +24,8 @@ int PaperEncoder::encode(const core::World& w, int self) const {
 
 std::string PaperEncoder::describe(int s) const {
     const Features f = decode(s);
-    return "self z" + std::to_string(f.selfZone) + ", opponent z" +
-           std::to_string(f.opponentZone) + (f.threat ? ", ball near" : ", no ball near");
+    return "self z" + std::to_string(f.selfZone) + ", opponent z" + std::to_string(f.opponentZone) +
+           (f.threat ? ", ball near" : ", no ball near");
 }
 
 double PaperEncoder::reward(const core::World& after, int self, const RewardWeights& w) const {

@@ -3,8 +3,12 @@
 
 namespace dodge::agent {
 
-PlayStats play(core::World& world, control::Controller& player, control::Controller& npc,
-               LearningNpc* learner, std::int64_t ticks, const TickObserver& observer) {
+PlayStats play(core::World& world,
+               control::Controller& player,
+               control::Controller& npc,
+               LearningNpc* learner,
+               std::int64_t ticks,
+               const TickObserver& observer) {
     PlayStats stats;
     for (std::int64_t t = 0; t < ticks; ++t) {
         if (world.matchOver) {

@@ -10,11 +10,10 @@ namespace dodge::agent {
 ZoneGrid::ZoneGrid(const core::Arena& arena, int G)
     : G_(G), width_(arena.width()), height_(arena.height()) {
     if (G < 2 || G > maxZones(arena.width(), arena.height())) {
-        throw std::invalid_argument("zones: G must be in [2, " +
-                                    std::to_string(maxZones(arena.width(), arena.height())) +
-                                    "] for a " + std::to_string(arena.width()) + "x" +
-                                    std::to_string(arena.height()) + " arena, got " +
-                                    std::to_string(G));
+        throw std::invalid_argument(
+            "zones: G must be in [2, " + std::to_string(maxZones(arena.width(), arena.height())) +
+            "] for a " + std::to_string(arena.width()) + "x" + std::to_string(arena.height()) +
+            " arena, got " + std::to_string(G));
     }
     targets_.resize(static_cast<std::size_t>(count()));
     std::vector<int> best(static_cast<std::size_t>(count()), 1 << 30);

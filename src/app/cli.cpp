@@ -50,7 +50,7 @@ int play(GameOptions& o, const std::string& color, bool ascii, const std::string
     PlayOptions po;
     po.tps = o.tps;
     po.ascii = ascii;
-    po.color = color == "always" ? ColorMode::Always
+    po.color = color == "always"  ? ColorMode::Always
                : color == "never" ? ColorMode::Never
                                   : ColorMode::Auto;
     const int code = runInteractive(session, po);
@@ -79,9 +79,11 @@ int runCli(int argc, char** argv) {
     bool ascii = false;
     app.add_flag("--headless", headless, "Run without a screen, as fast as possible; print JSON");
     app.add_option("--script", h.script, "Script of per-tick commands (- for stdin); see README");
-    ticksOpt = app.add_option("--ticks", ticks, "Headless: run this many ticks (default: one match)")
-                   ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
-    app.add_option("--player", h.player,
+    ticksOpt =
+        app.add_option("--ticks", ticks, "Headless: run this many ticks (default: one match)")
+            ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
+    app.add_option("--player",
+                   h.player,
                    "Headless: a bot plays the player: sidestepper, kiter, charger, random")
         ->check(CLI::IsMember({"sidestepper", "kiter", "charger", "random"}));
     app.add_option("--record", h.record, "Write this session's commands as a replayable script");

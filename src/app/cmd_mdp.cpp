@@ -8,7 +8,8 @@
 namespace dodge::app {
 
 void addMdpCommands(CLI::App& root, CommandContext& ctx) {
-    CLI::App* mdp = root.add_subcommand("mdp", "Work with MDP model files (dodgeball-mdp 1 format)");
+    CLI::App* mdp =
+        root.add_subcommand("mdp", "Work with MDP model files (dodgeball-mdp 1 format)");
     mdp->require_subcommand(1);
     auto opts = std::make_shared<MdpSolveOptions>();
     auto gamma = std::make_shared<double>(0.95);

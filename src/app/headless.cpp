@@ -109,7 +109,7 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
         ticks = *script->directives().ticks;
     }
     if (!ticks && script && script->hasNpc()) {
-        ticks = script->tickCount();  // a recording replays exactly as long as it was recorded
+        ticks = script->tickCount(); // a recording replays exactly as long as it was recorded
     }
 
     core::World world = core::makeWorld(o.game);
@@ -152,7 +152,7 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
     for (; t < limit; ++t) {
         if (world.matchOver) {
             if (!ticks) {
-                break;  // no --ticks: the run is one match
+                break; // no --ticks: the run is one match
             }
             core::startNextMatch(world);
             player->reset();
@@ -196,7 +196,9 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
     j["matches_finished"] = matches;
     j["match"] = world.match;
     j["match_over"] = world.matchOver;
-    j["winner"] = world.winner == core::kPlayer ? "player" : world.winner == core::kNpc ? "npc" : "none";
+    j["winner"] = world.winner == core::kPlayer ? "player"
+                  : world.winner == core::kNpc  ? "npc"
+                                                : "none";
     j["score"] = {{"player", world.chars[0].score}, {"npc", world.chars[1].score}};
     j["thrown"] = {{"player", thrown[0]}, {"npc", thrown[1]}};
     j["hits"] = {{"player", hits[1]}, {"npc", hits[0]}};

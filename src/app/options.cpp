@@ -33,10 +33,11 @@ void addGameFlags(CLI::App& app, GameOptions& o) {
                      ->capture_default_str();
     o.seedOpt = app.add_option("--seed", g.seed, "Random seed (layout, FSM, learner)")
                     ->capture_default_str();
-    o.obstaclesOpt =
-        app.add_option("--obstacles", g.obstacles, "Obstacle blocks placed from the seed (0 = none)")
-            ->check(CLI::Range(0, 200))
-            ->capture_default_str();
+    o.obstaclesOpt = app.add_option("--obstacles",
+                                    g.obstacles,
+                                    "Obstacle blocks placed from the seed (0 = none)")
+                         ->check(CLI::Range(0, 200))
+                         ->capture_default_str();
     o.cooldownOpt = app.add_option("--cooldown", g.throwCooldown, "Ticks between two throws")
                         ->check(CLI::Range(1, 1000))
                         ->capture_default_str();
@@ -47,10 +48,9 @@ void addGameFlags(CLI::App& app, GameOptions& o) {
         app.add_option("--score-limit", g.scoreLimit, "Hits that win a match (0 = no limit)")
             ->check(CLI::Range(0, 1000000))
             ->capture_default_str();
-    o.timeLimitOpt =
-        app.add_option("--time-limit", g.timeLimit, "Ticks per match (0 = no limit)")
-            ->check(CLI::Range(0, 1000000000))
-            ->capture_default_str();
+    o.timeLimitOpt = app.add_option("--time-limit", g.timeLimit, "Ticks per match (0 = no limit)")
+                         ->check(CLI::Range(0, 1000000000))
+                         ->capture_default_str();
     o.tpsOpt = app.add_option("--tps", o.tps, "Ticks per second")
                    ->check(CLI::Range(1.0, 1000.0))
                    ->capture_default_str();
@@ -67,12 +67,13 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
     app.add_option("--mode", o.modeName, "NPC mode once a policy exists: fsm, mdp, mdp-fsm, hybrid")
         ->check(CLI::IsMember({"fsm", "mdp", "mdp-fsm", "hybrid"}))
         ->capture_default_str();
-    app.add_option("--train-ticks", o.trainTicks,
+    app.add_option("--train-ticks",
+                   o.trainTicks,
                    "Ticks of FSM training before the policy is computed (0 = only by key)")
         ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40))
         ->capture_default_str();
-    app.add_option("--alpha", o.alpha,
-                   "Laplace prior per successor: a number >= 0, or auto = 1/|S|")
+    app.add_option(
+           "--alpha", o.alpha, "Laplace prior per successor: a number >= 0, or auto = 1/|S|")
         ->capture_default_str();
     app.add_option("--gamma", a.gamma, "Discount factor in (0, 1]")
         ->check(CLI::Range(1e-9, 1.0))
@@ -80,25 +81,29 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
     app.add_option("--epsilon", a.epsilon, "Value iteration stops when the max change <= epsilon")
         ->check(CLI::Range(1e-15, 1.0))
         ->capture_default_str();
-    app.add_option("--imitation", a.imitation,
+    app.add_option("--imitation",
+                   a.imitation,
                    "lambda: R'(s,a) = R(s,a) + lambda * log pi_human(a|s) (0 = the paper)")
         ->check(CLI::Range(0.0, 100.0))
         ->capture_default_str();
     app.add_option("--half-life", a.halfLife, "Fade old observations, half-life in ticks (0 = off)")
         ->check(CLI::Range(0.0, 1e12))
         ->capture_default_str();
-    app.add_option("--observe", o.observe,
+    app.add_option("--observe",
+                   o.observe,
                    "Observation source: own (NPC's moves), human (role-swapped), both")
         ->check(CLI::IsMember({"own", "human", "both"}))
         ->capture_default_str();
-    app.add_option("--record-rule", o.zoneRecord,
+    app.add_option("--record-rule",
+                   o.zoneRecord,
                    "When the zone level records a transition: change (state changed) or tick")
         ->check(CLI::IsMember({"change", "tick"}))
         ->capture_default_str();
     app.add_option("--ego-record-rule", o.egoRecord, "Same for the egocentric level")
         ->check(CLI::IsMember({"change", "tick"}))
         ->capture_default_str();
-    app.add_flag("--no-fallback", o.noFallback,
+    app.add_flag("--no-fallback",
+                 o.noFallback,
                  "Never fall back to the FSM in barely-seen states (the paper's pure conditions)");
     app.add_option("--confidence", a.confidence, "Visits before a state's policy is trusted")
         ->check(CLI::Range(0, 1000000))
@@ -109,17 +114,21 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
     app.add_option("--mdp-share", a.mdpShare, "hybrid: share of ticks the MDP steers")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
-    app.add_option("--mistakes", a.mistakes,
+    app.add_option("--mistakes",
+                   a.mistakes,
                    "Difficulty: share of the learned NPC's moves replaced by random ones")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
-    app.add_flag("--ego-opponent", a.egoOpponent,
+    app.add_flag("--ego-opponent",
+                 a.egoOpponent,
                  "Add the opponent's direction and distance band to the ego state (9600 states)");
-    app.add_option("--kl-threshold", o.klThreshold,
+    app.add_option("--kl-threshold",
+                   o.klThreshold,
                    "Play: re-solve in the background when the model's divergence D reaches this")
         ->check(CLI::Range(0.0, 1e9))
         ->capture_default_str();
-    app.add_option("--min-solve-interval", o.minSolveInterval,
+    app.add_option("--min-solve-interval",
+                   o.minSolveInterval,
                    "Play: ticks between two background re-solves")
         ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40))
         ->capture_default_str();
@@ -135,8 +144,11 @@ std::optional<std::string> finalize(GameOptions& o) {
     if (!size || size->first < core::kMinArenaWidth || size->second < core::kMinArenaHeight ||
         size->first > core::kMaxArenaSide || size->second > core::kMaxArenaSide) {
         return fmt::format("--arena: expected WxH with W in {}..{} and H in {}..{}, got '{}'",
-                           core::kMinArenaWidth, core::kMaxArenaSide, core::kMinArenaHeight,
-                           core::kMaxArenaSide, o.arena);
+                           core::kMinArenaWidth,
+                           core::kMaxArenaSide,
+                           core::kMinArenaHeight,
+                           core::kMaxArenaSide,
+                           o.arena);
     }
     o.game.width = size->first;
     o.game.height = size->second;
@@ -160,7 +172,10 @@ std::optional<std::string> finalize(GameOptions& o) {
     const int maxG = agent::ZoneGrid::maxZones(o.game.width, o.game.height);
     if (o.agent.zones > maxG) {
         return fmt::format("--zones: {} zones per side do not fit a {}x{} arena (at most {})",
-                           o.agent.zones, o.game.width, o.game.height, maxG);
+                           o.agent.zones,
+                           o.game.width,
+                           o.game.height,
+                           maxG);
     }
     return std::nullopt;
 }

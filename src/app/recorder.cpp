@@ -8,8 +8,10 @@
 
 namespace dodge::app {
 
-std::unique_ptr<Recorder> Recorder::open(const std::string& path, const core::GameConfig& config,
-                                         std::optional<double> tps, std::string& error) {
+std::unique_ptr<Recorder> Recorder::open(const std::string& path,
+                                         const core::GameConfig& config,
+                                         std::optional<double> tps,
+                                         std::string& error) {
     std::unique_ptr<Recorder> r(new Recorder());
     r->out_.open(path, std::ios::out | std::ios::trunc);
     if (!r->out_) {

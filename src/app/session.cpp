@@ -9,14 +9,13 @@
 
 namespace dodge::app {
 
-Session::Session(Options options)
-    : Session(options, nullptr) {}
+Session::Session(Options options) : Session(options, nullptr) {}
 
 Session::Session(Options options, std::unique_ptr<agent::LearningNpc> npc)
     : options_(std::move(options)), world_(core::makeWorld(options_.game)), npc_(std::move(npc)) {
     if (!npc_) {
-        npc_ = std::make_unique<agent::LearningNpc>(options_.agent, world_.arena,
-                                                    options_.game.seed);
+        npc_ =
+            std::make_unique<agent::LearningNpc>(options_.agent, world_.arena, options_.game.seed);
     }
     npc_->setMode(options_.mode);
     if (options_.background) {
@@ -31,7 +30,7 @@ core::TickEvents Session::tick() {
         return {};
     }
     if (solver_ && solver_->install()) {
-        lastSolveTick_ = world_.tick;  // a finished background solve, swapped in between ticks
+        lastSolveTick_ = world_.tick; // a finished background solve, swapped in between ticks
     }
     const std::array<core::Command, 2> cmds{keyboard_.decide(world_, core::kPlayer),
                                             npc_->decide(world_, core::kNpc)};
@@ -57,8 +56,8 @@ core::TickEvents Session::tick() {
     if (!npc_->hasPolicy()) {
         if (options_.trainTicks > 0 && npc_->ticksObserved() >= options_.trainTicks) {
             solve();
-            flash_ = fmt::format("policy computed: the NPC now plays {}",
-                                 agent::modeName(npc_->mode()));
+            flash_ =
+                fmt::format("policy computed: the NPC now plays {}", agent::modeName(npc_->mode()));
         }
     } else {
         online();
@@ -82,7 +81,7 @@ void Session::online() {
             lastSubmitTick_ = world_.tick;
             divergence_ = 0;
         } else if (world_.tick % 100 == 0) {
-            solver_->submit(false, world_.tick);  // keep the worker's copy (and the journal) short
+            solver_->submit(false, world_.tick); // keep the worker's copy (and the journal) short
         }
     }
 }
@@ -116,8 +115,8 @@ std::vector<std::string> Session::statusItems() const {
     items.push_back(fmt::format("obs {}", npc_->observations()));
     if (!npc_->hasPolicy()) {
         if (options_.trainTicks > 0) {
-            items.push_back(fmt::format("training {}/{}", npc_->ticksObserved(),
-                                        options_.trainTicks));
+            items.push_back(
+                fmt::format("training {}/{}", npc_->ticksObserved(), options_.trainTicks));
         } else {
             items.push_back("no policy yet: press c");
         }
@@ -126,7 +125,9 @@ std::vector<std::string> Session::statusItems() const {
             static_cast<double>(world_.tick - lastSolveTick_) / std::max(1.0, options_.tps);
         items.push_back(fmt::format("policy {:.0f}s old", ageSeconds));
         if (solver_) {
-            items.push_back(fmt::format("D {:.3f}/{:.3f}{}", divergence_, options_.klThreshold,
+            items.push_back(fmt::format("D {:.3f}/{:.3f}{}",
+                                        divergence_,
+                                        options_.klThreshold,
                                         solver_->solving() ? " solving" : ""));
         }
     }
@@ -152,10 +153,14 @@ std::optional<std::string> Session::handleKey(int key) {
         return fmt::format("mode {}", agent::modeName(m));
     };
     switch (key) {
-    case '1': return setMode(agent::Mode::Fsm);
-    case '2': return setMode(agent::Mode::Mdp);
-    case '3': return setMode(agent::Mode::MdpFsm);
-    case '4': return setMode(agent::Mode::Hybrid);
+    case '1':
+        return setMode(agent::Mode::Fsm);
+    case '2':
+        return setMode(agent::Mode::Mdp);
+    case '3':
+        return setMode(agent::Mode::MdpFsm);
+    case '4':
+        return setMode(agent::Mode::Hybrid);
     case 'm': {
         const int next = (static_cast<int>(npc_->mode()) + 1) % 4;
         return setMode(static_cast<agent::Mode>(next));
@@ -171,10 +176,10 @@ std::optional<std::string> Session::handleKey(int key) {
     case '-': {
         double& m = npc_->mutableConfig().mistakes;
         m = std::clamp(m + (key == '+' ? 0.05 : -0.05), 0.0, 1.0);
-        return fmt::format("NPC mistakes {:.0f}% ({})", m * 100,
-                           key == '+' ? "easier" : "harder");
+        return fmt::format("NPC mistakes {:.0f}% ({})", m * 100, key == '+' ? "easier" : "harder");
     }
-    default: return std::nullopt;
+    default:
+        return std::nullopt;
     }
 }
 
@@ -202,6 +207,8 @@ OnlineStatus Session::onlineStatus() const {
     return st;
 }
 
-bool Session::unsavedLearning() const { return unsavedTicks_ > 0 && npc_->observations() > 0; }
+bool Session::unsavedLearning() const {
+    return unsavedTicks_ > 0 && npc_->observations() > 0;
+}
 
 } // namespace dodge::app

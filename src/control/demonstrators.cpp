@@ -46,7 +46,7 @@ Dir guard(const core::World& w, int self, Dir move) {
         return move;
     }
     return core::inBallPath(w, self, me(w, self).pos, kHorizon) ? escape(w, self, Dir::N)
-                                                                 : Dir::None;
+                                                                : Dir::None;
 }
 
 core::Command withThrow(const core::World& w, int self, Dir move) {

@@ -15,11 +15,16 @@ constexpr int kSafeHorizon = 2;
 
 const char* stateName(FsmController::State s) {
     switch (s) {
-    case FsmController::State::Wander: return "wander";
-    case FsmController::State::Approach: return "approach";
-    case FsmController::State::Retreat: return "retreat";
-    case FsmController::State::Dodge: return "dodge";
-    case FsmController::State::Goal: return "goal";
+    case FsmController::State::Wander:
+        return "wander";
+    case FsmController::State::Approach:
+        return "approach";
+    case FsmController::State::Retreat:
+        return "retreat";
+    case FsmController::State::Dodge:
+        return "dodge";
+    case FsmController::State::Goal:
+        return "goal";
     }
     return "?";
 }

@@ -24,7 +24,8 @@ Command KeyboardController::decide(const core::World& world, int self) {
     c.move = move_;
     if (throw_) {
         // Throw where the character will face after this tick's move.
-        c.throwDir = move_ != Dir::None ? move_ : world.chars[static_cast<std::size_t>(self)].facing;
+        c.throwDir =
+            move_ != Dir::None ? move_ : world.chars[static_cast<std::size_t>(self)].facing;
     }
     clear();
     return c;

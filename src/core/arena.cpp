@@ -56,8 +56,8 @@ void placeObstacles(Arena& arena, int count, Rng& rng) {
             for (int dy = 0; dy < shape.y && ok; ++dy) {
                 for (int dx = 0; dx < shape.x && ok; ++dx) {
                     const Vec2 c{origin.x + dx, origin.y + dy};
-                    ok = arena.free(c) && chebyshev(c, spawns[0]) > 2 &&
-                         chebyshev(c, spawns[1]) > 2;
+                    ok =
+                        arena.free(c) && chebyshev(c, spawns[0]) > 2 && chebyshev(c, spawns[1]) > 2;
                 }
             }
             if (!ok) {

@@ -27,11 +27,24 @@ namespace {
 /** Along-flight distance from ball to the target's line and the perpendicular offset. */
 bool approach(const Ball& b, Vec2 target, int& along, int& offset) {
     switch (b.dir) {
-    case Dir::N: along = b.pos.y - target.y; offset = b.pos.x - target.x; break;
-    case Dir::S: along = target.y - b.pos.y; offset = b.pos.x - target.x; break;
-    case Dir::E: along = target.x - b.pos.x; offset = b.pos.y - target.y; break;
-    case Dir::W: along = b.pos.x - target.x; offset = b.pos.y - target.y; break;
-    case Dir::None: return false;
+    case Dir::N:
+        along = b.pos.y - target.y;
+        offset = b.pos.x - target.x;
+        break;
+    case Dir::S:
+        along = target.y - b.pos.y;
+        offset = b.pos.x - target.x;
+        break;
+    case Dir::E:
+        along = target.x - b.pos.x;
+        offset = b.pos.y - target.y;
+        break;
+    case Dir::W:
+        along = b.pos.x - target.x;
+        offset = b.pos.y - target.y;
+        break;
+    case Dir::None:
+        return false;
     }
     // A ball beside self (along 0, on the next line) still hits a step onto its line.
     return along >= 1 || (along == 0 && offset != 0);
@@ -62,10 +75,10 @@ Threat nearestThreat(const World& w, int self, int window, int lateral) {
         }
         const int eta = along == 0 ? 1 : (along + speed - 1) / speed;
         // Most urgent first: sooner, then closer to self's line, then nearer.
-        const bool better =
-            !best.found || eta < best.eta ||
-            (eta == best.eta && (std::abs(offset) < std::abs(best.offset) ||
-                                 (std::abs(offset) == std::abs(best.offset) && along < best.along)));
+        const bool better = !best.found || eta < best.eta ||
+                            (eta == best.eta &&
+                             (std::abs(offset) < std::abs(best.offset) ||
+                              (std::abs(offset) == std::abs(best.offset) && along < best.along)));
         if (better) {
             best = Threat{true, static_cast<int>(i), b.dir, along, offset, eta};
         }

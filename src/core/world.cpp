@@ -159,8 +159,7 @@ TickEvents step(World& w, const std::array<Command, 2>& cmd) {
         }
         c.cooldown = w.config.throwCooldown;
         ev.threw[i] = true;
-        Ball b{c.pos, d, static_cast<int>(i), w.nextBallId++,
-               manhattan(c.pos, w.chars[1 - i].pos)};
+        Ball b{c.pos, d, static_cast<int>(i), w.nextBallId++, manhattan(c.pos, w.chars[1 - i].pos)};
         bool alive = true;
         for (int s = 0; alive && s < w.config.ballSpeed; ++s) {
             alive = advanceOneCell(w, b, ev);

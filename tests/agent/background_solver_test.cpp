@@ -15,8 +15,11 @@ using namespace dodge;
 
 namespace {
 /** Dense KL(T_now(s,a,.) || T_then(s,a,.)) straight from the definition. */
-double denseKl(const learning::Experience& now, const learning::Experience& then, std::size_t s,
-               std::size_t a, double alpha) {
+double denseKl(const learning::Experience& now,
+               const learning::Experience& then,
+               std::size_t s,
+               std::size_t a,
+               double alpha) {
     const learning::LaplaceModel mNow(now, alpha);
     const learning::LaplaceModel mThen(then, alpha);
     double kl = 0;
@@ -33,8 +36,10 @@ TEST_CASE("divergence: exact against the dense definition, zero when nothing cha
     learning::Experience e(S, 4);
     core::Rng rng(7);
     for (int i = 0; i < 300; ++i) {
-        e.record(static_cast<std::size_t>(rng.below(30)), static_cast<std::size_t>(rng.below(4)),
-                 static_cast<std::size_t>(rng.below(30)), 0.0);
+        e.record(static_cast<std::size_t>(rng.below(30)),
+                 static_cast<std::size_t>(rng.below(4)),
+                 static_cast<std::size_t>(rng.below(30)),
+                 0.0);
     }
     const learning::Experience then = e;
     agent::ModelDivergence d(S, 4);
@@ -73,7 +78,7 @@ TEST_CASE("background solver: the worker's copy follows the journal and its poli
     agent::play(w, player, npc, &npc, 3000);
     REQUIRE(npc.zoneLevel().divergence() > 0);
     REQUIRE(solver.submit(true, w.tick));
-    CHECK(npc.zoneLevel().changedPairs() == 0);  // counted from the submitted model on
+    CHECK(npc.zoneLevel().changedPairs() == 0); // counted from the submitted model on
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (!solver.install() && std::chrono::steady_clock::now() < deadline) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -109,6 +114,6 @@ TEST_CASE("background solver: the worker's copy follows the journal and its poli
                       ref.policy[static_cast<std::size_t>(s)]);
             }
         }
-        CHECK(clear >= 50);  // unvisited states tie on every action; the visited ones count
+        CHECK(clear >= 50); // unvisited states tie on every action; the visited ones count
     }
 }

@@ -45,8 +45,8 @@ TEST_CASE("zones: every cell in exactly one zone, zones differ by at most one ce
 
 TEST_CASE("zones: G out of range is refused with the allowed range") {
     const core::Arena arena(25, 15);
-    CHECK_THROWS_WITH_AS(agent::ZoneGrid(arena, 1), doctest::Contains("[2, 15]"),
-                         std::invalid_argument);
+    CHECK_THROWS_WITH_AS(
+        agent::ZoneGrid(arena, 1), doctest::Contains("[2, 15]"), std::invalid_argument);
     CHECK_THROWS_AS(agent::ZoneGrid(arena, 16), std::invalid_argument);
     CHECK_NOTHROW(agent::ZoneGrid(arena, 15));
 }
@@ -83,7 +83,7 @@ TEST_CASE("encoders are the same function for either self (role swap)") {
     core::World w = openWorld();
     w.chars[0].pos = {5, 7};
     w.chars[1].pos = {15, 7};
-    w.balls.push_back(core::Ball{{11, 7}, core::Dir::W, core::kNpc, 0, 10});   // at the player
+    w.balls.push_back(core::Ball{{11, 7}, core::Dir::W, core::kNpc, 0, 10}); // at the player
     core::World swapped = w;
     std::swap(swapped.chars[0], swapped.chars[1]);
     swapped.balls[0].owner = core::kPlayer;
@@ -96,23 +96,24 @@ TEST_CASE("encoders are the same function for either self (role swap)") {
     CHECK(f.ball >= 2);
     CHECK(f.ballDir == core::Dir::W);
     CHECK(f.offset == 0);
-    CHECK(f.eta == 3);  // 6 cells at 2 cells per tick
-    CHECK(ego.features(w, core::kNpc).ball == 0);  // its own ball is no threat to the NPC
+    CHECK(f.eta == 3);                            // 6 cells at 2 cells per tick
+    CHECK(ego.features(w, core::kNpc).ball == 0); // its own ball is no threat to the NPC
 }
 
 TEST_CASE("ego encoder: walls bits and the hit value") {
     core::World w = openWorld();
     w.chars[1].pos = {0, 0};
-    w.chars[0].pos = {1, 0};  // the opponent blocks the east move
+    w.chars[0].pos = {1, 0}; // the opponent blocks the east move
     const agent::EgoEncoder ego;
     const auto f = ego.features(w, core::kNpc);
-    CHECK(f.walls == ((1 << 0) | (1 << 1) | (1 << 3)));  // N, E (opponent), W
+    CHECK(f.walls == ((1 << 0) | (1 << 1) | (1 << 3))); // N, E (opponent), W
     w.chars[1].hit = true;
     CHECK(ego.features(w, core::kNpc).ball == 1);
 }
 
 TEST_CASE("a hit is penalised more than a dodge, in the reward and in the learned R(s,a)") {
-    // NPC at (10,7); a player ball 2 cells east flying west. Stepping north dodges; standing is hit.
+    // NPC at (10,7); a player ball 2 cells east flying west. Stepping north dodges; standing is
+    // hit.
     auto scenario = [] {
         core::World w = openWorld();
         w.chars[0].pos = {20, 2};

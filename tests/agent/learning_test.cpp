@@ -21,12 +21,14 @@ constexpr std::int64_t kEval = 10000;
 constexpr int kSeeds = 5;
 
 struct EvalResult {
-    double hitRate = 0;    ///< NPC hits per ball the demonstrator threw
-    double coverage = 0;   ///< distinct cells the NPC visited / free cells
+    double hitRate = 0;  ///< NPC hits per ball the demonstrator threw
+    double coverage = 0; ///< distinct cells the NPC visited / free cells
 };
 
 /** Train a learner against the sidestepper, then evaluate `mode` (or a random NPC). */
-EvalResult trainAndEval(std::uint64_t seed, agent::AgentConfig cfg, std::optional<agent::Mode> mode,
+EvalResult trainAndEval(std::uint64_t seed,
+                        agent::AgentConfig cfg,
+                        std::optional<agent::Mode> mode,
                         std::int64_t trainTicks = kTrain) {
     core::GameConfig gc;
     gc.seed = seed;
@@ -86,12 +88,12 @@ std::vector<double> hitRates(agent::AgentConfig cfg, std::optional<agent::Mode> 
 // learning issue (<= 0.03 in the best mode), and Welch t < -8 against random (with 5 + 5 seeds,
 // |t| > 4.6 is already p < 0.002).
 TEST_CASE("learning: the ego NPC learns to dodge, far better than random (statistical)") {
-    const agent::AgentConfig cfg;  // defaults: ego state, both sources
+    const agent::AgentConfig cfg; // defaults: ego state, both sources
     const Sample random = summarise(hitRates(cfg, std::nullopt));
     const Sample mdp = summarise(hitRates(cfg, agent::Mode::Mdp));
     const Sample hybrid = summarise(hitRates(cfg, agent::Mode::Hybrid));
-    MESSAGE("hits per ball: random " << random.mean << ", ego mdp " << mdp.mean
-                                     << ", ego hybrid " << hybrid.mean);
+    MESSAGE("hits per ball: random " << random.mean << ", ego mdp " << mdp.mean << ", ego hybrid "
+                                     << hybrid.mean);
     CHECK(random.mean > 0.25);
     CHECK(mdp.mean <= 0.03);
     CHECK(hybrid.mean < 0.06);
@@ -121,7 +123,7 @@ TEST_CASE("learning: the learned NPC keeps moving about the arena (no camping)")
 
 TEST_CASE("learning: an untrained table does not dodge (it is learning that helps)") {
     agent::AgentConfig cfg;
-    cfg.fallback = false;  // a zero-observation policy, taken literally
+    cfg.fallback = false; // a zero-observation policy, taken literally
     std::vector<double> untrained;
     for (int seed = 1; seed <= kSeeds; ++seed) {
         untrained.push_back(

@@ -30,7 +30,7 @@ enum class Source { Own, Human, Both };
 struct AgentConfig {
     StateKind state = StateKind::Ego;
     int zones = 5;
-    bool egoOpponent = false;  ///< add the opponent's direction and distance band to the ego state
+    bool egoOpponent = false; ///< add the opponent's direction and distance band to the ego state
     RecordRule zoneRecord = RecordRule::Change;
     RecordRule egoRecord = RecordRule::Tick;
     Source source = Source::Both;
@@ -38,13 +38,13 @@ struct AgentConfig {
     std::optional<double> alpha;
     double gamma = 0.95;
     double epsilon = 1e-6;
-    double imitation = 0.0;  ///< lambda of R'(s,a) = R(s,a) + lambda log pi_human(a|s)
-    double halfLife = 0.0;   ///< ticks; 0 = never fade old observations
-    bool fallback = true;    ///< use the FSM in states the policy has barely seen
-    int confidence = 3;      ///< visits of a state before its policy is trusted
-    int replan = 20;         ///< ticks between zone goals (mdp-fsm, and ego's zone level)
-    double mdpShare = 0.9;   ///< hybrid: share of ticks the MDP steers
-    double mistakes = 0.0;   ///< share of learned-mode moves replaced by random ones (difficulty)
+    double imitation = 0.0; ///< lambda of R'(s,a) = R(s,a) + lambda log pi_human(a|s)
+    double halfLife = 0.0;  ///< ticks; 0 = never fade old observations
+    bool fallback = true;   ///< use the FSM in states the policy has barely seen
+    int confidence = 3;     ///< visits of a state before its policy is trusted
+    int replan = 20;        ///< ticks between zone goals (mdp-fsm, and ego's zone level)
+    double mdpShare = 0.9;  ///< hybrid: share of ticks the MDP steers
+    double mistakes = 0.0;  ///< share of learned-mode moves replaced by random ones (difficulty)
     RewardWeights rewards;
     control::FsmController::Params fsm;
     friend bool operator==(const AgentConfig&, const AgentConfig&) = default;

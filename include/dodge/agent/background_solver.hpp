@@ -47,18 +47,18 @@ private:
     void run();
 
     LearningNpc& npc_;
-    std::vector<JournalEntry> journal_;  // written by the game thread only
+    std::vector<JournalEntry> journal_; // written by the game thread only
     mutable std::mutex mutex_;
     std::condition_variable wake_;
-    std::vector<JournalEntry> inbox_;  // guarded by mutex_
-    bool solveRequested_ = false;      // guarded
-    bool busy_ = false;                // guarded
-    bool stop_ = false;                // guarded
-    std::int64_t requestTick_ = 0;     // guarded
-    std::array<std::optional<SolvedPolicy>, 2> done_;  // guarded
-    bool hasDone_ = false;             // guarded
-    std::vector<Level> levels_;        // worker thread only, after construction
-    AgentConfig config_;               // copy, worker thread only
+    std::vector<JournalEntry> inbox_;                 // guarded by mutex_
+    bool solveRequested_ = false;                     // guarded
+    bool busy_ = false;                               // guarded
+    bool stop_ = false;                               // guarded
+    std::int64_t requestTick_ = 0;                    // guarded
+    std::array<std::optional<SolvedPolicy>, 2> done_; // guarded
+    bool hasDone_ = false;                            // guarded
+    std::vector<Level> levels_;                       // worker thread only, after construction
+    AgentConfig config_;                              // copy, worker thread only
     std::int64_t solves_ = 0;
     double lastSolveMs_ = 0;
     std::thread thread_;

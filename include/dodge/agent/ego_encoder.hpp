@@ -33,13 +33,13 @@ public:
     bool withOpponent() const { return withOpponent_; }
 
     struct Features {
-        int ball = 0;          ///< 0 none, 1 hit, else 2 + ...
+        int ball = 0; ///< 0 none, 1 hit, else 2 + ...
         core::Dir ballDir = core::Dir::None;
         int offset = 0;
         int eta = 0;
-        int walls = 0;         ///< bit mask over N, E, S, W
+        int walls = 0; ///< bit mask over N, E, S, W
         core::Dir opponentDir = core::Dir::N;
-        int opponentBand = 0;  ///< 0 near, 1 mid, 2 far
+        int opponentBand = 0; ///< 0 near, 1 mid, 2 far
         friend bool operator==(const Features&, const Features&) = default;
     };
     int compose(const Features& f) const;

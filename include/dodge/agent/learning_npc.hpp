@@ -34,7 +34,8 @@ public:
     void reset() override;
 
     void beginTick(const core::World& world);
-    void endTick(const core::World& world, const std::array<core::Command, 2>& commands,
+    void endTick(const core::World& world,
+                 const std::array<core::Command, 2>& commands,
                  const core::TickEvents& events);
 
     /** Solve every level from what was observed so far. */
@@ -75,7 +76,7 @@ private:
     core::Dir zoneGoalMove(const core::World& world, int self);
     int pickGoal(const core::World& world, int self);
 
-    std::unique_ptr<AgentConfig> config_;  // stable address: levels keep a pointer to it
+    std::unique_ptr<AgentConfig> config_; // stable address: levels keep a pointer to it
     std::unique_ptr<MdpLevel> zone_;
     std::unique_ptr<MdpLevel> ego_;
     control::FsmController fsm_;

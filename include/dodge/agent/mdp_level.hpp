@@ -17,7 +17,7 @@
 
 namespace dodge::agent {
 
-inline constexpr int kActions = 4;  ///< N, E, S, W
+inline constexpr int kActions = 4; ///< N, E, S, W
 
 /** The result of the last solve of a level. */
 struct SolvedPolicy {
@@ -28,7 +28,7 @@ struct SolvedPolicy {
     double residual = 0;
     double bound = 0;
     bool converged = false;
-    double solveMs = 0;  ///< wall-clock, for display only (never in deterministic output)
+    double solveMs = 0; ///< wall-clock, for display only (never in deterministic output)
     /** visits(s, a) when solved, S x A: the confidence test uses what the policy was built on. */
     learning::StateActionMatrix visits;
     std::uint64_t observationsAtSolve = 0;
@@ -43,17 +43,20 @@ struct JournalEntry {
     std::uint32_t s = 0;
     std::uint32_t a = 0;
     std::uint32_t s1 = 0;
-    double value = 0;  ///< reward (Transition) or factor (Decay)
+    double value = 0; ///< reward (Transition) or factor (Decay)
 };
 
 /** Solve one level's experience: the paper's Jacobi value iteration from V = 0 (`fast` false),
  *  or the fast Gauss-Seidel span-rule solver warm-started from `warm` (`fast` true). */
 SolvedPolicy solveExperience(const learning::Experience& experience,
                              const learning::StateActionMatrix& humanActions,
-                             const AgentConfig& config, bool fast, const Eigen::VectorXd* warm,
+                             const AgentConfig& config,
+                             bool fast,
+                             const Eigen::VectorXd* warm,
                              std::int64_t tick);
 /** Apply a journal entry to an experience copy. */
-void applyJournal(const JournalEntry& entry, learning::Experience& experience,
+void applyJournal(const JournalEntry& entry,
+                  learning::Experience& experience,
                   learning::StateActionMatrix& humanActions);
 
 /**
@@ -72,7 +75,8 @@ public:
     /** Call before core::step with the world as it is. */
     void beginTick(const core::World& world);
     /** Call after core::step; `moves` are this tick's moves of player and NPC. */
-    void endTick(const core::World& world, const std::array<core::Dir, 2>& moves,
+    void endTick(const core::World& world,
+                 const std::array<core::Dir, 2>& moves,
                  const std::array<bool, 2>& observeSide);
     /** Forget open segments (a new match starts: no transition spans the restart). */
     void breakSegments();
@@ -119,18 +123,21 @@ public:
 
 private:
     struct Segment {
-        int start = -1;  ///< state at the start of the open segment, -1 = none
+        int start = -1; ///< state at the start of the open segment, -1 = none
         int action = -1;
-        double rewardSum = 0;  ///< non-hit reward summed over the segment's ticks
-        double hitReward = 0;  ///< hit penalties, counted in full
+        double rewardSum = 0; ///< non-hit reward summed over the segment's ticks
+        double hitReward = 0; ///< hit penalties, counted in full
         int ticks = 0;
     };
 
     void record(int s, int a, int s1, double reward);
     void journal(JournalEntry::Kind kind, int s, int a, int s1, double value) {
         if (journal_ != nullptr) {
-            journal_->push_back({kind, levelIndex_, static_cast<std::uint32_t>(s),
-                                 static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(s1),
+            journal_->push_back({kind,
+                                 levelIndex_,
+                                 static_cast<std::uint32_t>(s),
+                                 static_cast<std::uint32_t>(a),
+                                 static_cast<std::uint32_t>(s1),
                                  value});
         }
     }

@@ -34,13 +34,13 @@ public:
 private:
     struct Saved {
         std::uint32_t row = 0;
-        std::uint32_t first = 0;  ///< into oldSucc_
+        std::uint32_t first = 0; ///< into oldSucc_
         std::uint32_t count = 0;
         double visits = 0;
     };
     std::size_t S_;
     std::size_t A_;
-    std::vector<std::int32_t> slot_;  ///< per row: index into changed_, -1 = unchanged
+    std::vector<std::int32_t> slot_; ///< per row: index into changed_, -1 = unchanged
     std::vector<Saved> changed_;
     std::vector<learning::Experience::Successor> oldSucc_;
 };

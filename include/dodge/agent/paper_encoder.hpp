@@ -9,9 +9,9 @@ namespace dodge::agent {
 /**
  * s = (selfZone * G^2 + opponentZone) * 2 + threat. threat = 1 when a live ball thrown by the
  * opponent is "near": within Manhattan distance kNearCells (4) of self, i.e. at most two ticks of
- * flight away at the default ball speed. A hit clears the ball, so this state cannot tell a hit from
- * a dodge; the learner tells them apart through the reward observed on each transition (the hit
- * penalty), which keeps the paper's 2 * G^4 states.
+ * flight away at the default ball speed. A hit clears the ball, so this state cannot tell a hit
+ * from a dodge; the learner tells them apart through the reward observed on each transition (the
+ * hit penalty), which keeps the paper's 2 * G^4 states.
  */
 class PaperEncoder final : public StateEncoder {
 public:

@@ -14,9 +14,9 @@ namespace dodge::agent {
 /** Totals over a run. "At" a side = thrown by the other side. */
 struct PlayStats {
     std::int64_t ticks = 0;
-    std::array<std::int64_t, 2> thrown{};     ///< balls thrown by each side
-    std::array<std::int64_t, 2> hitsTaken{};  ///< hits each side took
-    std::int64_t matches = 0;                 ///< matches finished
+    std::array<std::int64_t, 2> thrown{};    ///< balls thrown by each side
+    std::array<std::int64_t, 2> hitsTaken{}; ///< hits each side took
+    std::int64_t matches = 0;                ///< matches finished
     /** NPC hits per ball the player threw (0 when none was thrown). */
     double npcHitRate() const {
         return thrown[0] > 0 ? static_cast<double>(hitsTaken[1]) / static_cast<double>(thrown[0])
@@ -25,15 +25,19 @@ struct PlayStats {
 };
 
 /** Called after every tick with the world after it, the commands and the events. */
-using TickObserver = std::function<void(const core::World&, const std::array<core::Command, 2>&,
-                                        const core::TickEvents&)>;
+using TickObserver = std::function<void(
+    const core::World&, const std::array<core::Command, 2>&, const core::TickEvents&)>;
 
 /**
  * Run `ticks` ticks. `npc` drives the NPC; when `learner` is given it observes every tick (it may
  * also be the npc). A finished match is followed at once by the next (startNextMatch), and the
  * controllers are reset().
  */
-PlayStats play(core::World& world, control::Controller& player, control::Controller& npc,
-               LearningNpc* learner, std::int64_t ticks, const TickObserver& observer = {});
+PlayStats play(core::World& world,
+               control::Controller& player,
+               control::Controller& npc,
+               LearningNpc* learner,
+               std::int64_t ticks,
+               const TickObserver& observer = {});
 
 } // namespace dodge::agent

@@ -17,8 +17,8 @@ struct RewardWeights {
     double hit = 10.0;
     double near = 1.0;
     double distance = 0.5;
-    double safeCells = 8.0;  ///< safe distance in cells (Manhattan) for cell-level encoders
-    double safeZones = 2.0;  ///< safe distance in zones (Manhattan) for the paper's encoder
+    double safeCells = 8.0; ///< safe distance in cells (Manhattan) for cell-level encoders
+    double safeZones = 2.0; ///< safe distance in zones (Manhattan) for the paper's encoder
     friend bool operator==(const RewardWeights&, const RewardWeights&) = default;
 };
 

@@ -10,10 +10,10 @@
 namespace dodge::app {
 
 struct HeadlessOptions {
-    std::string script;        ///< script file, "-" for stdin, "" for none
-    std::optional<std::int64_t> ticks;  ///< run length; default: until the first match ends
-    std::string player = "";   ///< a demonstrator driving the player instead of a script
-    std::string record;        ///< --record FILE
+    std::string script;                ///< script file, "-" for stdin, "" for none
+    std::optional<std::int64_t> ticks; ///< run length; default: until the first match ends
+    std::string player = "";           ///< a demonstrator driving the player instead of a script
+    std::string record;                ///< --record FILE
 };
 
 /**
@@ -21,7 +21,9 @@ struct HeadlessOptions {
  * Script directives fill in what the command line did not set explicitly. Returns the exit code:
  * 0, or 2 for a bad script / bad value (the message goes to `err`).
  */
-int runHeadless(GameOptions options, const HeadlessOptions& headless, std::ostream& out,
+int runHeadless(GameOptions options,
+                const HeadlessOptions& headless,
+                std::ostream& out,
                 std::ostream& err);
 
 } // namespace dodge::app

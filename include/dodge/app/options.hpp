@@ -16,10 +16,10 @@ struct GameOptions {
     core::GameConfig game;
     agent::AgentConfig agent;
     agent::Mode mode = agent::Mode::Mdp;
-    std::int64_t trainTicks = 600;  ///< about a minute of play at 10 tps
+    std::int64_t trainTicks = 600; ///< about a minute of play at 10 tps
     double tps = 10.0;
-    double klThreshold = 0.02;           ///< online re-solve trigger (interactive play)
-    std::int64_t minSolveInterval = 20;  ///< ticks between two online re-solves
+    double klThreshold = 0.02;          ///< online re-solve trigger (interactive play)
+    std::int64_t minSolveInterval = 20; ///< ticks between two online re-solves
 
     // Raw flag values, turned into the fields above by finalize().
     std::string arena = "25x15";

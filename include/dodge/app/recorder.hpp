@@ -15,8 +15,10 @@ namespace dodge::app {
 class Recorder {
 public:
     /** Opens `path` for writing; returns nullptr and sets `error` when it cannot. */
-    static std::unique_ptr<Recorder> open(const std::string& path, const core::GameConfig& config,
-                                          std::optional<double> tps, std::string& error);
+    static std::unique_ptr<Recorder> open(const std::string& path,
+                                          const core::GameConfig& config,
+                                          std::optional<double> tps,
+                                          std::string& error);
     void add(core::Command player, core::Command npc) { writer_->add(player, npc); }
     void finish() { writer_->finish(); }
     bool good() const { return out_.good(); }

@@ -1,6 +1,7 @@
 /** One game as the interactive loop sees it: world, keyboard player, learning NPC, recorder. */
 #pragma once
 
+#include "dodge/agent/agent_config.hpp"
 #include "dodge/control/simple_controllers.hpp"
 #include "dodge/core/world.hpp"
 
@@ -9,12 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "dodge/agent/agent_config.hpp"
-
 namespace dodge::agent {
 class LearningNpc;
 class BackgroundSolver;
-}
+} // namespace dodge::agent
 
 namespace dodge::app {
 
@@ -28,12 +27,12 @@ struct KeyHelp {
 
 /** The online re-solve's state, for the status line and the debug pane. */
 struct OnlineStatus {
-    double divergence = 0;       ///< D: visit-weighted KL of the model now vs the last solve
-    double threshold = 0;        ///< a re-solve starts when D reaches it
-    bool solving = false;        ///< a background solve is running
-    std::int64_t policyTick = -1;  ///< tick of the model the current policy was solved on
-    std::int64_t solves = 0;     ///< policies computed so far
-    double lastSolveMs = 0;      ///< wall-clock of the last solve
+    double divergence = 0;        ///< D: visit-weighted KL of the model now vs the last solve
+    double threshold = 0;         ///< a re-solve starts when D reaches it
+    bool solving = false;         ///< a background solve is running
+    std::int64_t policyTick = -1; ///< tick of the model the current policy was solved on
+    std::int64_t solves = 0;      ///< policies computed so far
+    double lastSolveMs = 0;       ///< wall-clock of the last solve
 };
 
 /**
@@ -48,8 +47,8 @@ public:
         core::GameConfig game;
         agent::AgentConfig agent;
         agent::Mode mode = agent::Mode::Mdp;
-        std::int64_t trainTicks = 600;   ///< FSM training ticks before the first policy
-        double tps = 10.0;               ///< for showing ages in seconds
+        std::int64_t trainTicks = 600; ///< FSM training ticks before the first policy
+        double tps = 10.0;             ///< for showing ages in seconds
         /** Re-solve on a worker thread when the model has moved by klThreshold (D, see
          *  agent::ModelDivergence), at most every minSolveInterval ticks. Off: solve only on
          *  the training deadline and the key, on the game thread. */

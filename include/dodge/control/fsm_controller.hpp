@@ -1,4 +1,5 @@
-/** The FSM opponent: the NPC's training-phase brain (wander / approach / retreat / dodge / goal). */
+/** The FSM opponent: the NPC's training-phase brain (wander / approach / retreat / dodge / goal).
+ */
 #pragma once
 
 #include "dodge/control/controller.hpp"
@@ -30,13 +31,13 @@ public:
     enum class State { Wander, Approach, Retreat, Dodge, Goal };
 
     struct Params {
-        int threatWindow = 8;   ///< cells ahead of a ball at which it is dodged
-        int nearDistance = 4;   ///< Manhattan; closer than this: retreat
-        int farDistance = 9;    ///< farther than this: approach
+        int threatWindow = 8; ///< cells ahead of a ball at which it is dodged
+        int nearDistance = 4; ///< Manhattan; closer than this: retreat
+        int farDistance = 9;  ///< farther than this: approach
         int throwRange = 12;
         double mistakeRate = 0.2;
-        double throwProbability = 1.0;  ///< chance to take an available throw
-        int wanderPersistence = 4;      ///< ticks a wander direction is kept (on average)
+        double throwProbability = 1.0; ///< chance to take an available throw
+        int wanderPersistence = 4;     ///< ticks a wander direction is kept (on average)
     };
 
     explicit FsmController(std::uint64_t seed);

@@ -2,8 +2,8 @@
 #pragma once
 
 #include "dodge/core/command.hpp"
-#include "dodge/core/limits.hpp"
 #include "dodge/core/geometry.hpp"
+#include "dodge/core/limits.hpp"
 #include "dodge/core/world.hpp"
 
 #include <cstddef>

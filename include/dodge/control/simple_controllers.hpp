@@ -16,7 +16,8 @@ public:
 /** Uniform random moves among N/E/S/W each tick; throws at the opponent when in line. */
 class RandomController final : public Controller {
 public:
-    explicit RandomController(std::uint64_t seed, bool throws = true) : rng_(seed), throws_(throws) {}
+    explicit RandomController(std::uint64_t seed, bool throws = true)
+        : rng_(seed), throws_(throws) {}
     core::Command decide(const core::World& world, int self) override;
     std::string_view name() const override { return "random"; }
 
@@ -34,7 +35,10 @@ class KeyboardController final : public Controller {
 public:
     void pressMove(core::Dir d) { move_ = d; }
     void pressThrow() { throw_ = true; }
-    void clear() { move_ = core::Dir::None; throw_ = false; }
+    void clear() {
+        move_ = core::Dir::None;
+        throw_ = false;
+    }
     core::Command decide(const core::World& world, int self) override;
     std::string_view name() const override { return "keyboard"; }
 

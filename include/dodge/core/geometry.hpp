@@ -23,24 +23,36 @@ struct Vec2 {
 
 constexpr Vec2 delta(Dir d) {
     switch (d) {
-    case Dir::N: return {0, -1};
-    case Dir::E: return {1, 0};
-    case Dir::S: return {0, 1};
-    case Dir::W: return {-1, 0};
-    case Dir::None: break;
+    case Dir::N:
+        return {0, -1};
+    case Dir::E:
+        return {1, 0};
+    case Dir::S:
+        return {0, 1};
+    case Dir::W:
+        return {-1, 0};
+    case Dir::None:
+        break;
     }
     return {0, 0};
 }
 
-constexpr Vec2 stepFrom(Vec2 p, Dir d) { return p + delta(d); }
+constexpr Vec2 stepFrom(Vec2 p, Dir d) {
+    return p + delta(d);
+}
 
 constexpr Dir opposite(Dir d) {
     switch (d) {
-    case Dir::N: return Dir::S;
-    case Dir::E: return Dir::W;
-    case Dir::S: return Dir::N;
-    case Dir::W: return Dir::E;
-    case Dir::None: break;
+    case Dir::N:
+        return Dir::S;
+    case Dir::E:
+        return Dir::W;
+    case Dir::S:
+        return Dir::N;
+    case Dir::W:
+        return Dir::E;
+    case Dir::None:
+        break;
     }
     return Dir::None;
 }
@@ -53,12 +65,20 @@ constexpr Dir turnLeft(Dir d) {
     return d == Dir::None ? d : static_cast<Dir>((static_cast<int>(d) + 3) % 4);
 }
 
-constexpr int index(Dir d) { return static_cast<int>(d); }
-constexpr Dir dirFromIndex(int i) { return i >= 0 && i < 4 ? static_cast<Dir>(i) : Dir::None; }
+constexpr int index(Dir d) {
+    return static_cast<int>(d);
+}
+constexpr Dir dirFromIndex(int i) {
+    return i >= 0 && i < 4 ? static_cast<Dir>(i) : Dir::None;
+}
 
-constexpr bool isVertical(Dir d) { return d == Dir::N || d == Dir::S; }
+constexpr bool isVertical(Dir d) {
+    return d == Dir::N || d == Dir::S;
+}
 
-constexpr int manhattan(Vec2 a, Vec2 b) { return std::abs(a.x - b.x) + std::abs(a.y - b.y); }
+constexpr int manhattan(Vec2 a, Vec2 b) {
+    return std::abs(a.x - b.x) + std::abs(a.y - b.y);
+}
 constexpr int chebyshev(Vec2 a, Vec2 b) {
     const int dx = std::abs(a.x - b.x);
     const int dy = std::abs(a.y - b.y);

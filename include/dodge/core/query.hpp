@@ -14,7 +14,7 @@ namespace dodge::core {
  */
 struct Threat {
     bool found = false;
-    int ball = -1;  ///< index into world.balls
+    int ball = -1; ///< index into world.balls
     Dir dir = Dir::None;
     int along = 0;
     int offset = 0;
