@@ -1,7 +1,10 @@
 // The interactive loop: fixed ticks from a steady deadline, keys drained each wake, one frame each.
 #include "dodge/app/play.hpp"
 
+#include "dodge/agent/debug_view.hpp"
+#include "dodge/agent/learning_npc.hpp"
 #include "dodge/app/session.hpp"
+#include "dodge/ui/debug_pane.hpp"
 #include "dodge/ui/frame_buffer.hpp"
 #include "dodge/ui/key_map.hpp"
 #include "dodge/ui/layout.hpp"
@@ -43,7 +46,8 @@ class Loop {
 public:
     Loop(Session& session, const PlayOptions& options, ui::Terminal& term, ui::SignalGuard& signals)
         : session_(session), options_(options), term_(term), signals_(signals),
-          renderer_(term.unicode() ? ui::Glyphs::makeUnicode() : ui::Glyphs::makeAscii()) {
+          renderer_(term.unicode() ? ui::Glyphs::makeUnicode() : ui::Glyphs::makeAscii()),
+          pane_(term.unicode(), term.color()) {
         const double tps = std::isfinite(options.tps) && options.tps > 0
                                ? std::clamp(options.tps, 0.01, 1000.0)
                                : 10.0;
@@ -58,8 +62,13 @@ public:
 private:
     enum class KeyResult { Continue, Quit };
 
-    bool blocked() const { return paused_ || help_ || confirmQuit_ || tooSmall_; }
+    bool blocked() const {
+        return paused_ || help_ || confirmQuit_ || tooSmall_ || view_.stepping();
+    }
     KeyResult handleKey(int key, Clock::time_point now);
+    /** The debug pane's keys; false when `key` is not one of them (now). */
+    bool handlePaneKey(int key, Clock::time_point now);
+    void drawPane(ui::FrameBuffer& buf, const ui::Layout& layout);
     KeyResult requestQuit();
     void startNextMatch();
     void flash(std::string text, Clock::time_point now);
@@ -70,6 +79,9 @@ private:
     ui::Terminal& term_;
     ui::SignalGuard& signals_;
     ui::Renderer renderer_;
+    ui::DebugPane pane_;
+    agent::DebugView view_;
+    bool paneOpen_ = false;
     ui::FrameBuffer frame_;
     double tps_ = 10.0;
     Clock::duration tick_{};
@@ -121,6 +133,14 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
     if (tooSmall_) {
         return a.action == Action::Quit ? requestQuit() : KeyResult::Continue;
     }
+    if (view_.stepping() && a.action == Action::Move) {
+        // The game is paused in step mode: the movement keys move the pane's cursor.
+        view_.moveCursor(a.dir, *session_.npc(), session_.world());
+        return KeyResult::Continue;
+    }
+    if (a.action == Action::Other && handlePaneKey(key, now)) {
+        return KeyResult::Continue;
+    }
     const bool playing = !paused_ && !help_ && !session_.world().matchOver;
     switch (a.action) {
     case Action::Quit:
@@ -167,6 +187,142 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
     return KeyResult::Continue;
 }
 
+bool Loop::handlePaneKey(int key, Clock::time_point now) {
+    using ui::PaneCommand;
+    agent::LearningNpc& npc = *session_.npc();
+    const core::World& world = session_.world();
+    auto needStep = [&] {
+        if (!view_.stepping()) {
+            flash("not in step mode: S enters it", now);
+            return false;
+        }
+        return true;
+    };
+    switch (ui::paneCommand(key, paneOpen_)) {
+    case PaneCommand::None:
+        return false;
+    case PaneCommand::Toggle:
+        paneOpen_ = !paneOpen_;
+        if (paneOpen_) {
+            flash("debug pane: S steps value iteration, z level, n numbers, ? keys", now);
+        } else if (view_.stepping()) {
+            view_.leaveStep();
+            flash("step mode off: play resumes", now);
+        }
+        break;
+    case PaneCommand::Step:
+        if (view_.stepping()) {
+            view_.leaveStep();
+            flash("step mode off: play resumes", now);
+        } else {
+            paneOpen_ = true;
+            view_.enterStep(npc);
+            session_.keyboard().clear();
+            flash("step mode: . one sweep, G to convergence, 0 resets V, S leaves", now);
+        }
+        break;
+    case PaneCommand::Level:
+        if (view_.toggleLevel(npc)) {
+            flash(view_.level() == agent::ViewLevel::Zone
+                      ? "pane: zone level (the paper's state: where to go)"
+                      : "pane: ego level (cells: how to dodge)",
+                  now);
+        } else {
+            flash("the paper's state has only the zone level", now);
+        }
+        break;
+    case PaneCommand::Numbers:
+        view_.toggleNumbers();
+        break;
+    case PaneCommand::Visits:
+        view_.toggleVisits();
+        break;
+    case PaneCommand::CursorN:
+        view_.moveCursor(core::Dir::N, npc, world);
+        break;
+    case PaneCommand::CursorE:
+        view_.moveCursor(core::Dir::E, npc, world);
+        break;
+    case PaneCommand::CursorS:
+        view_.moveCursor(core::Dir::S, npc, world);
+        break;
+    case PaneCommand::CursorW:
+        view_.moveCursor(core::Dir::W, npc, world);
+        break;
+    case PaneCommand::PinPlayer:
+        flash(view_.pinPlayer(npc, world) ? "slice: the player stands at the cursor (f follows)"
+                                          : "the player cannot stand on an obstacle",
+              now);
+        break;
+    case PaneCommand::Ball: {
+        const agent::BallSlice b = view_.cycleBall();
+        const bool zone = view_.level() == agent::ViewLevel::Zone;
+        flash(b == agent::BallSlice::Live
+                  ? (zone ? "slice: threat as in the game" : "slice: balls as in the game")
+              : b == agent::BallSlice::Off ? (zone ? "slice: no threat" : "slice: no ball")
+              : zone                       ? "slice: threat (a ball near the NPC)"
+                     : "slice: a ball from the east on the NPC's line, 2 ticks away",
+              now);
+        break;
+    }
+    case PaneCommand::Follow:
+        view_.follow();
+        flash("pane follows the game", now);
+        break;
+    case PaneCommand::Sweep:
+        if (needStep()) {
+            view_.stepOnce();
+        }
+        break;
+    case PaneCommand::Converge:
+        if (needStep()) {
+            const std::size_t n = view_.stepToConvergence();
+            flash("ran " + std::to_string(n) + " sweeps", now);
+        }
+        break;
+    case PaneCommand::ResetValues:
+        if (needStep()) {
+            view_.resetStep();
+        }
+        break;
+    }
+    return true;
+}
+
+void Loop::drawPane(ui::FrameBuffer& buf, const ui::Layout& layout) {
+    const agent::LearningNpc& npc = *session_.npc();
+    ui::Rect r = layout.pane;
+    if (r.empty()) {
+        // No room beside or below the arena: overlay the right-hand side of the screen.
+        const int w = std::min(buf.width(), std::max(ui::kPaneMinWidth + 2, buf.width() / 2));
+        const ui::Rect over{buf.width() - w, ui::kStatusRows, w, buf.height() - ui::kStatusRows};
+        buf.fill(over, U' ');
+        for (int y = over.y; y < over.bottom(); ++y) {
+            buf.put(over.x, y, renderer_.glyphs().border.vertical, {ui::Color::Cyan});
+        }
+        r = {over.x + 1, over.y, over.w - 1, over.h};
+    }
+    ui::PaneExtras extras;
+    extras.curve = session_.hitsPer100Balls();
+    extras.curveFill = session_.curveBlockFill();
+    const OnlineStatus online = session_.onlineStatus();
+    extras.online =
+        online.threshold > 0 || online.solving || online.solves > 0 || online.policyTick >= 0;
+    extras.divergence = online.divergence;
+    extras.threshold = online.threshold;
+    extras.solving = online.solving;
+    extras.policyTick = online.policyTick;
+    extras.solves = online.solves;
+    extras.lastSolveMs = online.lastSolveMs;
+    if (!npc.hasPolicy()) {
+        const std::int64_t train = session_.options().trainTicks;
+        extras.training =
+            train > 0 ? "train " + std::to_string(npc.ticksObserved()) + "/" + std::to_string(train)
+                      : "press c";
+    }
+    pane_.draw(buf, r, view_.snapshot(npc, session_.world()), extras);
+}
+
 void Loop::draw(Clock::time_point now) {
     const int w = std::clamp(term_.width(), 0, kMaxFrameSide);
     const int h = std::clamp(term_.height(), 0, kMaxFrameSide);
@@ -180,6 +336,9 @@ void Loop::draw(Clock::time_point now) {
         for (const KeyHelp& k : session_.keyHelp()) {
             hud.sessionKeys.push_back({k.keys, k.what});
         }
+        for (const ui::HelpLine& k : ui::paneKeyHelp()) {
+            hud.sessionKeys.push_back(k);
+        }
     }
     hud.flash = flash_;
     hud.tps = tps_;
@@ -191,7 +350,11 @@ void Loop::draw(Clock::time_point now) {
                                                std::max(Clock::duration{}, *nextMatchAt_ - now))
                                                .count());
     }
-    renderer_.render(frame_, session_.world(), hud);
+    ui::Renderer::PaneDrawer pane;
+    if (paneOpen_) {
+        pane = [this](ui::FrameBuffer& buf, const ui::Layout& layout) { drawPane(buf, layout); };
+    }
+    renderer_.render(frame_, session_.world(), hud, paneOpen_, pane);
     term_.present(frame_);
 }
 

@@ -410,7 +410,8 @@ void Renderer::drawTooSmall(FrameBuffer& buf, const Layout& layout, const Hud& h
 Layout Renderer::render(FrameBuffer& buf,
                         const core::World& world,
                         const Hud& hud,
-                        bool paneWanted) const {
+                        bool paneWanted,
+                        const PaneDrawer& pane) const {
     buf.resetClip();
     buf.clear();
     const Layout layout = computeLayout(
@@ -421,6 +422,9 @@ Layout Renderer::render(FrameBuffer& buf,
     }
     drawStatus(buf, layout.status, world, hud);
     drawArena(buf, layout.arena, layout.cellWidth, world);
+    if (pane) {
+        pane(buf, layout);
+    }
     if (hud.help) {
         drawHelp(buf, layout.arena, hud);
     } else if (world.matchOver) {

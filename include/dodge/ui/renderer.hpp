@@ -6,6 +6,7 @@
 #include "dodge/ui/layout.hpp"
 
 #include <array>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -63,11 +64,16 @@ class Renderer {
 public:
     explicit Renderer(Glyphs glyphs = Glyphs::makeAscii()) : g_(std::move(glyphs)) {}
 
+    /** Draws the debug pane once the arena is drawn and before any overlay (help, pause,
+     *  match over), so overlays stay on top of it. */
+    using PaneDrawer = std::function<void(FrameBuffer&, const Layout&)>;
+
     /** Clear buf and draw the whole screen for its size; returns the layout used. */
     Layout render(FrameBuffer& buf,
                   const core::World& world,
                   const Hud& hud,
-                  bool paneWanted = false) const;
+                  bool paneWanted = false,
+                  const PaneDrawer& pane = {}) const;
 
     /** The arena with its walls in r ((w + 2) * cellWidth by h + 2), facing shown per character. */
     void drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::World& world) const;
