@@ -7,7 +7,9 @@
 #include "dodge/app/options.hpp"
 #include "dodge/app/play.hpp"
 #include "dodge/app/recorder.hpp"
+#include "dodge/app/save_session.hpp"
 #include "dodge/app/session.hpp"
+#include "dodge/ui/terminal.hpp"
 #include "dodge/version.hpp"
 
 #include <fmt/format.h>
@@ -22,11 +24,36 @@ constexpr const char* kDescription =
     "watching you play (online MDPs: frequency matrix, Laplace prior, value iteration).\n"
     "Keys in game: arrows/WASD/hjkl move, space throws, p pauses, ? help, q quits.";
 
-int play(GameOptions& o, const std::string& color, bool ascii, const std::string& record) {
+struct SaveFlags {
+    std::string path;
+    bool fresh = false;
+    double autosave = 60;
+};
+
+int play(GameOptions& o,
+         const std::string& color,
+         bool ascii,
+         const std::string& record,
+         const SaveFlags& saveFlags) {
     if (const auto e = finalize(o)) {
         std::cerr << "dodgeball: " << *e << "\n";
         return 2;
     }
+    // Refuse early, before the save is touched: a game needs a terminal.
+    if (const std::string why = ui::Terminal::checkUsable(); !why.empty()) {
+        std::cerr << "dodgeball: " << why << "\n";
+        return 1;
+    }
+    auto saves = SaveSession::open(
+        saveFlags.path.empty() ? defaultSavePath() : saveFlags.path, o, saveFlags.fresh);
+    if (!saves) {
+        std::cerr << "dodgeball: " << saves.error->message() << "\n";
+        return 2;
+    }
+    for (const auto& note : saves.notes) {
+        std::cerr << "dodgeball: " << note << "\n";
+    }
+    saves.session->setAutosaveInterval(saveFlags.autosave);
     Session::Options so;
     so.game = o.game;
     so.agent = o.agent;
@@ -36,7 +63,15 @@ int play(GameOptions& o, const std::string& color, bool ascii, const std::string
     so.background = true;
     so.klThreshold = o.klThreshold;
     so.minSolveInterval = o.minSolveInterval;
-    Session session(so);
+    if (saves.loaded) {
+        so.trainTicks = 0; // it already learned: play by the saved policy (or press c)
+    }
+    Session session(so, std::move(saves.npc));
+    session.setSaves(saves.session.get());
+    if (saves.loaded) {
+        session.flash(fmt::format(
+            "loaded {} ({} observations)", saves.session->path(), session.npc()->observations()));
+    }
     std::unique_ptr<Recorder> recorder;
     if (!record.empty()) {
         std::string error;
@@ -53,9 +88,13 @@ int play(GameOptions& o, const std::string& color, bool ascii, const std::string
     po.color = color == "always"  ? ColorMode::Always
                : color == "never" ? ColorMode::Never
                                   : ColorMode::Auto;
-    const int code = runInteractive(session, po);
+    const int code = runInteractive(session, po); // quit, SIGTERM, SIGHUP: all return here
     if (recorder) {
         recorder->finish();
+    }
+    if (auto error = saves.session->saveNow(*session.npc(), session.world().tick)) {
+        std::cerr << "dodgeball: " << *error << "\n";
+        return code == 0 ? 1 : code;
     }
     return code;
 }
@@ -91,6 +130,16 @@ int runCli(int argc, char** argv) {
         ->check(CLI::IsMember({"auto", "always", "never"}))
         ->capture_default_str();
     app.add_flag("--ascii", ascii, "ASCII glyphs even under a UTF-8 locale");
+    SaveFlags saveFlags;
+    app.add_option("--save",
+                   saveFlags.path,
+                   "Save file (play default: saves/default.dbsave; headless: none unless given)");
+    app.add_flag("--new",
+                 saveFlags.fresh,
+                 "Start the NPC fresh; the old save becomes PATH.bak when the new one is written");
+    app.add_option("--autosave", saveFlags.autosave, "Seconds between autosaves (0 = on quit only)")
+        ->check(CLI::Range(0.0, 1e9))
+        ->capture_default_str();
 
     CommandContext ctx;
     addMdpCommands(app, ctx);
@@ -108,13 +157,15 @@ int runCli(int argc, char** argv) {
             if (ticksOpt->count() > 0) {
                 h.ticks = ticks;
             }
+            h.save = saveFlags.path;
+            h.fresh = saveFlags.fresh;
             return runHeadless(options, h, std::cout, std::cerr);
         }
         if (!h.script.empty() || ticksOpt->count() > 0 || !h.player.empty()) {
             std::cerr << "dodgeball: --script, --ticks and --player need --headless\n";
             return 2;
         }
-        return play(options, color, ascii, h.record);
+        return play(options, color, ascii, h.record, saveFlags);
     }
     return ctx.exitCode;
 }

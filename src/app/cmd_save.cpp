@@ -1,7 +1,236 @@
-// Placeholder: `save info` and `mdp export` are registered here by the saves module.
+// `dodgeball save info PATH` and `dodgeball mdp export --save PATH [-o FILE] [--level zone|ego]`.
 #include "dodge/app/commands.hpp"
+#include "dodge/app/save_session.hpp"
+#include "dodge/persist/save_codec.hpp"
+#include "dodge/persist/save_export.hpp"
+#include "dodge/persist/save_store.hpp"
+#include "dodge/version.hpp"
+
+#include <ctime>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <memory>
 
 namespace dodge::app {
-void addMdpExportCommand(CLI::App&, CommandContext&) {}
-void addSaveCommands(CLI::App&, CommandContext&) {}
+
+namespace {
+
+std::string utc(std::int64_t seconds) {
+    const auto t = static_cast<std::time_t>(seconds);
+    std::tm tm{};
+    if (::gmtime_r(&t, &tm) == nullptr) {
+        return fmt::format("{} s", seconds);
+    }
+    char buf[32];
+    const std::size_t n = std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
+    return n > 0 ? std::string(buf, n) : fmt::format("{} s", seconds);
+}
+
+std::string num(double v) {
+    return persist::formatNumber(v);
+}
+const char* onOff(bool b) {
+    return b ? "on" : "off";
+}
+
+std::string levelLine(const persist::SavedLevel& l) {
+    return fmt::format("{} states, {} actions, {} observations, {} pairs, {} nonzeros, {} human "
+                       "actions",
+                       l.states,
+                       l.actions,
+                       l.records,
+                       l.pairs.size(),
+                       l.nonZeros(),
+                       l.human.size());
+}
+
+std::string policyLine(const persist::SavedLevel& l) {
+    if (!l.solved) {
+        return "none";
+    }
+    const persist::SavedPolicy& p = *l.solved;
+    std::string line =
+        fmt::format("solved at tick {} from {} observations: {} sweeps, residual {}, "
+                    "{}",
+                    p.tickAtSolve,
+                    p.observationsAtSolve,
+                    p.sweeps,
+                    num(p.residual),
+                    p.converged ? "converged" : "not converged");
+    if (l.records > p.observationsAtSolve) {
+        line += fmt::format(" ({} observations since)", l.records - p.observationsAtSolve);
+    }
+    return line;
+}
+
+/** Load for the read-only commands: the error is printed, the file never touched. */
+std::optional<persist::LoadedSave> loadForReading(const std::string& path, std::ostream& err) {
+    auto loaded = persist::loadSave(path);
+    if (auto* e = std::get_if<persist::SaveError>(&loaded)) {
+        if (e->kind == persist::SaveProblem::Missing) {
+            e->problem = "no such file";
+            e->hint = "";
+        }
+        err << "dodgeball: " << e->message() << "\n";
+        return std::nullopt;
+    }
+    return std::move(std::get<persist::LoadedSave>(loaded));
+}
+
+} // namespace
+
+int runSaveInfo(const std::string& path, std::ostream& out, std::ostream& err) {
+    auto loaded = loadForReading(path, err);
+    if (!loaded) {
+        return 2;
+    }
+    const persist::SaveData& d = loaded->data;
+    const persist::FrameInfo& f = loaded->frame;
+    const core::GameConfig& g = d.game;
+    const agent::AgentConfig& a = d.agent;
+    std::string s;
+    auto row = [&s](std::string_view key, const std::string& value) {
+        s += fmt::format("{:<16}{}\n", key, value);
+    };
+    if (loaded->fromBackup) {
+        row("note", fmt::format("{} is missing: showing its backup", path));
+    }
+    row("save",
+        fmt::format("{} ({} bytes; content {} bytes{})",
+                    loaded->from,
+                    f.fileBytes,
+                    f.rawBytes,
+                    (f.flags & persist::kFlagDeflate) != 0 ? ", deflated" : ""));
+    row("format",
+        fmt::format("{}.{} (this dodgeball {} reads {}.0 to {}.{})",
+                    f.major,
+                    f.minor,
+                    kVersion,
+                    persist::kFormatMajor,
+                    persist::kFormatMajor,
+                    persist::kFormatMinor));
+    row("written by", "dodgeball " + d.meta.program);
+    row("created", utc(d.meta.created));
+    row("updated", utc(d.meta.updated));
+    row("observations", std::to_string(d.observations()));
+    row("ticks observed", std::to_string(d.meta.ticksObserved));
+    row("arena",
+        fmt::format("{}; ball speed {}, cooldown {}, {} balls per side, score limit {}, time "
+                    "limit {}",
+                    persist::describeArena(g),
+                    g.ballSpeed,
+                    g.throwCooldown,
+                    g.maxBallsPerSide,
+                    g.scoreLimit,
+                    g.timeLimit));
+    row("state",
+        fmt::format("{}, zones {}, ego opponent {}",
+                    agent::stateKindName(a.state),
+                    a.zones,
+                    onOff(a.egoOpponent)));
+    row("learning",
+        fmt::format("record {} (zone) / {} (ego), observe {}, alpha {}, gamma {}, epsilon {}, "
+                    "imitation {}, half-life {}",
+                    agent::recordRuleName(a.zoneRecord),
+                    agent::recordRuleName(a.egoRecord),
+                    agent::sourceName(a.source),
+                    a.alpha ? num(*a.alpha) : std::string("auto"),
+                    num(a.gamma),
+                    num(a.epsilon),
+                    num(a.imitation),
+                    num(a.halfLife)));
+    row("play",
+        fmt::format("fallback {}, confidence {}, replan {}, mdp-share {}, mistakes {}",
+                    onOff(a.fallback),
+                    a.confidence,
+                    a.replan,
+                    num(a.mdpShare),
+                    num(a.mistakes)));
+    row("rewards",
+        fmt::format("hit {}, near {}, distance {}, safe cells {}, safe zones {}",
+                    num(a.rewards.hit),
+                    num(a.rewards.near),
+                    num(a.rewards.distance),
+                    num(a.rewards.safeCells),
+                    num(a.rewards.safeZones)));
+    row("fsm",
+        fmt::format("threat window {}, near {}, far {}, throw range {}, mistake rate {}, throw "
+                    "probability {}, wander persistence {}",
+                    a.fsm.threatWindow,
+                    a.fsm.nearDistance,
+                    a.fsm.farDistance,
+                    a.fsm.throwRange,
+                    num(a.fsm.mistakeRate),
+                    num(a.fsm.throwProbability),
+                    a.fsm.wanderPersistence));
+    for (const persist::SavedLevel& l : d.levels) {
+        const char* name = l.kind == persist::LevelKind::Zone ? "level zone" : "level ego";
+        row(name, levelLine(l));
+        row("  policy", policyLine(l));
+    }
+    out << s;
+    return out ? 0 : 1;
+}
+
+int runMdpExport(const MdpExportOptions& o, std::ostream& out, std::ostream& err) {
+    const persist::LevelKind kind =
+        o.level == "ego" ? persist::LevelKind::Ego : persist::LevelKind::Zone;
+    if (o.level != "zone" && o.level != "ego") {
+        err << "dodgeball mdp export: --level: expected zone or ego, got '" << o.level << "'\n";
+        return 2;
+    }
+    auto loaded = loadForReading(o.save, err);
+    if (!loaded) {
+        return 2;
+    }
+    if (loaded->fromBackup) {
+        err << "dodgeball: " << o.save << " is missing: exporting its backup " << loaded->from
+            << "\n";
+    }
+    const persist::SaveData& d = loaded->data;
+    const persist::SavedLevel* level = persist::findLevel(d, kind);
+    if (level == nullptr) {
+        err << "dodgeball mdp export: " << loaded->from << ": no ego level (the save uses state "
+            << agent::stateKindName(d.agent.state) << "); use --level zone\n";
+        return 2;
+    }
+    if (level->solved && level->records != level->solved->observationsAtSolve) {
+        err << "dodgeball mdp export: note: " << level->records - level->solved->observationsAtSolve
+            << " observations came after the stored policy was solved; mdp solve gives the policy "
+               "the game would compute now\n";
+    }
+    if (o.output == "-") {
+        return persist::exportMdp(d, kind, out) ? 0 : 1;
+    }
+    std::ofstream file(o.output, std::ios::binary | std::ios::trunc);
+    if (!file || !persist::exportMdp(d, kind, file) || !file.flush()) {
+        err << "dodgeball mdp export: cannot write " << o.output << "\n";
+        return 1;
+    }
+    return 0;
+}
+
+void addMdpExportCommand(CLI::App& mdp, CommandContext& ctx) {
+    auto opts = std::make_shared<MdpExportOptions>();
+    CLI::App* ex = mdp.add_subcommand(
+        "export", "Write a save's learned model as a dodgeball-mdp 1 file (input of mdp solve)");
+    ex->add_option("--save", opts->save, "The save to export")->required();
+    ex->add_option("-o,--output", opts->output, "Output file (- for stdout)")
+        ->capture_default_str();
+    ex->add_option("--level", opts->level, "Which level: zone (always there) or ego")
+        ->check(CLI::IsMember({"zone", "ego"}))
+        ->capture_default_str();
+    ex->callback([opts, &ctx] { ctx.exitCode = runMdpExport(*opts, std::cout, std::cerr); });
+}
+
+void addSaveCommands(CLI::App& root, CommandContext& ctx) {
+    CLI::App* save = root.add_subcommand("save", "Inspect saves (see docs/SAVES.md)");
+    save->require_subcommand(1);
+    auto path = std::make_shared<std::string>();
+    CLI::App* info = save->add_subcommand("info", "Print a save's metadata");
+    info->add_option("PATH", *path, "The save file")->required();
+    info->callback([path, &ctx] { ctx.exitCode = runSaveInfo(*path, std::cout, std::cerr); });
+}
+
 } // namespace dodge::app

@@ -3,6 +3,7 @@
 
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/app/recorder.hpp"
+#include "dodge/app/save_session.hpp"
 #include "dodge/control/demonstrators.hpp"
 #include "dodge/control/script_controller.hpp"
 #include "dodge/control/simple_controllers.hpp"
@@ -125,7 +126,24 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
     } else {
         player = std::make_unique<control::IdleController>();
     }
-    agent::LearningNpc learner(o.agent, world.arena, o.game.seed);
+    // Headless runs write a save only with --save, so their output stays deterministic.
+    std::unique_ptr<SaveSession> saves;
+    std::unique_ptr<agent::LearningNpc> owned;
+    if (!h.save.empty()) {
+        auto opened = SaveSession::open(h.save, o, h.fresh);
+        if (!opened) {
+            err << "dodgeball: " << opened.error->message() << "\n";
+            return 2;
+        }
+        for (const auto& note : opened.notes) {
+            err << "dodgeball: " << note << "\n";
+        }
+        saves = std::move(opened.session);
+        owned = std::move(opened.npc);
+    } else {
+        owned = std::make_unique<agent::LearningNpc>(o.agent, world.arena, o.game.seed);
+    }
+    agent::LearningNpc& learner = *owned;
     learner.setMode(o.mode);
     std::unique_ptr<control::ScriptController> scriptedNpc;
     if (script && script->hasNpc()) {
@@ -183,6 +201,13 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
         recorder->finish();
         if (!recorder->good()) {
             err << "dodgeball: --record: writing '" << h.record << "' failed\n";
+            return 1;
+        }
+    }
+
+    if (saves) {
+        if (auto error = saves->saveNow(learner, world.tick)) {
+            err << "dodgeball: " << *error << "\n";
             return 1;
         }
     }

@@ -27,6 +27,21 @@ std::optional<std::pair<int, int>> parseSize(const std::string& s) {
     return std::pair{w, h};
 }
 
+namespace {
+/** Reject NaN and infinities, which CLI::Range lets through (NaN compares false both ways). */
+const CLI::Validator kFinite(
+    [](std::string& text) -> std::string {
+        double v = 0;
+        const char* e = text.data() + text.size();
+        const auto r = std::from_chars(text.data(), e, v);
+        if (r.ec != std::errc{} || r.ptr != e || !std::isfinite(v)) {
+            return "expected a finite number, got '" + text + "'";
+        }
+        return {};
+    },
+    "FINITE");
+} // namespace
+
 void addGameFlags(CLI::App& app, GameOptions& o) {
     auto& g = o.game;
     o.arenaOpt = app.add_option("--arena", o.arena, "Arena size in cells, WxH (8..200 x 6..200)")
@@ -52,6 +67,7 @@ void addGameFlags(CLI::App& app, GameOptions& o) {
                          ->check(CLI::Range(0, 1000000000))
                          ->capture_default_str();
     o.tpsOpt = app.add_option("--tps", o.tps, "Ticks per second")
+                   ->check(kFinite)
                    ->check(CLI::Range(1.0, 1000.0))
                    ->capture_default_str();
 }
@@ -76,17 +92,23 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
            "--alpha", o.alpha, "Laplace prior per successor: a number >= 0, or auto = 1/|S|")
         ->capture_default_str();
     app.add_option("--gamma", a.gamma, "Discount factor in (0, 1]")
+        ->check(kFinite)
         ->check(CLI::Range(1e-9, 1.0))
         ->capture_default_str();
     app.add_option("--epsilon", a.epsilon, "Value iteration stops when the max change <= epsilon")
+        ->check(kFinite)
         ->check(CLI::Range(1e-15, 1.0))
         ->capture_default_str();
     app.add_option("--imitation",
                    a.imitation,
                    "lambda: R'(s,a) = R(s,a) + lambda * log pi_human(a|s) (0 = the paper)")
+        ->check(kFinite)
         ->check(CLI::Range(0.0, 100.0))
         ->capture_default_str();
-    app.add_option("--half-life", a.halfLife, "Fade old observations, half-life in ticks (0 = off)")
+    app.add_option("--half-life",
+                   a.halfLife,
+                   "Fade old observations, half-life in ticks (0 = off; else at least 1)")
+        ->check(kFinite)
         ->check(CLI::Range(0.0, 1e12))
         ->capture_default_str();
     app.add_option("--observe",
@@ -112,11 +134,13 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
         ->check(CLI::Range(1, 100000))
         ->capture_default_str();
     app.add_option("--mdp-share", a.mdpShare, "hybrid: share of ticks the MDP steers")
+        ->check(kFinite)
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
     app.add_option("--mistakes",
                    a.mistakes,
                    "Difficulty: share of the learned NPC's moves replaced by random ones")
+        ->check(kFinite)
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
     app.add_flag("--ego-opponent",
@@ -125,6 +149,7 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
     app.add_option("--kl-threshold",
                    o.klThreshold,
                    "Play: re-solve in the background when the model's divergence D reaches this")
+        ->check(kFinite)
         ->check(CLI::Range(0.0, 1e9))
         ->capture_default_str();
     app.add_option("--min-solve-interval",
@@ -132,10 +157,17 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
                    "Play: ticks between two background re-solves")
         ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40))
         ->capture_default_str();
-    app.add_option("--reward-hit", a.rewards.hit, "Penalty for being hit")->capture_default_str();
+    app.add_option("--reward-hit", a.rewards.hit, "Penalty for being hit")
+        ->check(kFinite)
+        ->check(CLI::Range(-1e6, 1e6))
+        ->capture_default_str();
     app.add_option("--reward-near", a.rewards.near, "Penalty for a ball near")
+        ->check(kFinite)
+        ->check(CLI::Range(-1e6, 1e6))
         ->capture_default_str();
     app.add_option("--reward-distance", a.rewards.distance, "Bonus for keeping the safe distance")
+        ->check(kFinite)
+        ->check(CLI::Range(-1e6, 1e6))
         ->capture_default_str();
 }
 
@@ -168,6 +200,10 @@ std::optional<std::string> finalize(GameOptions& o) {
             return fmt::format("--alpha: expected a number >= 0 or 'auto', got '{}'", o.alpha);
         }
         o.agent.alpha = v;
+    }
+    if (o.agent.halfLife > 0 && o.agent.halfLife < 1) {
+        return fmt::format("--half-life: expected 0 (off) or at least 1 tick, got {}",
+                           o.agent.halfLife);
     }
     const int maxG = agent::ZoneGrid::maxZones(o.game.width, o.game.height);
     if (o.agent.zones > maxG) {

@@ -4,6 +4,7 @@
 #include "dodge/agent/background_solver.hpp"
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/app/recorder.hpp"
+#include "dodge/app/save_session.hpp"
 
 #include <fmt/format.h>
 
@@ -61,6 +62,14 @@ core::TickEvents Session::tick() {
         }
     } else {
         online();
+    }
+    if (saves_ != nullptr) {
+        if (saves_->autosaveIfDue(*npc_, world_.tick)) {
+            markSaved();
+        }
+        if (auto error = saves_->takeError()) {
+            flash_ = *error;
+        }
     }
     return ev;
 }

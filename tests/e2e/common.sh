@@ -82,10 +82,17 @@ wait_file() {
 # start_game [ARGS...]: a WxH (E2E_W x E2E_H, default 80x24) tmux session running the game
 # inside a wrapper that records `stty -g` before and after and the exit status.
 start_game() {
-    local w=${E2E_W:-80} h=${E2E_H:-24} args="" a
+    local w=${E2E_W:-80} h=${E2E_H:-24} args="" a own_save=0
     for a in "$@"; do
         args+=" $(printf '%q' "$a")"
+        [[ "$a" == --save* ]] && own_save=1
     done
+    # Each game plays on its own save: the default one is locked by whoever runs the game first,
+    # and a save made with other settings (seed, arena) is refused.
+    if ((!own_save)); then
+        E2E_GAMES=$((${E2E_GAMES:-0} + 1))
+        args+=" --save $(printf '%q' "$E2E_WORK/game$E2E_GAMES.dbsave")"
+    fi
     cat > "$E2E_WORK/run.sh" << SCRIPT
 cd "$E2E_WORK"
 stty -g > "$E2E_WORK/stty.before"

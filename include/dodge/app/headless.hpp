@@ -14,6 +14,8 @@ struct HeadlessOptions {
     std::optional<std::int64_t> ticks; ///< run length; default: until the first match ends
     std::string player = "";           ///< a demonstrator driving the player instead of a script
     std::string record;                ///< --record FILE
+    std::string save;   ///< --save PATH: load it (or start fresh), write it at the end
+    bool fresh = false; ///< --new
 };
 
 /**

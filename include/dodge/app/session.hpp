@@ -18,6 +18,7 @@ class BackgroundSolver;
 namespace dodge::app {
 
 class Recorder;
+class SaveSession;
 
 /** One line of the help overlay: the keys and what they do. */
 struct KeyHelp {
@@ -103,6 +104,11 @@ public:
 
     /** Record every tick's commands to a script (see control/script.hpp). */
     void setRecorder(Recorder* recorder) { recorder_ = recorder; }
+    /** Autosave through `saves` (checked every tick, written on a background thread); a failed
+     *  write is flashed on the status line. Quitting then loses nothing: the caller saves. */
+    void setSaves(SaveSession* saves) { saves_ = saves; }
+    /** Show a message on the status line (e.g. what loading the save said). */
+    void flash(std::string message) { flash_ = std::move(message); }
     agent::LearningNpc* npc() { return npc_.get(); }
     const agent::LearningNpc* npc() const { return npc_.get(); }
 
@@ -112,6 +118,7 @@ private:
     control::KeyboardController keyboard_;
     std::unique_ptr<agent::LearningNpc> npc_;
     Recorder* recorder_ = nullptr;
+    SaveSession* saves_ = nullptr;
     void online();
 
     std::unique_ptr<agent::BackgroundSolver> solver_;

@@ -1,0 +1,189 @@
+// capture() and restore(): between a LearningNpc and the plain SaveData.
+#include "dodge/persist/save_data.hpp"
+
+#include "dodge/agent/ego_encoder.hpp"
+#include "dodge/version.hpp"
+
+#include <cassert>
+#include <limits>
+
+namespace dodge::persist {
+
+namespace {
+
+SavedLevel captureLevel(const agent::MdpLevel& level, LevelKind kind) {
+    const learning::Experience& x = level.experience();
+    SavedLevel out;
+    out.kind = kind;
+    out.states = static_cast<std::uint32_t>(x.stateCount());
+    out.actions = static_cast<std::uint32_t>(x.actionCount());
+    out.records = x.recordCount();
+    const std::size_t S = x.stateCount();
+    const std::size_t A = x.actionCount();
+    out.pairs.reserve(x.distinctPairs());
+    for (std::size_t s = 0; s < S; ++s) {
+        for (std::size_t a = 0; a < A; ++a) {
+            const auto range = x.successors(s, a);
+            if (range.empty()) {
+                continue;
+            }
+            SavedPair p;
+            p.row = static_cast<std::uint32_t>(s * A + a);
+            p.rewardSum = x.rewardSum(s, a);
+            p.successors.reserve(range.size());
+            for (const learning::Experience::Successor succ : range) {
+                p.successors.push_back({static_cast<std::uint32_t>(succ.s1), succ.count});
+            }
+            out.pairs.push_back(std::move(p));
+        }
+    }
+    const learning::StateActionMatrix& h = level.humanActions();
+    for (Eigen::Index s = 0; s < h.rows(); ++s) {
+        for (Eigen::Index a = 0; a < h.cols(); ++a) {
+            if (h(s, a) != 0.0) {
+                out.human.push_back({static_cast<std::uint32_t>(static_cast<std::size_t>(s) * A +
+                                                                static_cast<std::size_t>(a)),
+                                     h(s, a)});
+            }
+        }
+    }
+    if (const auto& solved = level.solved()) {
+        SavedPolicy p;
+        p.values.assign(solved->values.data(), solved->values.data() + solved->values.size());
+        p.policy.reserve(solved->policy.size());
+        for (const std::size_t action : solved->policy) {
+            p.policy.push_back(static_cast<std::uint8_t>(action));
+        }
+        p.q.assign(solved->q.data(), solved->q.data() + solved->q.size());
+        for (Eigen::Index s = 0; s < solved->visits.rows(); ++s) {
+            for (Eigen::Index a = 0; a < solved->visits.cols(); ++a) {
+                if (solved->visits(s, a) != 0.0) {
+                    p.visits.push_back({static_cast<std::uint32_t>(static_cast<std::size_t>(s) * A +
+                                                                   static_cast<std::size_t>(a)),
+                                        solved->visits(s, a)});
+                }
+            }
+        }
+        p.sweeps = solved->sweeps;
+        p.residual = solved->residual;
+        p.converged = solved->converged;
+        p.solveMs = solved->solveMs;
+        p.observationsAtSolve = solved->observationsAtSolve;
+        p.tickAtSolve = solved->tickAtSolve;
+        out.solved = std::move(p);
+    }
+    return out;
+}
+
+void restoreLevel(const SavedLevel& in, agent::MdpLevel& level, const agent::AgentConfig& config) {
+    learning::Experience& x = level.experience();
+    const std::size_t A = x.actionCount();
+    assert(in.states == x.stateCount() && in.actions == A);
+    for (const SavedPair& p : in.pairs) {
+        const std::size_t s = p.row / A;
+        const std::size_t a = p.row % A;
+        for (const SavedSuccessor& succ : p.successors) {
+            x.addCount(s, a, succ.s1, succ.n);
+        }
+        x.addRewardSum(s, a, p.rewardSum);
+    }
+    x.setRecordCount(in.records);
+    learning::StateActionMatrix& h = level.humanActions();
+    for (const SavedEntry& e : in.human) {
+        h(static_cast<Eigen::Index>(e.row / A), static_cast<Eigen::Index>(e.row % A)) = e.value;
+    }
+    if (!in.solved) {
+        return;
+    }
+    const SavedPolicy& p = *in.solved;
+    const auto S = static_cast<Eigen::Index>(in.states);
+    const auto cols = static_cast<Eigen::Index>(A);
+    agent::SolvedPolicy out;
+    out.values = Eigen::Map<const Eigen::VectorXd>(p.values.data(), S);
+    out.q = Eigen::Map<const learning::StateActionMatrix>(p.q.data(), S, cols);
+    out.policy.assign(p.policy.begin(), p.policy.end());
+    out.visits = learning::StateActionMatrix::Zero(S, cols);
+    for (const SavedEntry& e : p.visits) {
+        out.visits(static_cast<Eigen::Index>(e.row / A), static_cast<Eigen::Index>(e.row % A)) =
+            e.value;
+    }
+    out.sweeps = static_cast<std::size_t>(p.sweeps);
+    out.residual = p.residual;
+    // Exactly ValueIteration::bound().
+    out.bound = config.gamma >= 1.0 ? std::numeric_limits<double>::infinity()
+                                    : 2.0 * config.epsilon * config.gamma / (1.0 - config.gamma);
+    out.converged = p.converged;
+    out.solveMs = p.solveMs;
+    out.observationsAtSolve = p.observationsAtSolve;
+    out.tickAtSolve = p.tickAtSolve;
+    level.setSolved(std::move(out));
+}
+
+} // namespace
+
+std::size_t SavedLevel::nonZeros() const {
+    std::size_t n = 0;
+    for (const SavedPair& p : pairs) {
+        n += p.successors.size();
+    }
+    return n;
+}
+
+std::uint64_t SaveData::observations() const {
+    std::uint64_t n = 0;
+    for (const SavedLevel& l : levels) {
+        n += l.records;
+    }
+    return n;
+}
+
+bool sameAgentConfig(const agent::AgentConfig& a, const agent::AgentConfig& b) {
+    const auto& f = a.fsm;
+    const auto& g = b.fsm;
+    return a.state == b.state && a.zones == b.zones && a.egoOpponent == b.egoOpponent &&
+           a.zoneRecord == b.zoneRecord && a.egoRecord == b.egoRecord && a.source == b.source &&
+           a.alpha == b.alpha && a.gamma == b.gamma && a.epsilon == b.epsilon &&
+           a.imitation == b.imitation && a.halfLife == b.halfLife && a.fallback == b.fallback &&
+           a.confidence == b.confidence && a.replan == b.replan && a.mdpShare == b.mdpShare &&
+           a.mistakes == b.mistakes && a.rewards == b.rewards && f.threatWindow == g.threatWindow &&
+           f.nearDistance == g.nearDistance && f.farDistance == g.farDistance &&
+           f.throwRange == g.throwRange && f.mistakeRate == g.mistakeRate &&
+           f.throwProbability == g.throwProbability && f.wanderPersistence == g.wanderPersistence;
+}
+
+std::uint64_t expectedStates(LevelKind kind, const agent::AgentConfig& config) {
+    if (kind == LevelKind::Ego) {
+        return static_cast<std::uint64_t>(agent::EgoEncoder(config.egoOpponent).numStates());
+    }
+    const auto g2 =
+        static_cast<std::uint64_t>(config.zones) * static_cast<std::uint64_t>(config.zones);
+    return 2 * g2 * g2;
+}
+
+SaveData capture(const agent::LearningNpc& npc, const core::GameConfig& game) {
+    SaveData d;
+    d.meta.program = kVersion;
+    d.meta.ticksObserved = npc.ticksObserved();
+    d.game = game;
+    d.agent = npc.config();
+    d.levels.push_back(captureLevel(npc.zoneLevel(), LevelKind::Zone));
+    if (const agent::MdpLevel* ego = npc.egoLevel()) {
+        d.levels.push_back(captureLevel(*ego, LevelKind::Ego));
+    }
+    return d;
+}
+
+std::unique_ptr<agent::LearningNpc>
+restore(const SaveData& data, const core::Arena& arena, std::uint64_t seed) {
+    auto npc = std::make_unique<agent::LearningNpc>(data.agent, arena, seed);
+    for (const SavedLevel& level : data.levels) {
+        agent::MdpLevel* target =
+            level.kind == LevelKind::Zone ? &npc->zoneLevel() : npc->egoLevel();
+        assert(target != nullptr);
+        restoreLevel(level, *target, npc->config());
+    }
+    npc->setTicksObserved(data.meta.ticksObserved);
+    return npc;
+}
+
+} // namespace dodge::persist

@@ -1,0 +1,49 @@
+// exportMdp(): a save's level through MdpLevel::solverRewards() into the dodgeball-mdp writer.
+#include "dodge/persist/save_export.hpp"
+
+#include "dodge/learning/mdp_file.hpp"
+#include "dodge/version.hpp"
+
+#include <ostream>
+
+namespace dodge::persist {
+
+const SavedLevel* findLevel(const SaveData& data, LevelKind kind) {
+    for (const SavedLevel& l : data.levels) {
+        if (l.kind == kind) {
+            return &l;
+        }
+    }
+    return nullptr;
+}
+
+bool exportMdp(const SaveData& data, LevelKind kind, std::ostream& out) {
+    // The NPC's own MdpLevel computes the rewards, so the export cannot drift from the game.
+    const auto npc = restore(data, core::makeWorld(data.game).arena, data.game.seed);
+    const agent::MdpLevel* level = kind == LevelKind::Zone ? &npc->zoneLevel() : npc->egoLevel();
+    if (level == nullptr) {
+        return false;
+    }
+    const agent::AgentConfig& c = npc->config();
+    out << "# exported by dodgeball " << kVersion << ": "
+        << (kind == LevelKind::Zone ? "zone" : "ego") << " level, state "
+        << agent::stateKindName(c.state) << ", zones " << c.zones << ", imitation " << c.imitation
+        << "\n";
+    const SavedLevel* saved = findLevel(data, kind);
+    if (saved != nullptr && saved->solved) {
+        out << "# policy solved at tick " << saved->solved->tickAtSolve << " from "
+            << saved->solved->observationsAtSolve << " observations; " << saved->records
+            << " observations now\n";
+    }
+    learning::writeMdp(out,
+                       static_cast<std::size_t>(level->numStates()),
+                       static_cast<std::size_t>(agent::kActions),
+                       c.gamma,
+                       level->alpha(),
+                       c.epsilon,
+                       level->experience(),
+                       level->solverRewards());
+    return static_cast<bool>(out);
+}
+
+} // namespace dodge::persist

@@ -1,0 +1,177 @@
+// loadSave(), the shape check and the list of settings a save keeps.
+#include "dodge/persist/save_store.hpp"
+
+#include "dodge/persist/atomic_file.hpp"
+
+#include <array>
+#include <charconv>
+
+namespace dodge::persist {
+
+namespace {
+
+SaveError fromDecode(const std::string& path, const DecodeResult& r) {
+    if (r.kind == SaveProblem::TooNew) {
+        // --new would rotate the newer save away after two writes: do not suggest it.
+        return SaveError{r.kind,
+                         path,
+                         r.problem,
+                         "Run the newer dodgeball that wrote it, or pick another file with --save "
+                         "PATH."};
+    }
+    return SaveError{r.kind, path, r.problem, defaultHint()};
+}
+
+/** Does PATH.bak exist and decode? */
+bool backupLoads(const std::string& path) {
+    const ReadResult bak = readWholeFile(backupPath(path), kMaxFileBytes);
+    return bak.status == ReadResult::Status::Ok && decodeFile(bak.bytes).ok();
+}
+
+std::string onOff(bool b) {
+    return b ? "on" : "off";
+}
+
+std::string shapeFlags(const SaveData& s) {
+    std::string f = "--arena " + std::to_string(s.game.width) + "x" +
+                    std::to_string(s.game.height) + " --obstacles " +
+                    std::to_string(s.game.obstacles) + " --seed " + std::to_string(s.game.seed) +
+                    " --state " + std::string(agent::stateKindName(s.agent.state)) + " --zones " +
+                    std::to_string(s.agent.zones);
+    if (s.agent.egoOpponent) {
+        f += " --ego-opponent";
+    }
+    return f;
+}
+
+} // namespace
+
+std::string formatNumber(double v) {
+    std::array<char, 32> buf{};
+    const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+    return {buf.data(), res.ptr};
+}
+
+std::string describeArena(const core::GameConfig& g) {
+    return std::to_string(g.width) + "x" + std::to_string(g.height) + ", " +
+           std::to_string(g.obstacles) + " obstacles, seed " + std::to_string(g.seed);
+}
+
+std::variant<LoadedSave, SaveError> loadSave(const std::string& path) {
+    ReadResult file = readWholeFile(path, kMaxFileBytes);
+    std::string from = path;
+    bool fromBackup = false;
+    if (file.status == ReadResult::Status::Missing) {
+        const std::string bak = backupPath(path);
+        file = readWholeFile(bak, kMaxFileBytes);
+        if (file.status == ReadResult::Status::Missing) {
+            return SaveError{SaveProblem::Missing, path, "no such save", ""};
+        }
+        from = bak;
+        fromBackup = true;
+    }
+    if (file.status == ReadResult::Status::Error) {
+        return SaveError{SaveProblem::Io, from, "cannot read: " + file.error, defaultHint()};
+    }
+    DecodeResult decoded = decodeFile(file.bytes);
+    if (!decoded.ok()) {
+        SaveError e = fromDecode(from, decoded);
+        if (!fromBackup && backupLoads(path)) {
+            e.hint = "The backup " + backupPath(path) + " looks good: copy it over " + path +
+                     " to go back to it. Or start fresh with --new, or pick another file with "
+                     "--save PATH.";
+        }
+        return e;
+    }
+    LoadedSave out;
+    out.data = std::move(*decoded.data);
+    out.frame = decoded.frame;
+    out.from = std::move(from);
+    out.fromBackup = fromBackup;
+    return out;
+}
+
+std::optional<SaveError>
+checkShape(const std::string& path, const SaveData& saved, const SaveConfig& requested) {
+    const core::GameConfig& sg = saved.game;
+    const core::GameConfig& rg = requested.game;
+    const agent::AgentConfig& sa = saved.agent;
+    const agent::AgentConfig& ra = requested.agent;
+    std::string problem;
+    bool sameArena = sg.width == rg.width && sg.height == rg.height;
+    if (sameArena && (sg.obstacles != rg.obstacles || sg.seed != rg.seed)) {
+        // Different numbers may still give the same cells (no obstacles: any seed).
+        core::GameConfig a = rg;
+        core::GameConfig b = rg;
+        b.obstacles = sg.obstacles;
+        b.seed = sg.seed;
+        sameArena = core::makeWorld(a).arena == core::makeWorld(b).arena;
+    }
+    if (!sameArena) {
+        problem = "made for another arena (" + describeArena(sg) + "; this game has " +
+                  describeArena(rg) + ")";
+    } else if (sa.state != ra.state) {
+        problem = "made for state " + std::string(agent::stateKindName(sa.state)) +
+                  ", this game asks for --state " + std::string(agent::stateKindName(ra.state));
+    } else if (sa.zones != ra.zones) {
+        problem = "made for zones " + std::to_string(sa.zones) + ", this game asks for --zones " +
+                  std::to_string(ra.zones);
+    } else if (sa.state == agent::StateKind::Ego && sa.egoOpponent != ra.egoOpponent) {
+        problem = std::string("made with the ego opponent features ") + onOff(sa.egoOpponent) +
+                  ", this game has them " + onOff(ra.egoOpponent);
+    }
+    if (problem.empty()) {
+        return std::nullopt;
+    }
+    return SaveError{SaveProblem::Mismatch,
+                     path,
+                     problem,
+                     "Run with the save's settings (" + shapeFlags(saved) +
+                         "), start fresh with --new, or pick another file with --save PATH."};
+}
+
+std::vector<std::string> keptSettings(const agent::AgentConfig& s, const agent::AgentConfig& r) {
+    std::vector<std::string> out;
+    auto num = [&out](const char* name, double saved, double asked) {
+        if (saved != asked) {
+            out.push_back(std::string(name) + " " + formatNumber(saved) + " (asked " +
+                          formatNumber(asked) + ")");
+        }
+    };
+    auto word = [&out](const char* name, std::string_view saved, std::string_view asked) {
+        if (saved != asked) {
+            out.push_back(std::string(name) + " " + std::string(saved) + " (asked " +
+                          std::string(asked) + ")");
+        }
+    };
+    word("record-rule", agent::recordRuleName(s.zoneRecord), agent::recordRuleName(r.zoneRecord));
+    word("ego-record-rule", agent::recordRuleName(s.egoRecord), agent::recordRuleName(r.egoRecord));
+    word("observe", agent::sourceName(s.source), agent::sourceName(r.source));
+    word("alpha",
+         s.alpha ? formatNumber(*s.alpha) : "auto",
+         r.alpha ? formatNumber(*r.alpha) : "auto");
+    num("gamma", s.gamma, r.gamma);
+    num("epsilon", s.epsilon, r.epsilon);
+    num("imitation", s.imitation, r.imitation);
+    num("half-life", s.halfLife, r.halfLife);
+    word("fallback", s.fallback ? "on" : "off", r.fallback ? "on" : "off");
+    num("confidence", s.confidence, r.confidence);
+    num("replan", s.replan, r.replan);
+    num("mdp-share", s.mdpShare, r.mdpShare);
+    num("mistakes", s.mistakes, r.mistakes);
+    num("reward-hit", s.rewards.hit, r.rewards.hit);
+    num("reward-near", s.rewards.near, r.rewards.near);
+    num("reward-distance", s.rewards.distance, r.rewards.distance);
+    num("safe-cells", s.rewards.safeCells, r.rewards.safeCells);
+    num("safe-zones", s.rewards.safeZones, r.rewards.safeZones);
+    num("fsm threat window", s.fsm.threatWindow, r.fsm.threatWindow);
+    num("fsm near distance", s.fsm.nearDistance, r.fsm.nearDistance);
+    num("fsm far distance", s.fsm.farDistance, r.fsm.farDistance);
+    num("fsm throw range", s.fsm.throwRange, r.fsm.throwRange);
+    num("fsm mistake rate", s.fsm.mistakeRate, r.fsm.mistakeRate);
+    num("fsm throw probability", s.fsm.throwProbability, r.fsm.throwProbability);
+    num("fsm wander persistence", s.fsm.wanderPersistence, r.fsm.wanderPersistence);
+    return out;
+}
+
+} // namespace dodge::persist
