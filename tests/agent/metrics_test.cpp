@@ -1,0 +1,269 @@
+// Experiment metrics on hand-made trajectories whose answers are known by hand.
+#include "dodge/agent/metrics.hpp"
+
+#include <cmath>
+#include <doctest/doctest.h>
+#include <vector>
+
+using namespace dodge;
+namespace m = dodge::agent::metrics;
+using core::Dir;
+
+namespace {
+
+core::World openWorld() {
+    core::GameConfig c;
+    c.obstacles = 0;
+    return core::makeWorld(c); // 25 x 15
+}
+
+/** The zone (5 x 5 on 25 x 15: zones are 5 cells wide, 3 high) of a cell, for readable tests. */
+core::Vec2 cellInZone(int zx, int zy) {
+    return {zx * 5 + 2, zy * 3 + 1};
+}
+
+m::Sample at(core::Vec2 p, Dir move = Dir::None) {
+    m::Sample s;
+    s.pos = p;
+    s.move = move;
+    return s;
+}
+
+} // namespace
+
+TEST_CASE("metrics: ratios with a zero denominator are undefined, not zero") {
+    CHECK(std::isnan(m::hitRate(0, 0)));
+    CHECK(m::hitRate(3, 12) == doctest::Approx(0.25));
+    CHECK(m::perThousandTicks(5, 20000) == doctest::Approx(0.25));
+    CHECK(std::isnan(m::perThousandTicks(1, 0)));
+}
+
+TEST_CASE("metrics: dodge rate counts only the opponent's balls that came within 2 cells") {
+    // Balls at the NPC (owner = player): closest 0 hit, 1 missed, 2 missed, 3 (too far), and
+    // one of the NPC's own balls that must be ignored.
+    const std::vector<core::BallEnd> ends{{core::kPlayer, 0, true, 0},
+                                          {core::kPlayer, 1, false, 1},
+                                          {core::kPlayer, 2, false, 2},
+                                          {core::kPlayer, 3, false, 3},
+                                          {core::kNpc, 4, false, 0}};
+    const m::DodgeCount c = m::countDodges(ends, core::kNpc);
+    CHECK(c.near == 3);
+    CHECK(c.dodged == 2);
+    CHECK(c.rate() == doctest::Approx(2.0 / 3.0));
+    CHECK(std::isnan(m::countDodges({}, core::kNpc).rate()));
+}
+
+TEST_CASE("metrics: stuck index, a pure A-B-A oscillation is 1 and a straight walk 0") {
+    SUBCASE("pure oscillation, with repeats collapsing") {
+        const std::vector<int> z{1, 1, 2, 2, 2, 1, 2, 1, 1, 2};
+        const m::StuckCount c = m::stuckIndex(z);
+        CHECK(c.changes == 4); // 1 2 1 2 1 2: 5 changes, the first has no zone "just left"
+        CHECK(c.returns == 4);
+        CHECK(c.index() == doctest::Approx(1.0));
+    }
+    SUBCASE("a walk that never turns back") {
+        const std::vector<int> z{0, 1, 2, 3, 4, 9, 14};
+        CHECK(m::stuckIndex(z).index() == doctest::Approx(0.0));
+        CHECK(m::stuckIndex(z).changes == 5);
+    }
+    SUBCASE("a mix: A B A C D C -> of 4 eligible changes, 2 return") {
+        const std::vector<int> z{0, 1, 0, 2, 3, 2};
+        CHECK(m::stuckIndex(z).index() == doctest::Approx(0.5));
+    }
+    SUBCASE("a break (new match) forgets the zone just left") {
+        const std::vector<int> z{0, 1, m::kBreak, 0, 1, 0};
+        const m::StuckCount c = m::stuckIndex(z);
+        CHECK(c.changes == 1); // only 1 -> 0 after the break is eligible
+        CHECK(c.returns == 1);
+    }
+    SUBCASE("never leaving a zone: undefined") {
+        const std::vector<int> z{3, 3, 3};
+        CHECK(std::isnan(m::stuckIndex(z).index()));
+    }
+}
+
+TEST_CASE("metrics: coverage, two-zone share and distance keeping") {
+    const std::vector<int> ids{4, 4, 7, 9, 7, -1};
+    CHECK(m::coverage(ids, 10) == doctest::Approx(0.3));
+    CHECK(m::topTwoShare(ids) == doctest::Approx(4.0 / 5.0)); // 4,4,7,7 of 5 valid
+    CHECK(m::topTwoShare(std::vector<int>{1, 2, 1, 2}) == doctest::Approx(1.0));
+    CHECK(std::isnan(m::topTwoShare(std::vector<int>{})));
+    const std::vector<int> d{8, 6, 11, 8};
+    CHECK(m::meanAbsDeviation(d, 8.0) == doctest::Approx((0 + 2 + 3 + 0) / 4.0));
+    CHECK(std::isnan(m::meanAbsDeviation(std::vector<int>{}, 8.0)));
+}
+
+TEST_CASE("metrics: Jensen-Shannon divergence (bits) on known distributions") {
+    const std::vector<double> p{1, 2, 3, 4};
+    const std::vector<double> p10{10, 20, 30, 40}; // same distribution, other counts
+    CHECK(m::jensenShannon(p, p10) == doctest::Approx(0.0));
+    const std::vector<double> a{1, 0, 0, 0};
+    const std::vector<double> b{0, 0, 5, 0};
+    CHECK(m::jensenShannon(a, b) == doctest::Approx(1.0)); // disjoint supports
+    // (1, 0) vs (1/2, 1/2): m = (3/4, 1/4); JS = 1/2 log2(4/3) + 1/4 log2(2/3) + 1/4 log2 2.
+    const std::vector<double> c{1, 0};
+    const std::vector<double> e{1, 1};
+    const double expected =
+        0.5 * std::log2(4.0 / 3.0) + 0.25 * std::log2(2.0 / 3.0) + 0.25 * std::log2(2.0);
+    CHECK(m::jensenShannon(c, e) == doctest::Approx(expected));
+    CHECK(m::jensenShannon(c, e) == doctest::Approx(m::jensenShannon(e, c)));
+    CHECK(std::isnan(m::jensenShannon(std::vector<double>{0, 0}, e)));
+}
+
+TEST_CASE("metrics: imitation distance, identical move distributions have divergence 0") {
+    m::MoveCounts npc;
+    m::MoveCounts demo;
+    const int s0 = m::situationIndex(Dir::E, 1, false);
+    const int s1 = m::situationIndex(Dir::N, 0, true);
+    for (int i = 0; i < 3; ++i) {
+        npc.add(s0, Dir::E);
+        demo.add(s0, Dir::E);
+        demo.add(s0, Dir::E); // twice as many samples, the same distribution
+    }
+    npc.add(s1, Dir::W);
+    demo.add(s1, Dir::W);
+    npc.add(s1, Dir::None); // standing still is not a move
+    CHECK(m::imitationDistance(npc, demo) == doctest::Approx(0.0));
+
+    // Disjoint moves in s1 only. Weights: s0 = (3/4 + 6/7) / 2, s1 = (1/4 + 1/7) / 2.
+    m::MoveCounts other = demo;
+    other.n[static_cast<std::size_t>(s1)] = {0, 1, 0, 0}; // E instead of W
+    const double w0 = (3.0 / 4 + 6.0 / 7) / 2;
+    const double w1 = (1.0 / 4 + 1.0 / 7) / 2;
+    CHECK(m::imitationDistance(npc, other) == doctest::Approx(w1 / (w0 + w1)));
+
+    // A situation only one side has moves in does not count.
+    m::MoveCounts extra = demo;
+    extra.add(m::situationIndex(Dir::S, 2, false), Dir::S);
+    CHECK(m::imitationDistance(npc, extra) == doctest::Approx(0.0));
+    CHECK(std::isnan(m::imitationDistance(npc, m::MoveCounts{})));
+}
+
+TEST_CASE("metrics: situations cover direction x distance band x threat exactly once") {
+    std::vector<int> seen(m::kSituations, 0);
+    for (Dir d : core::kDirs) {
+        for (int band = 0; band < 3; ++band) {
+            for (bool t : {false, true}) {
+                const int s = m::situationIndex(d, band, t);
+                REQUIRE(s >= 0);
+                REQUIRE(s < m::kSituations);
+                ++seen[static_cast<std::size_t>(s)];
+            }
+        }
+    }
+    for (int n : seen) {
+        CHECK(n == 1);
+    }
+    CHECK(m::distanceBand(4) == 0);
+    CHECK(m::distanceBand(5) == 1);
+    CHECK(m::distanceBand(10) == 1);
+    CHECK(m::distanceBand(11) == 2);
+}
+
+TEST_CASE("metrics: situation of a world; a ball on self's row flying at it is a threat") {
+    // Row 5, x = 0..14:   . . P . . . . . . . N . . . b   (b: the player's ball, flying W)
+    core::World w = openWorld();
+    w.chars[core::kPlayer].pos = {2, 5};
+    w.chars[core::kNpc].pos = {10, 5};
+    CHECK(m::threatOnLine(w, core::kNpc) == Dir::None);
+    CHECK(m::situationOf(w, core::kNpc) == m::situationIndex(Dir::W, 1, false));
+    core::Ball b;
+    b.pos = {14, 5};
+    b.dir = Dir::W;
+    b.owner = core::kPlayer;
+    w.balls.push_back(b);
+    CHECK(m::threatOnLine(w, core::kNpc) == Dir::W);
+    CHECK(m::situationOf(w, core::kNpc) == m::situationIndex(Dir::W, 1, true));
+    // The NPC's own ball is no threat to it; a ball flying away is none either.
+    w.balls[0].owner = core::kNpc;
+    CHECK(m::threatOnLine(w, core::kNpc) == Dir::None);
+    w.balls[0].owner = core::kPlayer;
+    w.balls[0].dir = Dir::E;
+    CHECK(m::threatOnLine(w, core::kNpc) == Dir::None);
+}
+
+TEST_CASE("metrics: style share, sidesteps to the preferred side (N for E/W balls, W for N/S)") {
+    CHECK(m::preferredSide(Dir::E) == Dir::N);
+    CHECK(m::preferredSide(Dir::W) == Dir::N);
+    CHECK(m::preferredSide(Dir::N) == Dir::W);
+    CHECK(m::preferredSide(Dir::S) == Dir::W);
+    m::StyleCount c;
+    c.add(Dir::E, Dir::N);    // preferred
+    c.add(Dir::W, Dir::N);    // preferred
+    c.add(Dir::S, Dir::W);    // preferred
+    c.add(Dir::E, Dir::S);    // the other side
+    c.add(Dir::E, Dir::E);    // along the line: not a sidestep
+    c.add(Dir::N, Dir::None); // standing: not a sidestep
+    c.add(Dir::None, Dir::N); // no ball: not a dodge
+    CHECK(c.dodges == 4);
+    CHECK(c.preferred == 3);
+    CHECK(c.share() == doctest::Approx(0.75));
+    CHECK(std::isnan(m::StyleCount{}.share()));
+}
+
+TEST_CASE("metrics: summarize a hand-made trajectory of an NPC oscillating between two zones") {
+    // The NPC steps back and forth across the border of zones (1,1) and (2,1) for 8 ticks while
+    // the player stands still at (1,4): distances 9 and 8 against a safe distance of 8.
+    const core::World w = openWorld();
+    const agent::ZoneGrid zones(w.arena, 5);
+    m::Trajectory t;
+    const core::Vec2 west{9, 4};  // zone (1,1)
+    const core::Vec2 east{10, 4}; // zone (2,1)
+    REQUIRE(zones.zoneOf(west) == zones.zoneOf(cellInZone(1, 1)));
+    REQUIRE(zones.zoneOf(east) == zones.zoneOf(cellInZone(2, 1)));
+    for (int i = 0; i < 8; ++i) {
+        const bool e = i % 2 == 0;
+        t.samples[core::kNpc].push_back(at(e ? east : west, e ? Dir::E : Dir::W));
+        t.samples[core::kPlayer].push_back(at({1, 4}));
+    }
+    t.samples[core::kNpc][3].threat = Dir::S; // moving W with a ball flying S: a preferred dodge
+    t.ticks = 8;
+    t.thrown = {4, 1};
+    t.hitsTaken = {0, 1};
+    t.ballEnds = {{core::kPlayer, 0, true, 0}, {core::kPlayer, 1, false, 2}};
+    const m::Summary s = m::summarize(t, core::kNpc, zones, w.arena.freeCount(), 8.0);
+    CHECK(s.hitRate == doctest::Approx(0.25));
+    CHECK(s.hitsPer1000 == doctest::Approx(125.0));
+    CHECK(std::isnan(s.opponentHitRate) == false);
+    CHECK(s.opponentHitRate == doctest::Approx(0.0));
+    CHECK(s.dodges.rate() == doctest::Approx(0.5));
+    CHECK(s.stuck.index() == doctest::Approx(1.0));
+    CHECK(s.stuck.changes == 6);
+    CHECK(s.twoZoneShare == doctest::Approx(1.0));
+    CHECK(s.zoneCoverage == doctest::Approx(2.0 / 25.0));
+    CHECK(s.cellCoverage == doctest::Approx(2.0 / 375.0));
+    CHECK(s.distanceDeviation == doctest::Approx((1.0 + 0.0) / 2.0)); // 9 and 8 cells
+    CHECK(s.style.dodges == 1);
+    CHECK(s.style.share() == doctest::Approx(1.0));
+    CHECK(std::isnan(s.imitation)); // the player never moved: nothing to compare
+}
+
+TEST_CASE("metrics: t quantiles, mean with 95% interval, Welch's t") {
+    CHECK(m::tQuantile975(1) == doctest::Approx(12.7062));
+    CHECK(m::tQuantile975(9) == doctest::Approx(2.2622));
+    CHECK(m::tQuantile975(30) == doctest::Approx(2.0423));
+    CHECK(m::tQuantile975(1e9) == doctest::Approx(1.96).epsilon(1e-3));
+    // Between table entries the quantile lies between its neighbours and decreases.
+    CHECK(m::tQuantile975(9.5) < m::tQuantile975(9));
+    CHECK(m::tQuantile975(9.5) > m::tQuantile975(10));
+    CHECK(m::tQuantile975(50) < m::tQuantile975(40));
+    CHECK(m::tQuantile975(50) > m::tQuantile975(60));
+
+    const std::vector<double> v{1, 2, 3, 4, 5, m::kUndefined};
+    const m::MeanCi c = m::meanCi(v);
+    CHECK(c.n == 5);
+    CHECK(c.mean == doctest::Approx(3.0));
+    CHECK(c.sd == doctest::Approx(std::sqrt(2.5)));
+    CHECK(c.half == doctest::Approx(2.7764 * std::sqrt(2.5) / std::sqrt(5.0)));
+    CHECK(std::isnan(m::meanCi(std::vector<double>{7}).half));
+    CHECK(m::meanCi(std::vector<double>{7}).mean == doctest::Approx(7.0));
+
+    // a: mean 2, var 1 (n 3); b: mean 5, var 4 (n 3): t = -3 / sqrt(1/3 + 4/3).
+    const std::vector<double> a{1, 2, 3};
+    const std::vector<double> b{3, 5, 7};
+    const m::Welch wt = m::welch(a, b);
+    CHECK(wt.t == doctest::Approx(-3.0 / std::sqrt(5.0 / 3.0)));
+    const double df = (5.0 / 3) * (5.0 / 3) / ((1.0 / 9) / 2 + (16.0 / 9) / 2);
+    CHECK(wt.df == doctest::Approx(df));
+    CHECK(std::isinf(m::welch(std::vector<double>{1, 1}, std::vector<double>{0, 0}).t));
+}
