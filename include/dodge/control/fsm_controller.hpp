@@ -38,6 +38,7 @@ public:
         double mistakeRate = 0.2;
         double throwProbability = 1.0; ///< chance to take an available throw
         int wanderPersistence = 4;     ///< ticks a wander direction is kept (on average)
+        friend bool operator==(const Params&, const Params&) = default;
     };
 
     explicit FsmController(std::uint64_t seed);
