@@ -63,8 +63,11 @@ EgoEncoder::Features EgoEncoder::features(const core::World& w, int self) const 
             f.eta = std::min(t.eta, kEtaBuckets);
         }
     }
+    // core::canMove(w, self, d) for the four moves, inlined (it runs four times per encode):
+    // blocked when the target is a wall or an obstacle, or the opponent stands on it.
     for (core::Dir d : core::kDirs) {
-        if (!core::canMove(w, self, d)) {
+        const core::Vec2 t = core::stepFrom(me.pos, d);
+        if (!(w.arena.free(t) && !(t == them.pos))) {
             f.walls |= 1 << core::index(d);
         }
     }
@@ -111,15 +114,20 @@ std::string EgoEncoder::describe(int s) const {
 }
 
 double EgoEncoder::reward(const core::World& after, int self, const RewardWeights& w) const {
-    const Features f = features(after, self);
+    // Only features()'s ball part matters (ball 1 = hit; ball >= 2 with offset 0 = a ball on my
+    // line), so compute just that: the walls and the opponent part are not needed here.
+    const auto& me = after.chars[static_cast<std::size_t>(self)];
     double r = 0;
-    if (f.ball == 1) {
+    if (me.hit) {
         r -= w.hit;
-    } else if (f.ball >= 2 && f.offset == 0) {
-        r -= w.near; // a ball on my line, coming at me
+    } else {
+        const int speed = std::max(1, after.config.ballSpeed);
+        const core::Threat t = core::nearestThreat(after, self, kEtaBuckets * speed, 1);
+        if (t.found && t.offset == 0) {
+            r -= w.near; // a ball on my line, coming at me
+        }
     }
     if (withOpponent_) {
-        const auto& me = after.chars[static_cast<std::size_t>(self)];
         const auto& them = after.chars[static_cast<std::size_t>(core::other(self))];
         const double d = core::manhattan(me.pos, them.pos);
         r += w.distance * std::max(0.0, 1.0 - std::abs(d - w.safeCells) / w.safeCells);

@@ -43,20 +43,25 @@ void MdpLevel::endTick(const core::World& world,
             continue;
         }
         const int s0 = before_[i];
-        const int s1 = encoder_->encode(world, side);
-        const double r = encoder_->reward(world, side, config_->rewards);
         const core::Dir move = moves[i];
-        const bool hit = world.chars[i].hit;
         if (side == core::kPlayer && move != core::Dir::None) {
             humanActions_(s0, core::index(move)) += 1.0;
             journal(JournalEntry::Kind::HumanAction, s0, core::index(move), 0, 1.0);
         }
         if (rule_ == RecordRule::Tick) {
+            // Only a move is recorded: without one, neither the next state nor the reward is
+            // needed (both are pure functions of the world).
             if (move != core::Dir::None) {
-                record(s0, core::index(move), s1, r);
+                record(s0,
+                       core::index(move),
+                       encoder_->encode(world, side),
+                       encoder_->reward(world, side, config_->rewards));
             }
             continue;
         }
+        const int s1 = encoder_->encode(world, side);
+        const double r = encoder_->reward(world, side, config_->rewards);
+        const bool hit = world.chars[i].hit;
         Segment& seg = segments_[i];
         if (seg.start < 0) {
             seg = Segment{s0, -1, 0, 0, 0};
@@ -124,7 +129,7 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
         settings.epsilon = config.epsilon;
         learning::PolicySolution sol = learning::solvePolicy(
             model, R, warm != nullptr && warm->size() == S ? *warm : Eigen::VectorXd(), settings);
-        p.q = learning::bellmanQ(model, R, config.gamma, sol.values);
+        p.q = std::move(sol.q); // bellmanQ(model, R, gamma, sol.values), computed once
         p.values = std::move(sol.values);
         p.policy = std::move(sol.policy);
         p.sweeps = sol.sweeps;

@@ -31,10 +31,10 @@ std::string PaperEncoder::describe(int s) const {
 double PaperEncoder::reward(const core::World& after, int self, const RewardWeights& w) const {
     const auto& me = after.chars[static_cast<std::size_t>(self)];
     const auto& them = after.chars[static_cast<std::size_t>(core::other(self))];
-    const double d = zones_.zoneDistance(zones_.zoneOf(me.pos), zones_.zoneOf(them.pos));
+    const int myZone = zones_.zoneOf(me.pos);
+    const double d = zones_.zoneDistance(myZone, zones_.zoneOf(them.pos));
     const double closeness = std::max(0.0, 1.0 - std::abs(d - w.safeZones) / w.safeZones);
     // The paper: "decreased when a ball is in the grid element occupied by the NPC".
-    const int myZone = zones_.zoneOf(me.pos);
     const bool ballInZone = std::any_of(after.balls.begin(), after.balls.end(), [&](const auto& b) {
         return b.owner != self && zones_.zoneOf(b.pos) == myZone;
     });

@@ -2,10 +2,12 @@
 #include "dodge/learning/policy_solver.hpp"
 
 #include "learning/csr_kernel.hpp"
+#include "learning/jacobi_engine.hpp"
 
 #include <algorithm>
 #include <cassert>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace dodge::learning {
@@ -13,32 +15,6 @@ namespace dodge::learning {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-/** V_t into `out` from V_{t-1} = v, q (S*A) as scratch; returns span(V_t - V_{t-1}). */
-double jacobiSweep(const LaplaceModel& model,
-                   const Rewards& R,
-                   double gamma,
-                   const double* v,
-                   double* out,
-                   double* q) {
-    const std::size_t S = model.stateCount();
-    const std::size_t A = model.actionCount();
-    detail::backupAll(model, R, gamma, v, q);
-    double lo = kInf;
-    double hi = -kInf;
-    for (std::size_t s = 0; s < S; ++s) {
-        const double* qs = q + s * A;
-        double best = qs[0];
-        for (std::size_t a = 1; a < A; ++a) {
-            best = qs[a] > best ? qs[a] : best;
-        }
-        const double d = best - v[s];
-        lo = std::min(lo, d);
-        hi = std::max(hi, d);
-        out[s] = best;
-    }
-    return hi - lo;
-}
 
 /** One in-place sweep over v; returns span(V_t - V_{t-1}). */
 double gaussSeidelSweep(const LaplaceModel& model, const Rewards& R, double gamma, double* v) {
@@ -79,7 +55,7 @@ PolicySolution solvePolicy(const LaplaceModel& model,
                            const Eigen::VectorXd& warmStart,
                            PolicySolverSettings settings) {
     const std::size_t S = model.stateCount();
-    const std::size_t A = model.actionCount();
+    [[maybe_unused]] const std::size_t A = model.actionCount();
     assert(settings.gamma > 0.0 && settings.gamma <= 1.0 && settings.epsilon > 0.0);
     assert(static_cast<std::size_t>(R.rows()) == S && static_cast<std::size_t>(R.cols()) == A);
     assert(warmStart.size() == 0 || static_cast<std::size_t>(warmStart.size()) == S);
@@ -92,10 +68,14 @@ PolicySolution solvePolicy(const LaplaceModel& model,
     sol.span = kInf;
     const bool jacobi = settings.sweep == PolicySweep::Jacobi;
     Eigen::VectorXd next(jacobi ? sol.values.size() : 0);
-    std::vector<double> q(jacobi ? S * A : 0);
+    std::optional<detail::JacobiEngine> engine;
+    if (jacobi) {
+        // Warm-started, the greedy actions are usually settled from the first sweep on.
+        engine.emplace(model, R, gamma, warmStart.size() == 0 ? 2 : 0);
+    }
     while (sol.sweeps < settings.maxSweeps) {
         if (jacobi) {
-            sol.span = jacobiSweep(model, R, gamma, sol.values.data(), next.data(), q.data());
+            sol.span = engine->sweep(sol.values.data(), next.data()).span();
             sol.values.swap(next);
         } else {
             sol.span = gaussSeidelSweep(model, R, gamma, sol.values.data());
@@ -106,7 +86,8 @@ PolicySolution solvePolicy(const LaplaceModel& model,
             break;
         }
     }
-    sol.policy = greedyPolicy(bellmanQ(model, R, gamma, sol.values));
+    sol.q = bellmanQ(model, R, gamma, sol.values);
+    sol.policy = greedyPolicy(sol.q);
     return sol;
 }
 

@@ -2,6 +2,7 @@
 #include "dodge/learning/value_iteration.hpp"
 
 #include "learning/csr_kernel.hpp"
+#include "learning/jacobi_engine.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -74,9 +75,22 @@ bool ValueIteration::step() {
 }
 
 bool ValueIteration::solve() {
-    while (!converged() && sweeps_ < settings_.maxSweeps) {
-        step();
+    if (converged() || sweeps_ >= settings_.maxSweeps) {
+        return converged();
     }
+    // The same sweeps as step(), bit for bit, through the engine that skips the Q of actions
+    // proven not to be the max; the last sweep's full Q (and its argmax) is computed once at the
+    // end from V_{t-1}, which the swap leaves in next_.
+    detail::JacobiEngine engine(model_, R_, settings_.gamma);
+    while (!converged() && sweeps_ < settings_.maxSweeps) {
+        const detail::JacobiEngine::Sweep sw = engine.sweep(V_.data(), next_.data());
+        V_.swap(next_);
+        ++sweeps_;
+        residual_ = sw.residual();
+        history_.push_back(residual_);
+    }
+    detail::backupAll(model_, R_, settings_.gamma, next_.data(), Q_.data());
+    policy_ = greedyPolicy(Q_);
     return converged();
 }
 

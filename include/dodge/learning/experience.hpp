@@ -150,6 +150,12 @@ public:
         return {v.data(), v.size(), scale_};
     }
 
+    /** A hint for bulk readers (LaplaceModel): start loading the successors of (s, a). */
+    void prefetch(std::size_t s, std::size_t a) const {
+        assert(s < S_ && a < A_);
+        __builtin_prefetch(rows_[s * A_ + a].data());
+    }
+
     /** Number of record() calls since clear() (not decayed). */
     std::uint64_t recordCount() const { return records_; }
     /** Distinct (s, a, s1) seen since clear(). */

@@ -151,8 +151,31 @@ public:
     std::span<const double> base() const { return base_; }
     ///@}
 
+    /**
+     * The same entries laid out for SIMD kernels (SELL-4): rows in slices of four, r = 4k + lane.
+     * Slice k owns the groups [start[k], start[k+1]); slot `lane` of group j (index 4j + lane in
+     * cols and weights) is entry j - start[k] of row 4k + lane, or, past that row's end, padding
+     * of weight 0 and column 0. Within a row the entries keep the CSR order, so a kernel that adds
+     * the products lane by lane in slot order gets exactly the sums of a sequential loop over the
+     * CSR row. Only full slices are stored: the last (S*A mod 4) rows live in CSR alone.
+     */
+    struct Slices {
+        std::span<const std::uint32_t> start; ///< size count + 1, in groups of four slots
+        std::span<const std::uint32_t> cols;  ///< 4 per group
+        std::span<const double> weights;      ///< 4 per group
+        std::size_t count = 0;                ///< full slices: (S * A) / 4
+    };
+    Slices slices() const {
+        return {sliceStart_, sliceCols_, sliceWeights_, sliceStart_.size() - 1};
+    }
+
+    /** Heap bytes held by the model (CSR, per-row arrays and slices), for memory reports. */
+    std::size_t memoryBytes() const;
+
 private:
     void build(std::vector<TransitionCount> counts);
+    void finish();
+    void buildSlices();
 
     std::size_t S_;
     std::size_t A_;
@@ -163,6 +186,9 @@ private:
     std::vector<double> weights_;
     std::vector<double> base_;
     std::vector<double> visits_;
+    std::vector<std::uint32_t> sliceStart_;
+    std::vector<std::uint32_t> sliceCols_;
+    std::vector<double> sliceWeights_;
 };
 
 } // namespace dodge::learning

@@ -33,6 +33,8 @@ struct PolicySolution {
         rank states by it, do not read it as V*. */
     Eigen::VectorXd values;
     Policy policy; ///< greedy in values, ties to the lowest action index
+    /** bellmanQ(model, R, gamma, values): the Q the policy is greedy in (S x A). */
+    StateActionMatrix q;
     std::size_t sweeps = 0;
     double span = 0.0;      ///< span(V_t - V_{t-1}) of the last sweep (+inf if none)
     bool converged = false; ///< the span rule was met before maxSweeps
