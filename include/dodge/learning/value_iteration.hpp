@@ -37,7 +37,14 @@ public:
 
     /** One Jacobi sweep (even if already converged); returns converged(). */
     bool step();
-    /** Sweeps until converged() or sweeps() == maxSweeps; returns converged(). */
+    /**
+     * Sweeps until converged() or sweeps() == maxSweeps; returns converged(). The result is that
+     * of calling step() until then, bit for bit (values, q, policy, residual history), but
+     * faster: once the greedy actions settle, a sweep computes only the Q of each state's max
+     * action while a bound proves the others below it (action elimination), and the last
+     * sweep's full Q is computed once at the end. About 4 to 5 times fewer operations on the
+     * game's models; see docs/BENCHMARKS.md.
+     */
     bool solve();
     /** V = 0, sweeps 0, residual +inf, history cleared. */
     void reset();
