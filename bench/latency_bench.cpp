@@ -56,6 +56,7 @@ void latency(benchmark::State& state, bool background, std::chrono::microseconds
     us.reserve(static_cast<std::size_t>(ticks));
     std::int64_t lastSubmit = world.tick;
     double divergence = 0;
+    double installUs = 0; // the slowest tick that installed a finished solve
     for (auto _ : state) {
         auto next = std::chrono::steady_clock::now();
         for (std::int64_t t = 0; t < ticks; ++t) {
@@ -69,9 +70,7 @@ void latency(benchmark::State& state, bool background, std::chrono::microseconds
                 player.reset();
                 npc.reset();
             }
-            if (solver) {
-                solver->install();
-            }
+            const bool installed = solver && solver->install();
             const std::array<core::Command, 2> cmds{player.decide(world, core::kPlayer),
                                                     npc.decide(world, core::kNpc)};
             npc.beginTick(world);
@@ -85,15 +84,19 @@ void latency(benchmark::State& state, bool background, std::chrono::microseconds
                     solver->submit(false, world.tick);
                 }
             }
-            us.push_back(
+            const double tickUs =
                 std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0)
-                    .count());
+                    .count();
+            us.push_back(tickUs);
+            installUs = installed ? std::max(installUs, tickUs) : installUs;
         }
     }
     benchmark::DoNotOptimize(divergence);
     state.counters["p50_us"] = percentile(us, 0.50);
     state.counters["p99_us"] = percentile(us, 0.99);
+    state.counters["p999_us"] = percentile(us, 0.999);
     state.counters["max_us"] = *std::max_element(us.begin(), us.end());
+    state.counters["install_max_us"] = installUs;
     state.counters["solves"] = solver ? static_cast<double>(solver->solves()) : 0.0;
     state.counters["solve_ms"] = solver ? solver->lastSolveMs() : 0.0;
 }

@@ -16,7 +16,7 @@ namespace dodge::agent {
  * The worker owns its own copy of each level's experience and brings it up to date from the
  * journal the levels write (JournalEntry), so the game thread never copies a model: it appends
  * O(1) entries per observation and hands the journal over by swapping two vectors under a
- * mutex. A solve uses the fast exact solver (Gauss-Seidel, warm-started from the previous V,
+ * mutex. A solve uses the fast exact solver (Jacobi, warm-started from the previous V,
  * span stopping rule: the same greedy policy as the paper's Jacobi run up to near-ties); the
  * result is installed by the game thread between ticks (install()), so a tick never waits.
  * Headless and experiment runs solve synchronously instead: wall-clock must not decide results.

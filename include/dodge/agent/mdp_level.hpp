@@ -47,7 +47,7 @@ struct JournalEntry {
 };
 
 /** Solve one level's experience: the paper's Jacobi value iteration from V = 0 (`fast` false),
- *  or the fast Gauss-Seidel span-rule solver warm-started from `warm` (`fast` true). */
+ *  or the fast Jacobi span-rule solver (solvePolicy) warm-started from `warm` (`fast` true). */
 SolvedPolicy solveExperience(const learning::Experience& experience,
                              const learning::StateActionMatrix& humanActions,
                              const AgentConfig& config,

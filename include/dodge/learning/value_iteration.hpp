@@ -42,8 +42,8 @@ public:
      * of calling step() until then, bit for bit (values, q, policy, residual history), but
      * faster: once the greedy actions settle, a sweep computes only the Q of each state's max
      * action while a bound proves the others below it (action elimination), and the last
-     * sweep's full Q is computed once at the end. About 4 to 5 times fewer operations on the
-     * game's models; see docs/BENCHMARKS.md.
+     * sweep's full Q is computed once at the end. 2.7 to 4.2 times faster on the game's
+     * models (docs/BENCHMARKS.md).
      */
     bool solve();
     /** V = 0, sweeps 0, residual +inf, history cleared. */
