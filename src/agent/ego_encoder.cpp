@@ -113,6 +113,34 @@ std::string EgoEncoder::describe(int s) const {
     return out;
 }
 
+namespace {
+double opponentTerm(const core::World& after, int self, const RewardWeights& w) {
+    const auto& me = after.chars[static_cast<std::size_t>(self)];
+    const auto& them = after.chars[static_cast<std::size_t>(core::other(self))];
+    const double d = core::manhattan(me.pos, them.pos);
+    return w.distance * std::max(0.0, 1.0 - std::abs(d - w.safeCells) / w.safeCells);
+}
+} // namespace
+
+int EgoEncoder::encodeWithReward(const core::World& after,
+                                 int self,
+                                 const RewardWeights& w,
+                                 double& reward) const {
+    // reward() below from the features: ball 1 = hit, ball >= 2 with offset 0 = a ball on my line.
+    const Features f = features(after, self);
+    double r = 0;
+    if (f.ball == 1) {
+        r -= w.hit;
+    } else if (f.ball >= 2 && f.offset == 0) {
+        r -= w.near;
+    }
+    if (withOpponent_) {
+        r += opponentTerm(after, self, w);
+    }
+    reward = r;
+    return compose(f);
+}
+
 double EgoEncoder::reward(const core::World& after, int self, const RewardWeights& w) const {
     // Only features()'s ball part matters (ball 1 = hit; ball >= 2 with offset 0 = a ball on my
     // line), so compute just that: the walls and the opponent part are not needed here.
@@ -128,9 +156,7 @@ double EgoEncoder::reward(const core::World& after, int self, const RewardWeight
         }
     }
     if (withOpponent_) {
-        const auto& them = after.chars[static_cast<std::size_t>(core::other(self))];
-        const double d = core::manhattan(me.pos, them.pos);
-        r += w.distance * std::max(0.0, 1.0 - std::abs(d - w.safeCells) / w.safeCells);
+        r += opponentTerm(after, self, w);
     }
     return r;
 }

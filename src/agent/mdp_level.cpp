@@ -29,14 +29,31 @@ double MdpLevel::alpha() const {
     return config_->alpha ? *config_->alpha : 1.0 / static_cast<double>(numStates());
 }
 
+bool MdpLevel::EncodedAfter::matches(const core::World& w) const {
+    return world == &w && tick == w.tick && matchTick == w.matchTick && match == w.match &&
+           pos[0] == w.chars[0].pos && pos[1] == w.chars[1].pos && balls == w.balls.size();
+}
+
 void MdpLevel::beginTick(const core::World& world) {
-    before_[0] = encoder_->encode(world, core::kPlayer);
-    before_[1] = encoder_->encode(world, core::kNpc);
+    const bool reuse = after_.matches(world);
+    for (int side = 0; side < 2; ++side) {
+        const auto i = static_cast<std::size_t>(side);
+        before_[i] =
+            reuse && after_.state[i] >= 0 ? after_.state[i] : encoder_->encode(world, side);
+    }
+    after_.world = nullptr;
 }
 
 void MdpLevel::endTick(const core::World& world,
                        const std::array<core::Dir, 2>& moves,
                        const std::array<bool, 2>& observeSide) {
+    after_ = EncodedAfter{&world,
+                          world.tick,
+                          world.matchTick,
+                          world.match,
+                          {world.chars[0].pos, world.chars[1].pos},
+                          world.balls.size(),
+                          {-1, -1}};
     for (int side = 0; side < 2; ++side) {
         const auto i = static_cast<std::size_t>(side);
         if (!observeSide[i] || before_[i] < 0) {
@@ -52,15 +69,15 @@ void MdpLevel::endTick(const core::World& world,
             // Only a move is recorded: without one, neither the next state nor the reward is
             // needed (both are pure functions of the world).
             if (move != core::Dir::None) {
-                record(s0,
-                       core::index(move),
-                       encoder_->encode(world, side),
-                       encoder_->reward(world, side, config_->rewards));
+                double r = 0;
+                after_.state[i] = encoder_->encodeWithReward(world, side, config_->rewards, r);
+                record(s0, core::index(move), after_.state[i], r);
             }
             continue;
         }
-        const int s1 = encoder_->encode(world, side);
-        const double r = encoder_->reward(world, side, config_->rewards);
+        double r = 0;
+        const int s1 = encoder_->encodeWithReward(world, side, config_->rewards, r);
+        after_.state[i] = s1;
         const bool hit = world.chars[i].hit;
         Segment& seg = segments_[i];
         if (seg.start < 0) {
@@ -83,6 +100,7 @@ void MdpLevel::endTick(const core::World& world,
 void MdpLevel::breakSegments() {
     segments_ = {};
     before_ = {-1, -1};
+    after_ = {};
 }
 
 learning::Rewards MdpLevel::solverRewards() const {

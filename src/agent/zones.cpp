@@ -15,6 +15,13 @@ ZoneGrid::ZoneGrid(const core::Arena& arena, int G)
             "] for a " + std::to_string(arena.width()) + "x" + std::to_string(arena.height()) +
             " arena, got " + std::to_string(G));
     }
+    for (int x = 0; x < width_; ++x) {
+        column_.push_back(x * G_ / width_);
+    }
+    for (int y = 0; y < height_; ++y) {
+        row_.push_back(y * G_ / height_);
+        rowBase_.push_back(row_.back() * G_);
+    }
     targets_.resize(static_cast<std::size_t>(count()));
     std::vector<int> best(static_cast<std::size_t>(count()), 1 << 30);
     // Centre of each zone in doubled coordinates (avoids halves).
@@ -51,6 +58,12 @@ int ZoneGrid::neighbour(int zone, core::Dir d) const {
 
 int ZoneGrid::zoneDistance(int a, int b) const {
     return std::abs(zx(a) - zx(b)) + std::abs(zy(a) - zy(b));
+}
+
+int ZoneGrid::cellZoneDistance(core::Vec2 a, core::Vec2 b) const {
+    const auto x = [this](int v) { return column_[static_cast<std::size_t>(v)]; };
+    const auto y = [this](int v) { return row_[static_cast<std::size_t>(v)]; };
+    return std::abs(x(a.x) - x(b.x)) + std::abs(y(a.y) - y(b.y));
 }
 
 } // namespace dodge::agent

@@ -4,7 +4,11 @@
 #include "dodge/agent/mdp_level.hpp"
 #include "dodge/agent/paper_encoder.hpp"
 #include "dodge/agent/zones.hpp"
+#include "dodge/control/demonstrators.hpp"
+#include "dodge/control/fsm_controller.hpp"
 
+#include <array>
+#include <cstring>
 #include <doctest/doctest.h>
 #include <set>
 
@@ -147,5 +151,74 @@ TEST_CASE("a hit is penalised more than a dodge, in the reward and in the learne
         const int s = level.encoder().encode(scenario(), core::kNpc);
         const auto R = level.solverRewards();
         CHECK(R(s, core::index(core::Dir::E)) < R(s, core::index(core::Dir::N)) - 5.0);
+    }
+}
+
+TEST_CASE("encodeWithReward is encode and reward, bit for bit, on a played stream") {
+    // An FSM against the sidestepper, 20 000 ticks with obstacles and flying balls: every world
+    // of the stream, both selves, every encoder (the recorder relies on the fused path).
+    core::GameConfig c;
+    core::World w = core::makeWorld(c);
+    control::FsmController fsm(3);
+    control::Sidestepper player(4);
+    const agent::RewardWeights weights;
+    const agent::PaperEncoder paper(w.arena, 5);
+    const agent::PaperEncoder paper7(w.arena, 7);
+    const agent::EgoEncoder ego(false);
+    const agent::EgoEncoder egoOpp(true);
+    const std::array<const agent::StateEncoder*, 4> encoders{&paper, &paper7, &ego, &egoOpp};
+    int mismatches = 0;
+    int hits = 0;
+    int threatened = 0;
+    for (int t = 0; t < 20000; ++t) {
+        if (w.matchOver) {
+            core::startNextMatch(w);
+        }
+        const auto ev = core::step(w, {player.decide(w, core::kPlayer), fsm.decide(w, core::kNpc)});
+        hits += ev.hitsTaken[0] + ev.hitsTaken[1];
+        for (const agent::StateEncoder* e : encoders) {
+            for (int self = 0; self < 2; ++self) {
+                double fused = -12345;
+                const int s = e->encodeWithReward(w, self, weights, fused);
+                const double r = e->reward(w, self, weights);
+                threatened += e->threatened(s) ? 1 : 0;
+                if (s != e->encode(w, self) || std::memcmp(&fused, &r, sizeof r) != 0) {
+                    ++mismatches;
+                }
+            }
+        }
+    }
+    CHECK(mismatches == 0);
+    CHECK(hits > 20);         // the stream has hits ...
+    CHECK(threatened > 1000); // ... and threatened states, so both reward branches ran
+}
+
+TEST_CASE("MdpLevel re-encodes when the world changed between endTick and the next beginTick") {
+    // endTick's states are reused by the next beginTick only for the same, unchanged world.
+    agent::AgentConfig cfg;
+    for (bool teleport : {false, true}) {
+        CAPTURE(teleport);
+        core::World w = openWorld();
+        w.chars[0].pos = {20, 2};
+        w.chars[1].pos = {10, 7};
+        agent::MdpLevel level(
+            std::make_unique<agent::PaperEncoder>(w.arena, 5), agent::RecordRule::Tick, cfg);
+        const std::array<bool, 2> npcOnly{false, true};
+        const core::Command north{core::Dir::N, core::Dir::None};
+        level.beginTick(w);
+        core::step(w, {core::Command{}, north});
+        level.endTick(w, {core::Dir::None, core::Dir::N}, npcOnly);
+        if (teleport) {
+            w.chars[1].pos = {2, 13}; // another zone: a test, an editor or a replay moved it
+        }
+        const int s0 = level.encoder().encode(w, core::kNpc);
+        level.beginTick(w);
+        core::step(w, {core::Command{}, north});
+        level.endTick(w, {core::Dir::None, core::Dir::N}, npcOnly);
+        const int s1 = level.encoder().encode(w, core::kNpc);
+        CHECK(level.experience().count(static_cast<std::size_t>(s0),
+                                       core::index(core::Dir::N),
+                                       static_cast<std::size_t>(s1)) >= 1.0);
+        CHECK(level.experience().recordCount() == 2);
     }
 }

@@ -28,6 +28,10 @@ public:
     int encode(const core::World& world, int self) const override;
     std::string describe(int s) const override;
     double reward(const core::World& after, int self, const RewardWeights& w) const override;
+    int encodeWithReward(const core::World& after,
+                         int self,
+                         const RewardWeights& w,
+                         double& reward) const override;
     bool threatened(int s) const override { return decode(s).ball != 0; }
     std::string_view name() const override { return "ego"; }
     bool withOpponent() const { return withOpponent_; }

@@ -148,6 +148,19 @@ private:
     learning::Experience experience_;
     learning::StateActionMatrix humanActions_;
     std::array<int, 2> before_{-1, -1};
+    /** The states endTick() encoded (-1 = not encoded), reused by the next beginTick() when it is
+     *  called on the same world, unchanged since: encoding is most of the cost of observing. */
+    struct EncodedAfter {
+        const core::World* world = nullptr;
+        std::int64_t tick = -1;
+        std::int64_t matchTick = -1;
+        int match = -1;
+        std::array<core::Vec2, 2> pos{};
+        std::size_t balls = 0;
+        std::array<int, 2> state{-1, -1};
+        bool matches(const core::World& w) const;
+    };
+    EncodedAfter after_;
     std::array<Segment, 2> segments_{};
     std::optional<SolvedPolicy> solved_;
     ModelDivergence divergence_;

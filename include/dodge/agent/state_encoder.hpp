@@ -36,6 +36,15 @@ public:
     virtual std::string describe(int s) const = 0;
     /** The reward self observes in `after` (the world at the end of the tick). */
     virtual double reward(const core::World& after, int self, const RewardWeights& w) const = 0;
+    /** encode(after, self) and, into `reward`, reward(after, self, w), bit for bit: one pass where
+     *  the two share work (the recorder needs both every tick). */
+    virtual int encodeWithReward(const core::World& after,
+                                 int self,
+                                 const RewardWeights& w,
+                                 double& reward) const {
+        reward = this->reward(after, self, w);
+        return encode(after, self);
+    }
     /** True when state s has an opponent ball that matters (the egocentric level acts there). */
     virtual bool threatened(int s) const = 0;
     virtual std::string_view name() const = 0;

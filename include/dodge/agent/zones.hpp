@@ -18,8 +18,10 @@ public:
 
     int G() const { return G_; }
     int count() const { return G_ * G_; }
+    /** The zone of an arena cell (tables, not divisions: it runs several times per tick). */
     int zoneOf(core::Vec2 cell) const {
-        return (cell.y * G_ / height_) * G_ + cell.x * G_ / width_;
+        return rowBase_[static_cast<std::size_t>(cell.y)] +
+               column_[static_cast<std::size_t>(cell.x)];
     }
     int zx(int zone) const { return zone % G_; }
     int zy(int zone) const { return zone / G_; }
@@ -30,6 +32,8 @@ public:
     core::Vec2 target(int zone) const { return targets_[static_cast<std::size_t>(zone)]; }
     /** Manhattan distance between zones, in zones. */
     int zoneDistance(int a, int b) const;
+    /** zoneDistance(zoneOf(a), zoneOf(b)), without the divisions. */
+    int cellZoneDistance(core::Vec2 a, core::Vec2 b) const;
 
     /** The largest G this arena allows. */
     static int maxZones(int width, int height) { return width < height ? width : height; }
@@ -39,6 +43,9 @@ private:
     int width_ = 1;
     int height_ = 1;
     std::vector<core::Vec2> targets_;
+    std::vector<int> column_;  ///< x -> x * G / width
+    std::vector<int> row_;     ///< y -> y * G / height
+    std::vector<int> rowBase_; ///< y -> row_[y] * G
 };
 
 } // namespace dodge::agent
