@@ -101,6 +101,9 @@ void policySolve(benchmark::State& state, ModelKey key, bool alphaOne) {
 struct Warm {
     std::unique_ptr<learning::Experience> experience;
     learning::StateActionMatrix humanActions;
+    /** Rows (s * A + a) whose counts differ from the frozen experience's: what the background
+     *  solver's journal marks dirty. */
+    std::vector<std::uint32_t> changed;
 };
 
 const Warm& afterNewObservations(ModelKey key) {
@@ -111,11 +114,25 @@ const Warm& afterNewObservations(ModelKey key) {
         g.observeMore(100);
         w.experience = std::make_unique<learning::Experience>(g.level().experience());
         w.humanActions = g.level().humanActions();
+        for (std::size_t st = 0; st < w.experience->stateCount(); ++st) {
+            for (std::size_t a = 0; a < w.experience->actionCount(); ++a) {
+                if (w.experience->visits(st, a) != g.experience->visits(st, a)) {
+                    w.changed.push_back(
+                        static_cast<std::uint32_t>(st * w.experience->actionCount() + a));
+                }
+            }
+        }
     }
     return w;
 }
 
-void warmSolve(benchmark::State& state, ModelKey key, bool alphaOne, bool endToEnd) {
+enum class WarmPath {
+    Solve,   ///< solvePolicy alone, on the up-to-date model
+    Worker,  ///< the background solver: update its model's changed rows, then solveExperience
+    Rebuild, ///< the same with the model built from scratch from the counts
+};
+
+void warmSolve(benchmark::State& state, ModelKey key, bool alphaOne, WarmPath path) {
     const Generated& g = generated(key);
     agent::AgentConfig config = g.npc->config();
     config.alpha = g.alpha(alphaOne);
@@ -123,10 +140,29 @@ void warmSolve(benchmark::State& state, ModelKey key, bool alphaOne, bool endToE
         agent::solveExperience(*g.experience, g.humanActions, config, true, nullptr, 0);
     const Warm& now = afterNewObservations(key);
     const learning::LaplaceModel model(*now.experience, g.alpha(alphaOne));
+    const learning::LaplaceModel modelBefore = g.model(alphaOne);
     const learning::Rewards R = learning::meanRewards(*now.experience);
     std::size_t sweeps = 0;
+    bool same = true;
+    learning::LaplaceModel live = modelBefore; // see updateModel: capacity as in the worker
+    live.update(*now.experience, now.changed);
     for (auto _ : state) {
-        if (endToEnd) {
+        if (path == WarmPath::Worker) {
+            state.PauseTiming();
+            live = modelBefore; // the worker's model as of the last solve
+            state.ResumeTiming();
+            live.update(*now.experience, now.changed);
+            const agent::SolvedPolicy p = agent::solveExperience(
+                *now.experience, now.humanActions, config, true, &before.values, 1, &live);
+            sweeps = p.sweeps;
+            benchmark::DoNotOptimize(p.values.data());
+            state.PauseTiming();
+            same = same && std::equal(live.weights().begin(),
+                                      live.weights().end(),
+                                      model.weights().begin(),
+                                      model.weights().end());
+            state.ResumeTiming();
+        } else if (path == WarmPath::Rebuild) {
             const agent::SolvedPolicy p = agent::solveExperience(
                 *now.experience, now.humanActions, config, true, &before.values, 1);
             sweeps = p.sweeps;
@@ -141,6 +177,34 @@ void warmSolve(benchmark::State& state, ModelKey key, bool alphaOne, bool endToE
     state.counters["sweeps"] = static_cast<double>(sweeps);
     state.counters["new_obs"] =
         static_cast<double>(now.experience->recordCount() - g.experience->recordCount());
+    state.counters["changed_rows"] = static_cast<double>(now.changed.size());
+    state.counters["new_nnz"] = static_cast<double>(model.nonZeros() - modelBefore.nonZeros());
+    if (path == WarmPath::Worker) {
+        state.counters["identical"] = same ? 1 : 0; // the updated model is the rebuilt one
+    }
+}
+
+/** LaplaceModel::update alone: the worker's model brought up to date after 100 observations. */
+void updateModel(benchmark::State& state, ModelKey key) {
+    const Generated& g = generated(key);
+    const Warm& now = afterNewObservations(key);
+    const learning::LaplaceModel modelBefore = g.model(false);
+    double best = 1e300;
+    // As in the worker, whose model lives on: its arrays have room to grow (a copy-assignment
+    // keeps the capacity that a first update made).
+    learning::LaplaceModel live = modelBefore;
+    live.update(*now.experience, now.changed);
+    for (auto _ : state) {
+        state.PauseTiming();
+        live = modelBefore;
+        state.ResumeTiming();
+        const auto t0 = Clock::now();
+        live.update(*now.experience, now.changed);
+        best = std::min(best, std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+        benchmark::DoNotOptimize(live.weights().data());
+    }
+    state.counters["changed_rows"] = static_cast<double>(now.changed.size());
+    state.counters["min_us_wallclock"] = best;
 }
 
 /**
@@ -253,14 +317,18 @@ void registerSolveBenchmarks() {
         for (const bool one : {true, false}) {
             const std::string tag = generatedName(key) + "/" + alphaName(one);
             add("solve/warm100-policy/" + tag,
-                [=](benchmark::State& s) { warmSolve(s, key, one, false); });
+                [=](benchmark::State& s) { warmSolve(s, key, one, WarmPath::Solve); });
             add("solve/warm100-end-to-end/" + tag,
-                [=](benchmark::State& s) { warmSolve(s, key, one, true); });
+                [=](benchmark::State& s) { warmSolve(s, key, one, WarmPath::Worker); });
+            add("solve/warm100-rebuild/" + tag,
+                [=](benchmark::State& s) { warmSolve(s, key, one, WarmPath::Rebuild); });
         }
     }
     for (const ModelKey key : solveKeys()) {
         add("model/build/" + generatedName(key) + "/alpha=1/S",
             [=](benchmark::State& s) { buildModel(s, key); });
+        add("model/update-after-100/" + generatedName(key) + "/alpha=1/S",
+            [=](benchmark::State& s) { updateModel(s, key); });
     }
     add("model/memory/paper-G10/alpha=1/S", [](benchmark::State& s) {
         memory(s, ModelKey{false, 10});

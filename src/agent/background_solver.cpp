@@ -1,6 +1,8 @@
 // The background policy solver: journal replay on a worker thread, install between ticks.
 #include "dodge/agent/background_solver.hpp"
 
+#include <chrono>
+
 namespace dodge::agent {
 
 namespace {
@@ -117,6 +119,16 @@ void BackgroundSolver::run() {
         for (const JournalEntry& e : work) {
             Level& l = levels_[e.level];
             applyJournal(e, l.experience, l.humanActions);
+            if (e.kind == JournalEntry::Kind::Transition) {
+                l.dirty.push_back(e.s * kActions + e.a);
+                if (l.dirty.size() > l.experience.stateCount() * kActions) {
+                    l.rebuild = true; // a long time without a solve: rebuilding is cheaper
+                    l.dirty.clear();
+                }
+            } else if (e.kind != JournalEntry::Kind::HumanAction) {
+                l.rebuild = true; // a decay or a clear: every row changed
+                l.dirty.clear();
+            }
         }
         work.clear();
         if (!solve) {
@@ -125,12 +137,28 @@ void BackgroundSolver::run() {
         std::array<std::optional<SolvedPolicy>, 2> result;
         for (std::size_t i = 0; i < levels_.size(); ++i) {
             Level& l = levels_[i];
+            const auto t0 = std::chrono::steady_clock::now();
+            if (l.rebuild || !l.model) {
+                const std::size_t S = l.experience.stateCount();
+                l.model.emplace(l.experience,
+                                config_.alpha ? *config_.alpha : 1.0 / static_cast<double>(S));
+            } else {
+                l.model->update(l.experience, l.dirty); // O(changed rows) in the usual case
+                ++incrementalModels_;
+            }
+            l.dirty.clear();
+            l.rebuild = false;
+            const double modelMs =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                    .count();
             result[i] = solveExperience(l.experience,
                                         l.humanActions,
                                         config_,
                                         true,
                                         l.warm.size() > 0 ? &l.warm : nullptr,
-                                        tick);
+                                        tick,
+                                        &*l.model);
+            result[i]->solveMs += modelMs;
             l.warm = result[i]->values;
         }
         std::lock_guard lock(mutex_);

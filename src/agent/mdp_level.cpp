@@ -4,7 +4,9 @@
 #include "dodge/learning/laplace_model.hpp"
 #include "dodge/learning/policy_solver.hpp"
 
+#include <cassert>
 #include <chrono>
+#include <optional>
 
 namespace dodge::agent {
 
@@ -131,11 +133,18 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
                              const AgentConfig& config,
                              bool fast,
                              const Eigen::VectorXd* warm,
-                             std::int64_t tick) {
+                             std::int64_t tick,
+                             const learning::LaplaceModel* prebuilt) {
     const auto S = static_cast<int>(experience.stateCount());
     const double alpha = config.alpha ? *config.alpha : 1.0 / S;
     const auto t0 = std::chrono::steady_clock::now();
-    learning::LaplaceModel model(experience, alpha);
+    assert(prebuilt == nullptr ||
+           (prebuilt->alpha() == alpha && prebuilt->stateCount() == experience.stateCount()));
+    std::optional<learning::LaplaceModel> built;
+    if (prebuilt == nullptr) {
+        built.emplace(experience, alpha);
+    }
+    const learning::LaplaceModel& model = prebuilt != nullptr ? *prebuilt : *built;
     learning::Rewards R = learning::buildRewards(
         experience,
         config.imitation,
@@ -158,7 +167,7 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
         learning::ValueIterationSettings settings;
         settings.gamma = config.gamma;
         settings.epsilon = config.epsilon;
-        learning::ValueIteration vi(std::move(model), std::move(R), settings);
+        learning::ValueIteration vi(built ? std::move(*built) : model, std::move(R), settings);
         vi.solve();
         p.values = vi.values();
         p.q = vi.q();

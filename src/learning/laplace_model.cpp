@@ -8,6 +8,64 @@
 
 namespace dodge::learning {
 
+void LaplaceModel::gatherRow(const Experience& experience,
+                             std::size_t s,
+                             std::size_t a,
+                             std::vector<RowEntry>& row,
+                             std::vector<RowEntry>& scratch) {
+    row.clear();
+    for (const Experience::Successor succ : experience.successors(s, a)) {
+        if (succ.count > 0.0) {
+            row.push_back({static_cast<std::uint32_t>(succ.s1), succ.count});
+        }
+    }
+    // By s1 (distinct within a row): each entry goes to its rank, the number of smaller s1 in the
+    // row. Branch-free and O(n^2) on the usual handful of successors; long rows take std::sort.
+    if (row.size() > 32) {
+        std::sort(row.begin(), row.end(), [](const RowEntry& x, const RowEntry& y) {
+            return x.s1 < y.s1;
+        });
+    } else if (row.size() > 1) {
+        scratch.resize(row.size());
+        for (std::size_t i = 0; i < row.size(); ++i) {
+            std::size_t rank = 0;
+            for (std::size_t j = 0; j < row.size(); ++j) {
+                rank += row[j].s1 < row[i].s1 ? 1 : 0;
+            }
+            scratch[rank] = row[i];
+        }
+        row.swap(scratch);
+    }
+}
+
+std::uint32_t LaplaceModel::writeRow(std::size_t r,
+                                     std::span<const RowEntry> row,
+                                     std::uint32_t k,
+                                     double alphaS) {
+    double n = 0.0;
+    for (const RowEntry& e : row) {
+        n += e.n; // in s1 order, as build() adds them up
+    }
+    visits_[r] = n;
+    const double total = n + alphaS;
+    if (total > 0.0) {
+        base_[r] = alpha_ / total;
+        for (const RowEntry& e : row) {
+            cols_[k] = e.s1;
+            counts_[k] = e.n;
+            weights_[k] = e.n / total;
+            ++k;
+        }
+    } else {
+        base_[r] = 0.0;
+        cols_[k] = static_cast<std::uint32_t>(r / A_); // alpha = 0, never observed: self-loop
+        counts_[k] = 0.0;
+        weights_[k] = 1.0;
+        ++k;
+    }
+    return k;
+}
+
 LaplaceModel::LaplaceModel(const Experience& experience, double alpha)
     : S_(experience.stateCount()), A_(experience.actionCount()), alpha_(alpha) {
     // The experience is already grouped by row: sort each row's few successors on their own
@@ -25,12 +83,8 @@ LaplaceModel::LaplaceModel(const Experience& experience, double alpha)
     weights_.resize(most);
     const double alphaS = alpha_ * static_cast<double>(S_);
     constexpr std::size_t kAhead = 16; // rows: each one's successors are a separate allocation
-    struct Entry {
-        std::uint32_t s1;
-        double n;
-    };
-    std::vector<Entry> row;
-    std::vector<Entry> ranked;
+    std::vector<RowEntry> row;
+    std::vector<RowEntry> scratch;
     std::uint32_t k = 0;
     for (std::size_t s = 0; s < S_; ++s) {
         for (std::size_t a = 0; a < A_; ++a) {
@@ -39,51 +93,8 @@ LaplaceModel::LaplaceModel(const Experience& experience, double alpha)
                 experience.prefetch((r + kAhead) / A_, (r + kAhead) % A_);
             }
             rowStart_[r] = k;
-            row.clear();
-            for (const Experience::Successor succ : experience.successors(s, a)) {
-                if (succ.count > 0.0) {
-                    row.push_back({static_cast<std::uint32_t>(succ.s1), succ.count});
-                }
-            }
-            // By s1 (distinct within a row): each entry goes to its rank, the number of smaller
-            // s1 in the row. Branch-free and O(n^2) on the usual handful of successors; long
-            // rows take std::sort.
-            if (row.size() > 32) {
-                std::sort(row.begin(), row.end(), [](const Entry& x, const Entry& y) {
-                    return x.s1 < y.s1;
-                });
-            } else if (row.size() > 1) {
-                ranked.resize(row.size());
-                for (std::size_t i = 0; i < row.size(); ++i) {
-                    std::size_t rank = 0;
-                    for (std::size_t j = 0; j < row.size(); ++j) {
-                        rank += row[j].s1 < row[i].s1 ? 1 : 0;
-                    }
-                    ranked[rank] = row[i];
-                }
-                row.swap(ranked);
-            }
-            double n = 0.0;
-            for (const Entry& e : row) {
-                n += e.n; // in s1 order, as build() adds them up
-            }
-            visits_[r] = n;
-            const double total = n + alphaS;
-            if (total > 0.0) {
-                base_[r] = alpha_ / total;
-                for (const Entry& e : row) {
-                    cols_[k] = e.s1;
-                    counts_[k] = e.n;
-                    weights_[k] = e.n / total;
-                    ++k;
-                }
-            } else {
-                base_[r] = 0.0;
-                cols_[k] = static_cast<std::uint32_t>(s); // alpha = 0, never observed: self-loop
-                counts_[k] = 0.0;
-                weights_[k] = 1.0;
-                ++k;
-            }
+            gatherRow(experience, s, a, row, scratch);
+            k = writeRow(r, row, k, alphaS);
         }
     }
     rowStart_[rows] = k;
@@ -91,6 +102,158 @@ LaplaceModel::LaplaceModel(const Experience& experience, double alpha)
     counts_.resize(k);
     weights_.resize(k);
     buildSlices();
+}
+
+namespace {
+/** A segment of an array that grows in place: [at, at + from) becomes [at', at' + to). */
+struct Growth {
+    std::size_t at;
+    std::size_t from;
+    std::size_t to; ///< >= from
+};
+
+/**
+ * Grow the segments (ascending, disjoint) of v in place: everything after a segment moves back by
+ * the growth of it and of every segment before it (from the last segment down, so nothing is
+ * overwritten before it moved). The grown segments' contents are for the caller to rewrite.
+ * O(elements after the first segment), one memmove per segment, no reallocation while the
+ * capacity suffices.
+ */
+template <class T>
+void growInPlace(std::vector<T>& v, std::span<const Growth> segments) {
+    const std::size_t oldSize = v.size();
+    std::size_t shift = 0;
+    for (const Growth& g : segments) {
+        shift += g.to - g.from;
+    }
+    if (v.capacity() < oldSize + shift) {
+        v.reserve(oldSize + shift + (oldSize + shift) / 8); // slack for the next new successors
+    }
+    v.resize(oldSize + shift);
+    std::size_t end = oldSize;
+    for (std::size_t i = segments.size(); i-- > 0;) {
+        const Growth& g = segments[i];
+        const std::size_t tail = g.at + g.from;
+        std::move_backward(v.begin() + static_cast<std::ptrdiff_t>(tail),
+                           v.begin() + static_cast<std::ptrdiff_t>(end),
+                           v.begin() + static_cast<std::ptrdiff_t>(end + shift));
+        shift -= g.to - g.from;
+        end = g.at;
+    }
+}
+} // namespace
+
+void LaplaceModel::update(const Experience& experience, std::span<const std::uint32_t> changed) {
+    assert(experience.stateCount() == S_ && experience.actionCount() == A_);
+    const std::size_t rows = S_ * A_;
+    const double alphaS = alpha_ * static_cast<double>(S_);
+    std::vector<std::uint32_t> dirty(changed.begin(), changed.end());
+    std::sort(dirty.begin(), dirty.end());
+    dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
+    if (dirty.empty()) {
+        return;
+    }
+    assert(dirty.back() < rows);
+    // The fresh entries of every dirty row, back to back, and how each row's length changes.
+    std::vector<RowEntry> fresh;
+    std::vector<std::uint32_t> freshStart{0};
+    std::vector<Growth> rowGrowth;
+    std::vector<std::uint32_t> growth(dirty.size(), 0); // entries gained, per dirty row
+    std::vector<RowEntry> row;
+    std::vector<RowEntry> scratch;
+    for (const std::uint32_t r : dirty) {
+        gatherRow(experience, r / A_, r % A_, row, scratch);
+        fresh.insert(fresh.end(), row.begin(), row.end());
+        freshStart.push_back(static_cast<std::uint32_t>(fresh.size()));
+        const std::size_t stored = row.empty() && !(alphaS > 0.0) ? 1 : row.size();
+        const std::size_t before = rowStart_[r + 1] - rowStart_[r];
+        if (stored < before) {
+            *this = LaplaceModel(experience, alpha_); // a row lost a successor: not a new record
+            return;
+        }
+        if (stored > before) {
+            rowGrowth.push_back({rowStart_[r], before, stored});
+            growth[freshStart.size() - 2] = static_cast<std::uint32_t>(stored - before);
+        }
+    }
+    if (!rowGrowth.empty()) {
+        // New successors: move the CSR entries behind each grown row back, in place.
+        growInPlace(cols_, rowGrowth);
+        growInPlace(counts_, rowGrowth);
+        growInPlace(weights_, rowGrowth);
+        std::uint32_t shift = 0;
+        for (std::size_t i = 0; i < dirty.size(); ++i) {
+            shift += growth[i];
+            const std::size_t until = i + 1 < dirty.size() ? dirty[i + 1] : rows;
+            for (std::size_t q = dirty[i] + 1; q <= until; ++q) {
+                rowStart_[q] += shift;
+            }
+        }
+    }
+    for (std::size_t i = 0; i < dirty.size(); ++i) {
+        writeRow(dirty[i],
+                 std::span<const RowEntry>(fresh.data() + freshStart[i],
+                                           freshStart[i + 1] - freshStart[i]),
+                 rowStart_[dirty[i]],
+                 alphaS);
+    }
+    // The slices of the dirty rows: a slice whose longest row grew gets more groups (in place,
+    // as above), and every lane of a dirty slice is rewritten from the CSR.
+    const std::size_t sliceCount = sliceStart_.size() - 1;
+    std::vector<std::size_t> dirtySlices;
+    std::vector<Growth> sliceGrowth;
+    std::vector<std::uint32_t> groupGrowth; // groups gained, per dirty slice
+    for (const std::uint32_t r : dirty) {
+        const std::size_t k = r / 4;
+        if (k >= sliceCount || (!dirtySlices.empty() && dirtySlices.back() == k)) {
+            continue;
+        }
+        dirtySlices.push_back(k);
+        std::uint32_t longest = 0;
+        for (std::size_t lane = 0; lane < 4; ++lane) {
+            longest = std::max(longest, rowStart_[4 * k + lane + 1] - rowStart_[4 * k + lane]);
+        }
+        const std::uint32_t groups = sliceStart_[k + 1] - sliceStart_[k];
+        assert(longest >= groups);
+        groupGrowth.push_back(longest - groups);
+        if (longest > groups) {
+            sliceGrowth.push_back({4 * std::size_t{sliceStart_[k]},
+                                   4 * std::size_t{groups},
+                                   4 * std::size_t{longest}});
+        }
+    }
+    if (!sliceGrowth.empty()) {
+        growInPlace(sliceCols_, sliceGrowth);
+        growInPlace(sliceWeights_, sliceGrowth);
+        std::uint32_t shift = 0;
+        for (std::size_t i = 0; i < dirtySlices.size(); ++i) {
+            const std::size_t k = dirtySlices[i];
+            shift += groupGrowth[i];
+            const std::size_t until = i + 1 < dirtySlices.size() ? dirtySlices[i + 1] : sliceCount;
+            for (std::size_t q = k + 1; q <= until; ++q) {
+                sliceStart_[q] += shift;
+            }
+        }
+    }
+    for (const std::size_t k : dirtySlices) {
+        for (std::size_t lane = 0; lane < 4; ++lane) {
+            writeSliceRow(4 * k + lane);
+        }
+    }
+}
+
+void LaplaceModel::writeSliceRow(std::size_t r) {
+    const std::size_t slice = r / 4;
+    if (slice + 1 >= sliceStart_.size()) {
+        return; // one of the last (S*A mod 4) rows: CSR only
+    }
+    const std::size_t lane = r % 4;
+    const std::uint32_t n = rowStart_[r + 1] - rowStart_[r];
+    for (std::uint32_t j = 0; j < sliceStart_[slice + 1] - sliceStart_[slice]; ++j) {
+        const std::size_t slot = 4 * (sliceStart_[slice] + j) + lane;
+        sliceCols_[slot] = j < n ? cols_[rowStart_[r] + j] : 0;
+        sliceWeights_[slot] = j < n ? weights_[rowStart_[r] + j] : 0.0;
+    }
 }
 
 LaplaceModel::LaplaceModel(std::size_t S,

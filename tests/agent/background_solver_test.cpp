@@ -117,3 +117,57 @@ TEST_CASE("background solver: the worker's copy follows the journal and its poli
         CHECK(clear >= 50); // unvisited states tie on every action; the visited ones count
     }
 }
+
+TEST_CASE(
+    "background solver: its row-by-row model gives the policy a fresh model gives, bit for bit") {
+    // The worker keeps one Laplace model per level and updates only the rows the journal
+    // touched (new successors included; a decay rebuilds it). Each of its solves must equal
+    // solveExperience on the game's own experience with a freshly built model and the same warm
+    // start (the previous installed values): same V and Q to the last bit.
+    for (const double halfLife : {0.0, 400.0}) {
+        CAPTURE(halfLife);
+        core::GameConfig gc;
+        gc.seed = 5;
+        core::World w = core::makeWorld(gc);
+        agent::AgentConfig cfg;
+        cfg.halfLife = halfLife;
+        agent::LearningNpc npc(cfg, w.arena, 5);
+        control::Kiter player(6);
+        npc.setMode(agent::Mode::Fsm);
+        agent::play(w, player, npc, &npc, 1500);
+        npc.computePolicy(w.tick);
+        agent::BackgroundSolver solver(npc);
+        for (int round = 0; round < 6; ++round) {
+            std::vector<Eigen::VectorXd> warm;
+            for (agent::MdpLevel* level : {&npc.zoneLevel(), npc.egoLevel()}) {
+                warm.push_back(level->solved()->values);
+            }
+            agent::play(w, player, npc, &npc, 300);
+            REQUIRE(solver.submit(true, w.tick));
+            const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+            while (!solver.install() && std::chrono::steady_clock::now() < deadline) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            }
+            REQUIRE(npc.zoneLevel().solved()->tickAtSolve == w.tick);
+            std::size_t i = 0;
+            for (agent::MdpLevel* level : {&npc.zoneLevel(), npc.egoLevel()}) {
+                const agent::SolvedPolicy ref = agent::solveExperience(level->experience(),
+                                                                       level->humanActions(),
+                                                                       npc.config(),
+                                                                       true,
+                                                                       &warm[i++],
+                                                                       w.tick);
+                const agent::SolvedPolicy& got = *level->solved();
+                CHECK(got.sweeps == ref.sweeps);
+                CHECK(got.values == ref.values);
+                CHECK(got.q == ref.q);
+                CHECK(got.policy == ref.policy);
+            }
+        }
+        if (halfLife == 0.0) {
+            CHECK(solver.incrementalModels() == 2 * 5); // both levels; the first solve builds
+        } else {
+            CHECK(solver.incrementalModels() == 0); // every tick decays: always rebuilt
+        }
+    }
+}

@@ -4,6 +4,9 @@
 #include "dodge/learning/laplace_model.hpp"
 
 #include <doctest/doctest.h>
+#include <algorithm>
+#include <cstdint>
+#include <random>
 #include <vector>
 
 using dodge::learning::Experience;
@@ -102,4 +105,72 @@ TEST_CASE("LaplaceModel from an Experience equals the one from its transitions")
     }
     CHECK(fromExperience.count(0, 1, 4) == 1.0);
     CHECK(fromExperience.prob(0, 1, 4) == doctest::Approx(1.2 / 2.25));
+}
+
+TEST_CASE("LaplaceModel::update gives exactly the arrays of a fresh build") {
+    // Batches of new records on a live model: some only add to known successors (in place), some
+    // add successors (CSR splice) and some lengthen a slice's longest row (slices rebuilt). After
+    // each batch every array must equal a model built from scratch, bit for bit.
+    for (const std::size_t A : {std::size_t{4}, std::size_t{3}}) { // 3: 87 rows, 3 outside slices
+        const std::size_t S = 29;
+        for (const double alpha : {0.0, 1.0 / 29.0, 1.0}) {
+            CAPTURE(A);
+            CAPTURE(alpha);
+            std::mt19937 rng(11);
+            Experience e(S, A);
+            for (int i = 0; i < 400; ++i) {
+                const auto s = std::size_t(rng() % 20); // states 20.. stay unobserved for a while
+                e.record(s, rng() % A, (s + rng() % 5) % S, 0.0);
+            }
+            LaplaceModel live(e, alpha);
+            int inPlace = 0;
+            int spliced = 0;
+            for (int batch = 0; batch < 60; ++batch) {
+                std::vector<std::uint32_t> changed;
+                const int n = 1 + static_cast<int>(rng() % 12);
+                for (int i = 0; i < n; ++i) {
+                    const auto s = std::size_t(rng() % S);
+                    const auto a = std::size_t(rng() % A);
+                    // Even batches: only successors the row already has (the in-place path).
+                    // Odd ones: mostly s .. s+4, sometimes a new far one.
+                    std::size_t s1 = rng() % 4 == 0 ? rng() % S : (s + rng() % 5) % S;
+                    if (batch % 2 == 0) {
+                        if (e.successors(s, a).empty()) {
+                            continue;
+                        }
+                        s1 = (*e.successors(s, a).begin()).s1;
+                    }
+                    e.record(s, a, s1, 0.0, rng() % 3 == 0 ? 0.5 : 1.0);
+                    changed.push_back(static_cast<std::uint32_t>(s * A + a));
+                }
+                const std::size_t nnzBefore = live.nonZeros();
+                live.update(e, changed);
+                (live.nonZeros() == nnzBefore ? inPlace : spliced) += 1;
+                const LaplaceModel fresh(e, alpha);
+                auto same = [](auto x, auto y) {
+                    return std::equal(x.begin(), x.end(), y.begin(), y.end());
+                };
+                REQUIRE(same(live.rowStart(), fresh.rowStart()));
+                REQUIRE(same(live.cols(), fresh.cols()));
+                REQUIRE(same(live.weights(), fresh.weights()));
+                REQUIRE(same(live.base(), fresh.base()));
+                const LaplaceModel::Slices a = live.slices();
+                const LaplaceModel::Slices b = fresh.slices();
+                REQUIRE(a.count == b.count);
+                REQUIRE(same(a.start, b.start));
+                REQUIRE(same(a.cols, b.cols));
+                REQUIRE(same(a.weights, b.weights));
+                for (std::size_t s = 0; s < S; ++s) {
+                    for (std::size_t act = 0; act < A; ++act) {
+                        REQUIRE(live.visits(s, act) == fresh.visits(s, act));
+                        for (std::size_t s1 = 0; s1 < S; ++s1) {
+                            REQUIRE(live.count(s, act, s1) == fresh.count(s, act, s1));
+                        }
+                    }
+                }
+            }
+            CHECK(inPlace > 5); // both paths ran
+            CHECK(spliced > 5);
+        }
+    }
 }

@@ -4,6 +4,7 @@
 #include "dodge/agent/learning_npc.hpp"
 
 #include <array>
+#include <atomic>
 #include <condition_variable>
 #include <mutex>
 #include <optional>
@@ -36,6 +37,8 @@ public:
     bool install();
     bool solving() const;
     std::int64_t solves() const { return solves_; }
+    /** Level solves whose model was updated row by row (not rebuilt from the counts). */
+    std::int64_t incrementalModels() const { return incrementalModels_.load(); }
     double lastSolveMs() const { return lastSolveMs_; }
 
 private:
@@ -43,6 +46,11 @@ private:
         learning::Experience experience;
         learning::StateActionMatrix humanActions;
         Eigen::VectorXd warm;
+        /** The Laplace model of `experience` as of the last solve, and the rows changed since
+         *  (`rebuild`: a decay or a clear changed every row, or there is no model yet). */
+        std::optional<learning::LaplaceModel> model;
+        std::vector<std::uint32_t> dirty;
+        bool rebuild = true;
     };
     void run();
 
@@ -60,6 +68,7 @@ private:
     std::vector<Level> levels_;                       // worker thread only, after construction
     AgentConfig config_;                              // copy, worker thread only
     std::int64_t solves_ = 0;
+    std::atomic<std::int64_t> incrementalModels_{0};
     double lastSolveMs_ = 0;
     std::thread thread_;
 };

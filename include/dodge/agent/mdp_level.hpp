@@ -5,6 +5,7 @@
 #include "dodge/agent/model_divergence.hpp"
 #include "dodge/agent/state_encoder.hpp"
 #include "dodge/learning/experience.hpp"
+#include "dodge/learning/laplace_model.hpp"
 #include "dodge/learning/policy.hpp"
 #include "dodge/learning/rewards.hpp"
 #include "dodge/learning/value_iteration.hpp"
@@ -47,13 +48,16 @@ struct JournalEntry {
 };
 
 /** Solve one level's experience: the paper's Jacobi value iteration from V = 0 (`fast` false),
- *  or the fast Jacobi span-rule solver (solvePolicy) warm-started from `warm` (`fast` true). */
+ *  or the fast Jacobi span-rule solver (solvePolicy) warm-started from `warm` (`fast` true).
+ *  `prebuilt`, when given, is the experience's Laplace model at the config's alpha, already up
+ *  to date (the background solver keeps one and updates it row by row); else it is built here. */
 SolvedPolicy solveExperience(const learning::Experience& experience,
                              const learning::StateActionMatrix& humanActions,
                              const AgentConfig& config,
                              bool fast,
                              const Eigen::VectorXd* warm,
-                             std::int64_t tick);
+                             std::int64_t tick,
+                             const learning::LaplaceModel* prebuilt = nullptr);
 /** Apply a journal entry to an experience copy. */
 void applyJournal(const JournalEntry& entry,
                   learning::Experience& experience,

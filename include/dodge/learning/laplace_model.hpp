@@ -91,6 +91,16 @@ public:
 
     /** Snapshot of an experience's true (decayed) counts; alpha >= 0. */
     LaplaceModel(const Experience& experience, double alpha);
+
+    /**
+     * Bring this snapshot of `experience` up to date after changes confined to the rows
+     * `changed` (r = s * A + a; any order, repeats allowed): afterwards every array is exactly
+     * what LaplaceModel(experience, alpha()) would build. O(changed entries) while no changed
+     * row gains or loses a successor; otherwise the CSR arrays are spliced (a copy of the clean
+     * runs, O(nnz)) and the slices rebuilt only if a slice's longest row changed. A decay or a
+     * clear changes every row: build a new model instead.
+     */
+    void update(const Experience& experience, std::span<const std::uint32_t> changed);
     /**
      * From a list of counts (any order; repeats add up; zero counts are dropped). S < 2^32,
      * every index in range, every n >= 0 and finite, alpha >= 0.
@@ -173,7 +183,23 @@ public:
     std::size_t memoryBytes() const;
 
 private:
+    /** One stored entry of a row being built: successor and count. */
+    struct RowEntry {
+        std::uint32_t s1;
+        double n;
+    };
+    /** The entries this model stores for experience row (s, a): count > 0, ascending s1. */
+    static void gatherRow(const Experience& experience,
+                          std::size_t s,
+                          std::size_t a,
+                          std::vector<RowEntry>& row,
+                          std::vector<RowEntry>& scratch);
     void build(std::vector<TransitionCount> counts);
+    /** Write row r's entries at k (visits, base, cols, counts, weights); returns the next k. */
+    std::uint32_t
+    writeRow(std::size_t r, std::span<const RowEntry> row, std::uint32_t k, double alphaS);
+    /** Copy CSR row r into its slice lane (padding past its end), the slice's length unchanged. */
+    void writeSliceRow(std::size_t r);
     void finish();
     void buildSlices();
 
