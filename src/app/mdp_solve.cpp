@@ -112,6 +112,12 @@ int runMdpSolve(const MdpSolveOptions& options, std::ostream& out, std::ostream&
     const bool converged = vi.solve();
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (vi.diverged()) {
+        err << kPrefix << shown << ": the values overflowed to inf or NaN by sweep " << vi.sweeps()
+            << ": the rewards are too large for gamma " << settings.gamma
+            << " (|R| / (1 - gamma) must stay far below 1.8e308); no policy written\n";
+        return 2;
+    }
 
     std::string text_out;
     if (options.trace) {

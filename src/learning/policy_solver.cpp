@@ -86,6 +86,9 @@ PolicySolution solvePolicy(const LaplaceModel& model,
             break;
         }
     }
+    if (!sol.values.allFinite()) {
+        sol.converged = false; // overflowed to inf or NaN: a NaN span can pass the test
+    }
     sol.q = bellmanQ(model, R, gamma, sol.values);
     sol.policy = greedyPolicy(sol.q);
     return sol;

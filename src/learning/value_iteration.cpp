@@ -37,6 +37,7 @@ void ValueIteration::setValues(const Eigen::VectorXd& V) {
     policy_.assign(model_.stateCount(), 0);
     sweeps_ = 0;
     residual_ = kInf;
+    diverged_ = false;
     history_.clear();
 }
 
@@ -71,6 +72,7 @@ bool ValueIteration::step() {
     ++sweeps_;
     residual_ = residual;
     history_.push_back(residual);
+    diverged_ = !V_.allFinite();
     return converged();
 }
 
@@ -88,7 +90,11 @@ bool ValueIteration::solve() {
         ++sweeps_;
         residual_ = sw.residual();
         history_.push_back(residual_);
+        if (!(residual_ >= 0.0 && residual_ < kInf) && !V_.allFinite()) {
+            break; // inf or NaN reached V (a NaN makes the residual -inf or NaN)
+        }
     }
+    diverged_ = !V_.allFinite();
     detail::backupAll(model_, R_, settings_.gamma, next_.data(), Q_.data());
     policy_ = greedyPolicy(Q_);
     return converged();

@@ -152,3 +152,27 @@ TEST_CASE("runMdpSolve rejects an out-of-range flag, exit 2") {
     CHECK(runMdpSolve(options, out, err) == 2);
     CHECK(err.str() == "dodgeball mdp solve: --gamma 1.5 out of range (0, 1]\n");
 }
+
+TEST_CASE(
+    "runMdpSolve refuses values that overflow to inf or NaN, exit 2, instead of 'converged'") {
+    // Reward 1e308 at gamma 0.95: V overflows to inf by sweep 2 and inf - inf is NaN; the NaN
+    // residual once compared as small and the output said "converged yes".
+    const TempFile file("overflow.mdp",
+                        "dodgeball-mdp 1\nstates 2\nactions 1\nreward 0 0 1e308\n"
+                        "count 0 0 0 1\ncount 1 0 1 1\n");
+    MdpSolveOptions options;
+    options.file = file.path();
+    std::ostringstream out, err;
+    CHECK(runMdpSolve(options, out, err) == 2);
+    CHECK(out.str().empty());
+    CHECK(err.str().find("overflowed to inf or NaN") != std::string::npos);
+    // Large but finite (V tends to 1e300 / 0.05): solved, just not converged in 100 sweeps.
+    const TempFile big("big.mdp",
+                       "dodgeball-mdp 1\nstates 2\nactions 1\nreward 0 0 1e300\n"
+                       "count 0 0 0 1\ncount 1 0 1 1\n");
+    options.file = big.path();
+    options.maxSweeps = 100;
+    std::ostringstream out2, err2;
+    CHECK(runMdpSolve(options, out2, err2) == 0);
+    CHECK(summaryFields(out2.str())[10] == "no");
+}

@@ -1,6 +1,7 @@
 /** @file ValueIteration: hand-solved MDPs, a dense reference, stepping, ties, gamma = 1. */
 #include "dense_mdp.hpp"
 #include "dodge/learning/laplace_model.hpp"
+#include "dodge/learning/policy_solver.hpp"
 #include "dodge/learning/value_iteration.hpp"
 
 #include <cmath>
@@ -186,4 +187,34 @@ TEST_CASE("ValueIteration owns its model and rewards") {
     REQUIRE(vi.solve());
     CHECK(vi.values().size() == 8);
     CHECK_FALSE(vi.values().isZero());
+}
+
+TEST_CASE("ValueIteration reports values that overflow as diverged, never converged") {
+    // State 0 loops on itself with reward 1e308: V_2 = 1e308 + 0.95e308 = inf, then inf - inf.
+    const std::vector<TransitionCount> counts{{0, 0, 0, 1.0}, {1, 0, 1, 1.0}};
+    Rewards R = Rewards::Zero(2, 1);
+    R(0, 0) = 1e308;
+    for (const double alpha : {0.0, 0.5}) {
+        CAPTURE(alpha);
+        ValueIteration solved(LaplaceModel(2, 1, counts, alpha), R);
+        CHECK_FALSE(solved.solve());
+        CHECK(solved.diverged());
+        CHECK_FALSE(solved.converged());
+        CHECK(solved.sweeps() < 10); // stops once V is not finite
+        ValueIteration stepped(LaplaceModel(2, 1, counts, alpha), R);
+        for (int i = 0; i < 5; ++i) {
+            stepped.step();
+        }
+        CHECK(stepped.diverged());
+        CHECK_FALSE(stepped.converged());
+        stepped.reset();
+        CHECK_FALSE(stepped.diverged());
+        const PolicySolution fast = solvePolicy(LaplaceModel(2, 1, counts, alpha), R);
+        CHECK_FALSE(fast.converged);
+    }
+    // A finite solve of the same shape is not flagged.
+    R(0, 0) = 1.0;
+    ValueIteration fine(LaplaceModel(2, 1, counts, 0.0), R);
+    CHECK(fine.solve());
+    CHECK_FALSE(fine.diverged());
 }

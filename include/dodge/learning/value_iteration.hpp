@@ -54,8 +54,11 @@ public:
     std::size_t sweeps() const { return sweeps_; }
     /** Max-norm change of the last sweep; +inf before the first. */
     double residual() const { return residual_; }
-    /** residual() <= epsilon. */
-    bool converged() const { return residual_ <= settings_.epsilon; }
+    /** residual() <= epsilon, and V finite. */
+    bool converged() const { return !diverged_ && residual_ <= settings_.epsilon; }
+    /** V overflowed to inf or NaN (rewards too large for gamma): never converged. A NaN residual
+     *  can look small, so this is checked on V itself after step() and solve(). */
+    bool diverged() const { return diverged_; }
     /** 2 epsilon gamma / (1 - gamma): the error bound on V once converged; +inf at gamma = 1. */
     double bound() const;
     /** V_t. */
@@ -81,6 +84,7 @@ private:
     Policy policy_;
     std::size_t sweeps_ = 0;
     double residual_;
+    bool diverged_ = false;
     std::vector<double> history_;
 };
 
