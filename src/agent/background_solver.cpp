@@ -3,6 +3,11 @@
 
 #include <chrono>
 
+#ifdef __linux__
+#include <sys/resource.h>
+#include <unistd.h>
+#endif
+
 namespace dodge::agent {
 
 namespace {
@@ -99,6 +104,11 @@ bool BackgroundSolver::solving() const {
 }
 
 void BackgroundSolver::run() {
+#ifdef __linux__
+    // Niceness is per thread on Linux: the worker yields a shared core to the game thread (and
+    // the terminal), so a solve never delays a tick. Best effort: a failure changes nothing else.
+    (void)::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), kWorkerNice);
+#endif
     std::vector<JournalEntry> work;
     work.reserve(4096);
     for (;;) {

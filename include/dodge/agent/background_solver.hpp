@@ -24,6 +24,8 @@ namespace dodge::agent {
  */
 class BackgroundSolver {
 public:
+    /** The worker thread's niceness (Linux): below the game thread, which keeps its own. */
+    static constexpr int kWorkerNice = 10;
     /** Starts the worker with a copy of the npc's current experience and journals its levels. */
     explicit BackgroundSolver(LearningNpc& npc);
     ~BackgroundSolver();
