@@ -28,67 +28,13 @@ struct ExperimentFlags {
     double fsmMistakes = 0.2;
 };
 
-void addLearnerFlags(CLI::App& app, ExperimentFlags& f) {
-    GameOptions& o = f.game;
-    auto& a = o.agent;
-    app.add_option("--zones", a.zones, "Zones per side, G")
-        ->check(CLI::Range(2, 100))
-        ->capture_default_str();
-    app.add_option(
-           "--alpha", o.alpha, "Laplace prior per successor: a number >= 0, or auto = 1/|S|")
-        ->capture_default_str();
-    app.add_option("--gamma", a.gamma, "Discount factor in (0, 1]")
-        ->check(CLI::Range(1e-9, 1.0))
-        ->capture_default_str();
-    app.add_option("--epsilon", a.epsilon, "Value iteration stops when the max change <= epsilon")
-        ->check(CLI::Range(1e-15, 1.0))
-        ->capture_default_str();
-    app.add_option("--imitation",
-                   a.imitation,
-                   "lambda: R'(s,a) = R(s,a) + lambda * log pi_human(a|s) (0 = the paper)")
-        ->check(CLI::Range(0.0, 100.0))
-        ->capture_default_str();
-    app.add_option("--observe",
-                   o.observe,
-                   "Observation source: own (NPC's moves), human (role-swapped), both")
-        ->check(CLI::IsMember({"own", "human", "both"}))
-        ->capture_default_str();
-    app.add_option("--record-rule",
-                   o.zoneRecord,
-                   "When the zone level records a transition: change or tick")
-        ->check(CLI::IsMember({"change", "tick"}))
-        ->capture_default_str();
-    app.add_option("--ego-record-rule", o.egoRecord, "Same for the egocentric level")
-        ->check(CLI::IsMember({"change", "tick"}))
-        ->capture_default_str();
-    app.add_flag("--no-fallback",
-                 o.noFallback,
-                 "Never fall back to the FSM in barely-seen states (the paper's pure conditions)");
-    app.add_option("--confidence", a.confidence, "Visits before a state's policy is trusted")
-        ->check(CLI::Range(0, 1000000))
-        ->capture_default_str();
-    app.add_option("--replan", a.replan, "Ticks between zone goals (mdp-fsm; ego zone level)")
-        ->check(CLI::Range(1, 100000))
-        ->capture_default_str();
-    app.add_option("--mdp-share", a.mdpShare, "The share p of the condition 'hybrid'")
-        ->check(CLI::Range(0.0, 1.0))
-        ->capture_default_str();
-    app.add_option(
-           "--mistakes", a.mistakes, "Share of the learned NPC's moves replaced by random ones")
-        ->check(CLI::Range(0.0, 1.0))
-        ->capture_default_str();
+void addExperimentLearnerFlags(CLI::App& app, ExperimentFlags& f) {
+    app::addLearnerFlags(app, f.game); // the same learner flags, checks and defaults as the game
     app.add_option("--fsm-mistakes",
                    f.fsmMistakes,
                    "The FSM's deliberate random moves (training, fsm condition, fallback)")
+        ->check(kFinite)
         ->check(CLI::Range(0.0, 1.0))
-        ->capture_default_str();
-    app.add_flag("--ego-opponent",
-                 a.egoOpponent,
-                 "Add the opponent's direction and distance band to the ego state");
-    app.add_option("--reward-hit", a.rewards.hit, "Penalty for being hit")->capture_default_str();
-    app.add_option("--reward-near", a.rewards.near, "Penalty for a ball near")
-        ->capture_default_str();
-    app.add_option("--reward-distance", a.rewards.distance, "Bonus for keeping the safe distance")
         ->capture_default_str();
 }
 
@@ -185,7 +131,7 @@ void addExperimentCommand(CLI::App& root, CommandContext& ctx) {
     sub->add_option("-o,--out", f->out, "Output directory")->capture_default_str();
     sub->add_flag("--quiet,-q", f->quiet, "Do not print the table");
     addGameFlags(*sub, f->game);
-    addLearnerFlags(*sub, *f);
+    addExperimentLearnerFlags(*sub, *f);
     sub->callback([f, &ctx] { ctx.exitCode = run(*f, std::cout, std::cerr); });
 }
 

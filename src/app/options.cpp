@@ -27,7 +27,6 @@ std::optional<std::pair<int, int>> parseSize(const std::string& s) {
     return std::pair{w, h};
 }
 
-namespace {
 /** Reject NaN and infinities, which CLI::Range lets through (NaN compares false both ways). */
 const CLI::Validator kFinite(
     [](std::string& text) -> std::string {
@@ -40,7 +39,6 @@ const CLI::Validator kFinite(
         return {};
     },
     "FINITE");
-} // namespace
 
 void addGameFlags(CLI::App& app, GameOptions& o) {
     auto& g = o.game;
@@ -72,21 +70,10 @@ void addGameFlags(CLI::App& app, GameOptions& o) {
                    ->capture_default_str();
 }
 
-void addAgentFlags(CLI::App& app, GameOptions& o) {
+void addLearnerFlags(CLI::App& app, GameOptions& o) {
     auto& a = o.agent;
-    app.add_option("--state", o.state, "State encoder: ego (ours, default) or paper")
-        ->check(CLI::IsMember({"ego", "paper"}))
-        ->capture_default_str();
     app.add_option("--zones", a.zones, "Zones per side, G (paper state has 2*G^4 states)")
         ->check(CLI::Range(2, 100))
-        ->capture_default_str();
-    app.add_option("--mode", o.modeName, "NPC mode once a policy exists: fsm, mdp, mdp-fsm, hybrid")
-        ->check(CLI::IsMember({"fsm", "mdp", "mdp-fsm", "hybrid"}))
-        ->capture_default_str();
-    app.add_option("--train-ticks",
-                   o.trainTicks,
-                   "Ticks of FSM training before the policy is computed (0 = only by key)")
-        ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40))
         ->capture_default_str();
     app.add_option(
            "--alpha", o.alpha, "Laplace prior per successor: a number >= 0, or auto = 1/|S|")
@@ -146,17 +133,6 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
     app.add_flag("--ego-opponent",
                  a.egoOpponent,
                  "Add the opponent's direction and distance band to the ego state (9600 states)");
-    app.add_option("--kl-threshold",
-                   o.klThreshold,
-                   "Play: re-solve in the background when the model's divergence D reaches this")
-        ->check(kFinite)
-        ->check(CLI::Range(0.0, 1e9))
-        ->capture_default_str();
-    app.add_option("--min-solve-interval",
-                   o.minSolveInterval,
-                   "Play: ticks between two background re-solves")
-        ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40))
-        ->capture_default_str();
     app.add_option("--reward-hit", a.rewards.hit, "Penalty for being hit")
         ->check(kFinite)
         ->check(CLI::Range(-1e6, 1e6))
@@ -168,6 +144,32 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
     app.add_option("--reward-distance", a.rewards.distance, "Bonus for keeping the safe distance")
         ->check(kFinite)
         ->check(CLI::Range(-1e6, 1e6))
+        ->capture_default_str();
+}
+
+void addAgentFlags(CLI::App& app, GameOptions& o) {
+    app.add_option("--state", o.state, "State encoder: ego (ours, default) or paper")
+        ->check(CLI::IsMember({"ego", "paper"}))
+        ->capture_default_str();
+    app.add_option("--mode", o.modeName, "NPC mode once a policy exists: fsm, mdp, mdp-fsm, hybrid")
+        ->check(CLI::IsMember({"fsm", "mdp", "mdp-fsm", "hybrid"}))
+        ->capture_default_str();
+    app.add_option("--train-ticks",
+                   o.trainTicks,
+                   "Ticks of FSM training before the policy is computed (0 = only by key)")
+        ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40))
+        ->capture_default_str();
+    addLearnerFlags(app, o);
+    app.add_option("--kl-threshold",
+                   o.klThreshold,
+                   "Play: re-solve in the background when the model's divergence D reaches this")
+        ->check(kFinite)
+        ->check(CLI::Range(0.0, 1e9))
+        ->capture_default_str();
+    app.add_option("--min-solve-interval",
+                   o.minSolveInterval,
+                   "Play: ticks between two background re-solves")
+        ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40))
         ->capture_default_str();
 }
 

@@ -44,8 +44,14 @@ struct GameOptions {
 
 /** Register the rules flags (--arena, --seed, --obstacles, ...) on `app`. */
 void addGameFlags(CLI::App& app, GameOptions& o);
-/** Register the learner flags (--state, --zones, --mode, --alpha, ...) on `app`. */
+/** Register the learner's settings (--zones, --alpha, --gamma, --observe, rewards, ...) on `app`:
+ *  shared by the game and `dodgeball experiment`. */
+void addLearnerFlags(CLI::App& app, GameOptions& o);
+/** Register the NPC flags of a game (--state, --mode, --train-ticks, the learner's settings,
+ *  the online re-solve) on `app`. */
 void addAgentFlags(CLI::App& app, GameOptions& o);
+/** A CLI11 check that a number is finite (CLI::Range lets NaN through). */
+extern const CLI::Validator kFinite;
 /** Turn raw flag strings into config values and check cross-flag rules (zones vs arena).
  *  Returns an error message naming the flag, or nullopt. */
 std::optional<std::string> finalize(GameOptions& o);
