@@ -86,6 +86,29 @@ void rowSlicesScalar(const std::uint32_t* start,
 
 #ifdef DODGE_X86
 // Gathers of four doubles: one slice (four rows) per step, lane by lane the scalar order above.
+// Q of slice k's four rows: r + gamma (sum w V + base sumV).
+__attribute__((target("avx2"))) inline __m256d sliceQAvx2(const std::uint32_t* start,
+                                                          const std::uint32_t* cols,
+                                                          const double* w,
+                                                          std::size_t k,
+                                                          const double* r,
+                                                          const double* base,
+                                                          __m256d g,
+                                                          const double* v,
+                                                          __m256d sv) {
+    const __m256d zero = _mm256_setzero_pd();
+    const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+    __m256d acc = _mm256_setzero_pd();
+    for (std::uint32_t j = start[k]; j < start[k + 1]; ++j) {
+        const __m128i idx = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cols + 4 * j));
+        const __m256d vv = _mm256_mask_i32gather_pd(zero, v, idx, all, 8);
+        acc = _mm256_add_pd(acc, _mm256_mul_pd(_mm256_loadu_pd(w + 4 * j), vv));
+    }
+    const __m256d t = _mm256_add_pd(acc, _mm256_mul_pd(_mm256_loadu_pd(base + 4 * k), sv));
+    return _mm256_add_pd(_mm256_loadu_pd(r + 4 * k), _mm256_mul_pd(g, t));
+}
+
+/** Every row of the model: slice k's Q goes to q[4k .. 4k + 3]. */
 __attribute__((target("avx2"))) void slicesAvx2(const std::uint32_t* start,
                                                 const std::uint32_t* cols,
                                                 const double* w,
@@ -98,20 +121,12 @@ __attribute__((target("avx2"))) void slicesAvx2(const std::uint32_t* start,
                                                 double* q) {
     const __m256d g = _mm256_set1_pd(gamma);
     const __m256d sv = _mm256_set1_pd(sumV);
-    const __m256d zero = _mm256_setzero_pd();
-    const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
     for (std::size_t k = 0; k < count; ++k) {
-        __m256d acc = _mm256_setzero_pd();
-        for (std::uint32_t j = start[k]; j < start[k + 1]; ++j) {
-            const __m128i idx = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cols + 4 * j));
-            const __m256d vv = _mm256_mask_i32gather_pd(zero, v, idx, all, 8);
-            acc = _mm256_add_pd(acc, _mm256_mul_pd(_mm256_loadu_pd(w + 4 * j), vv));
-        }
-        const __m256d t = _mm256_add_pd(acc, _mm256_mul_pd(_mm256_loadu_pd(base + 4 * k), sv));
-        _mm256_storeu_pd(q + 4 * k, _mm256_add_pd(_mm256_loadu_pd(r + 4 * k), _mm256_mul_pd(g, t)));
+        _mm256_storeu_pd(q + 4 * k, sliceQAvx2(start, cols, w, k, r, base, g, v, sv));
     }
 }
 
+/** Chosen rows (the policy's): lane l of slice k goes to out[target[4k + l]]. */
 __attribute__((target("avx2"))) void rowSlicesAvx2(const std::uint32_t* start,
                                                    const std::uint32_t* cols,
                                                    const double* w,
@@ -125,17 +140,8 @@ __attribute__((target("avx2"))) void rowSlicesAvx2(const std::uint32_t* start,
                                                    double* out) {
     const __m256d g = _mm256_set1_pd(gamma);
     const __m256d sv = _mm256_set1_pd(sumV);
-    const __m256d zero = _mm256_setzero_pd();
-    const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
     for (std::size_t k = 0; k < count; ++k) {
-        __m256d acc = _mm256_setzero_pd();
-        for (std::uint32_t j = start[k]; j < start[k + 1]; ++j) {
-            const __m128i idx = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cols + 4 * j));
-            const __m256d vv = _mm256_mask_i32gather_pd(zero, v, idx, all, 8);
-            acc = _mm256_add_pd(acc, _mm256_mul_pd(_mm256_loadu_pd(w + 4 * j), vv));
-        }
-        const __m256d t = _mm256_add_pd(acc, _mm256_mul_pd(_mm256_loadu_pd(base + 4 * k), sv));
-        const __m256d qv = _mm256_add_pd(_mm256_loadu_pd(r + 4 * k), _mm256_mul_pd(g, t));
+        const __m256d qv = sliceQAvx2(start, cols, w, k, r, base, g, v, sv);
         const __m128d lo = _mm256_castpd256_pd128(qv);
         const __m128d hi = _mm256_extractf128_pd(qv, 1);
         const std::uint32_t* tg = target + 4 * k;
