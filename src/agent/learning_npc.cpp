@@ -14,7 +14,7 @@ LearningNpc::LearningNpc(const AgentConfig& config, const core::Arena& arena, st
     : config_(std::make_unique<AgentConfig>(config)),
       fsm_(core::deriveSeed(seed, 0xf5), config.fsm), rng_(core::deriveSeed(seed, 0x1ea)) {
     zone_ = std::make_unique<MdpLevel>(
-        std::make_unique<PaperEncoder>(arena, config.zones), config.zoneRecord, *config_);
+        std::make_unique<PaperEncoder>(arena, config.zones), config.zoneRecordRule(), *config_);
     if (config.state == StateKind::Ego) {
         ego_ = std::make_unique<MdpLevel>(
             std::make_unique<EgoEncoder>(config.egoOpponent), config.egoRecord, *config_);

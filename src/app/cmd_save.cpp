@@ -132,7 +132,7 @@ int runSaveInfo(const std::string& path, std::ostream& out, std::ostream& err) {
     row("learning",
         fmt::format("record {} (zone) / {} (ego), observe {}, alpha {}, gamma {}, epsilon {}, "
                     "imitation {}, half-life {}",
-                    agent::recordRuleName(a.zoneRecord),
+                    agent::recordRuleName(a.zoneRecordRule()),
                     agent::recordRuleName(a.egoRecord),
                     agent::sourceName(a.source),
                     a.alpha ? num(*a.alpha) : std::string("auto"),

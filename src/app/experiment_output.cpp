@@ -66,14 +66,15 @@ std::string configHeader() {
     return "zones,alpha,imitation,observe,zone_record,ego_record,fallback,fsm_mistakes,"
            "train_ticks,eval_ticks";
 }
-std::string configFields(const ExperimentOptions& o) {
-    const auto& a = o.agent;
+std::string configFields(const ExperimentOptions& o, agent::StateKind state) {
+    agent::AgentConfig a = o.agent; // as the runs of this state see it (the zone record rule)
+    a.state = state;
     return fmt::format("{},{},{:g},{},{},{},{},{:g},{},{}",
                        a.zones,
                        a.alpha ? fmt::format("{:g}", *a.alpha) : std::string("auto"),
                        a.imitation,
                        agent::sourceName(a.source),
-                       agent::recordRuleName(a.zoneRecord),
+                       agent::recordRuleName(a.zoneRecordRule()),
                        agent::recordRuleName(a.egoRecord),
                        a.fallback ? "on" : "off",
                        a.fsm.mistakeRate,
@@ -156,7 +157,6 @@ std::string resultsCsv(const ExperimentOptions& o, const ExperimentResults& r) {
         out += c.name;
     }
     out += '\n';
-    const std::string cfg = configFields(o);
     for (const RunResult& run : r.runs) {
         out += fmt::format("{},{},{},{},{},{}",
                            stateName(o, run.key.state),
@@ -164,7 +164,7 @@ std::string resultsCsv(const ExperimentOptions& o, const ExperimentResults& r) {
                            o.demonstrators[run.key.demonstrator],
                            run.key.seed,
                            run.gameSeed,
-                           cfg);
+                           configFields(o, o.states[run.key.state]));
         for (const MetricColumn& c : kColumns) {
             out += ',';
             out += fmtValue(c.get(run), c.integer);
@@ -182,8 +182,8 @@ std::string summaryCsv(const ExperimentOptions& o, const ExperimentResults& r) {
         }
     }
     out += '\n';
-    const std::string cfg = configFields(o);
     for (std::size_t s = 0; s < o.states.size(); ++s) {
+        const std::string cfg = configFields(o, o.states[s]);
         for (std::size_t c = 0; c < o.conditions.size(); ++c) {
             for (std::size_t d = 0; d < o.demonstrators.size(); ++d) {
                 out += fmt::format("{},{},{},{},{}",

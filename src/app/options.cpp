@@ -105,8 +105,9 @@ void addLearnerFlags(CLI::App& app, GameOptions& o) {
         ->capture_default_str();
     app.add_option("--record-rule",
                    o.zoneRecord,
-                   "When the zone level records a transition: change (state changed) or tick")
-        ->check(CLI::IsMember({"change", "tick"}))
+                   "When the zone level records a transition: change (state changed), tick, or "
+                   "auto (change for the paper state, tick for ego)")
+        ->check(CLI::IsMember({"auto", "change", "tick"}))
         ->capture_default_str();
     app.add_option("--ego-record-rule", o.egoRecord, "Same for the egocentric level")
         ->check(CLI::IsMember({"change", "tick"}))
@@ -189,7 +190,11 @@ std::optional<std::string> finalize(GameOptions& o) {
     o.agent.state = *agent::parseStateKind(o.state);
     o.mode = *agent::parseMode(o.modeName);
     o.agent.source = *agent::parseSource(o.observe);
-    o.agent.zoneRecord = *agent::parseRecordRule(o.zoneRecord);
+    if (o.zoneRecord == "auto") {
+        o.agent.zoneRecord.reset(); // the state's own rule: change for paper, tick for ego
+    } else {
+        o.agent.zoneRecord = *agent::parseRecordRule(o.zoneRecord);
+    }
     o.agent.egoRecord = *agent::parseRecordRule(o.egoRecord);
     o.agent.fallback = !o.noFallback;
     if (o.alpha == "auto") {

@@ -204,7 +204,7 @@ void writeAgent(Writer& w, const agent::AgentConfig& a, std::uint16_t minor) {
     w.u8(code(a.state));
     w.i32(a.zones);
     w.boolean(a.egoOpponent);
-    w.u8(code(a.zoneRecord));
+    w.u8(code(a.zoneRecordRule())); // saves hold the rule in effect, never 'auto'
     w.u8(code(a.egoRecord));
     w.u8(code(a.source));
     w.boolean(a.alpha.has_value());

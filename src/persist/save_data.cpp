@@ -141,14 +141,15 @@ bool sameAgentConfig(const agent::AgentConfig& a, const agent::AgentConfig& b) {
     const auto& f = a.fsm;
     const auto& g = b.fsm;
     return a.state == b.state && a.zones == b.zones && a.egoOpponent == b.egoOpponent &&
-           a.zoneRecord == b.zoneRecord && a.egoRecord == b.egoRecord && a.source == b.source &&
-           a.alpha == b.alpha && a.gamma == b.gamma && a.epsilon == b.epsilon &&
-           a.imitation == b.imitation && a.halfLife == b.halfLife && a.fallback == b.fallback &&
-           a.confidence == b.confidence && a.replan == b.replan && a.mdpShare == b.mdpShare &&
-           a.mistakes == b.mistakes && a.rewards == b.rewards && f.threatWindow == g.threatWindow &&
-           f.nearDistance == g.nearDistance && f.farDistance == g.farDistance &&
-           f.throwRange == g.throwRange && f.mistakeRate == g.mistakeRate &&
-           f.throwProbability == g.throwProbability && f.wanderPersistence == g.wanderPersistence;
+           a.zoneRecordRule() == b.zoneRecordRule() && a.egoRecord == b.egoRecord &&
+           a.source == b.source && a.alpha == b.alpha && a.gamma == b.gamma &&
+           a.epsilon == b.epsilon && a.imitation == b.imitation && a.halfLife == b.halfLife &&
+           a.fallback == b.fallback && a.confidence == b.confidence && a.replan == b.replan &&
+           a.mdpShare == b.mdpShare && a.mistakes == b.mistakes && a.rewards == b.rewards &&
+           f.threatWindow == g.threatWindow && f.nearDistance == g.nearDistance &&
+           f.farDistance == g.farDistance && f.throwRange == g.throwRange &&
+           f.mistakeRate == g.mistakeRate && f.throwProbability == g.throwProbability &&
+           f.wanderPersistence == g.wanderPersistence;
 }
 
 std::uint64_t expectedStates(LevelKind kind, const agent::AgentConfig& config) {

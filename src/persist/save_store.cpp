@@ -144,7 +144,9 @@ std::vector<std::string> keptSettings(const agent::AgentConfig& s, const agent::
                           std::string(asked) + ")");
         }
     };
-    word("record-rule", agent::recordRuleName(s.zoneRecord), agent::recordRuleName(r.zoneRecord));
+    word("record-rule",
+         agent::recordRuleName(s.zoneRecordRule()),
+         agent::recordRuleName(r.zoneRecordRule()));
     word("ego-record-rule", agent::recordRuleName(s.egoRecord), agent::recordRuleName(r.egoRecord));
     word("observe", agent::sourceName(s.source), agent::sourceName(r.source));
     word("alpha",

@@ -31,7 +31,10 @@ struct AgentConfig {
     StateKind state = StateKind::Ego;
     int zones = 5;
     bool egoOpponent = false; ///< add the opponent's direction and distance band to the ego state
-    RecordRule zoneRecord = RecordRule::Change;
+    /** When the zone level records; nullopt = the state's own rule (zoneRecordRule()): change
+     *  for the paper's state (as in the paper), tick for ego, whose zone level only picks goals
+     *  and learns to move on rather than oscillate when it counts the ticks spent in a zone. */
+    std::optional<RecordRule> zoneRecord;
     RecordRule egoRecord = RecordRule::Tick;
     Source source = Source::Both;
     /** Laplace prior per successor; nullopt = 1 / |S| (a prior as heavy as one observation). */
@@ -47,6 +50,11 @@ struct AgentConfig {
     double mistakes = 0.0;  ///< share of learned-mode moves replaced by random ones (difficulty)
     RewardWeights rewards;
     control::FsmController::Params fsm;
+    /** The zone level's record rule in effect. */
+    RecordRule zoneRecordRule() const {
+        return zoneRecord.value_or(state == StateKind::Paper ? RecordRule::Change
+                                                             : RecordRule::Tick);
+    }
     friend bool operator==(const AgentConfig&, const AgentConfig&) = default;
 };
 

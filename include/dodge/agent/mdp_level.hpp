@@ -74,6 +74,7 @@ public:
 
     const StateEncoder& encoder() const { return *encoder_; }
     int numStates() const { return encoder_->numStates(); }
+    RecordRule recordRule() const { return rule_; }
     double alpha() const;
 
     /** Call before core::step with the world as it is. */

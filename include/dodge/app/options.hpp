@@ -26,7 +26,7 @@ struct GameOptions {
     std::string state = "ego";
     std::string modeName = "mdp";
     std::string observe = "both";
-    std::string zoneRecord = "change";
+    std::string zoneRecord = "auto";
     std::string egoRecord = "tick";
     std::string alpha = "auto";
     bool noFallback = false;
