@@ -139,14 +139,14 @@ def main():
              ["mdp", "hybrid"], [hit] + move, "record-rule")
     ablation([("G = 4", "zones-4"), ("G = 5", "zones-5"), ("G = 6", "zones-6")], two,
              ["random", "fsm", "mdp", "hybrid"], [hit] + move, "zones")
-    ablation([("change", "share"), ("tick", "share-tick")], two,
+    ablation([("change", "share-change"), ("tick (default)", "share")], two,
              ["mdp", "hybrid:0.8", "hybrid:0.5", "hybrid:0.2"], [hit] + move, "share",
              states=("ego",))
     ablation([("paper's design (pure)", "paper-pure"),
               ("paper's design, tick", "paper-pure-tick"),
-              ("ours, default", "record-change", "ego"),
-              ("ours + zone tick", "record-tick", "ego"),
-              ("ours + zone tick + α = 1", "ego-tick-alpha1", "ego")],
+              ("ours, zone change (old default)", "record-change", "ego"),
+              ("ours, default (zone tick)", "record-tick", "ego"),
+              ("ours, default + α = 1", "ego-tick-alpha1", "ego")],
              DEMOS, ["mdp", "hybrid"], [hit] + move, "improvement")
     ablation([("FSM mistakes 0", "fsm-no-mistakes")], two, ["fsm", "mdp", "hybrid"],
              [hit, ("dodge_rate", "dodge rate")] + move, "fsm-no-mistakes")

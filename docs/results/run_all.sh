@@ -33,7 +33,8 @@ for g in 4 5 6; do
     ablation "zones-$g" --conditions random,fsm,mdp,mdp-fsm,hybrid --zones "$g"
 done
 ablation share --state ego --conditions mdp,hybrid:0.8,hybrid:0.5,hybrid:0.2
-ablation share-tick --state ego --conditions mdp,hybrid:0.8,hybrid:0.5,hybrid:0.2 --record-rule tick
+ablation share-change --state ego --conditions mdp,hybrid:0.8,hybrid:0.5,hybrid:0.2 \
+    --record-rule change
 ablation paper-pure --state paper --conditions mdp,hybrid,mdp-fsm --no-fallback --alpha 1
 ablation paper-pure-tick --state paper --conditions mdp,hybrid,mdp-fsm --no-fallback --alpha 1 \
     --record-rule tick
