@@ -82,9 +82,9 @@ std::vector<double> hitRates(agent::AgentConfig cfg, std::optional<agent::Mode> 
 
 } // namespace
 
-// Measured when written (5 seeds, 20 000 training + 10 000 evaluation ticks, sidestepper, default
-// rules): random 0.39 hits per ball; ego mdp about 0.002, ego hybrid about 0.01; ego mdp learned
-// from the human's moves alone about 0.005. The assertions leave wide margins: the target of the
+// Measured (5 seeds, 20 000 training + 10 000 evaluation ticks, sidestepper, default rules; the
+// MESSAGE lines print them): random 0.42 hits per ball; ego mdp 0.0025, ego hybrid 0.0088; ego mdp
+// learned from the human's moves alone 0.0022. The assertions leave wide margins: the target of the
 // learning issue (<= 0.03 in the best mode), and Welch t < -8 against random (with 5 + 5 seeds,
 // |t| > 4.6 is already p < 0.002).
 TEST_CASE("learning: the ego NPC learns to dodge, far better than random (statistical)") {
