@@ -430,63 +430,39 @@ void RowSlices::build(const LaplaceModel& model,
 void RowSlices::compute(double gamma, const double* v, double sumV, double* out) const {
     const std::size_t count = start_.empty() ? 0 : start_.size() - 1;
     const Simd isa = gather_ ? simd() : Simd::Scalar;
-    if (width_ == 8) {
+    // Every kernel takes the same arguments: pick one by lane width and instruction set.
+    using Kernel = void (*)(const std::uint32_t*,
+                            const std::uint32_t*,
+                            const double*,
+                            std::size_t,
+                            const double*,
+                            const double*,
+                            const std::uint32_t*,
+                            double,
+                            const double*,
+                            double,
+                            double*);
+    Kernel kernel = width_ == 8 ? &rowSlicesScalar<8> : &rowSlicesScalar<4>;
 #ifdef DODGE_X86
-        if (isa == Simd::Avx512) {
-            rowSlicesAvx512(start_.data(),
-                            cols_.data(),
-                            w_.data(),
-                            count,
-                            r_.data(),
-                            base_.data(),
-                            target_.data(),
-                            gamma,
-                            v,
-                            sumV,
-                            out);
-            return;
-        }
-#endif
-        rowSlicesScalar<8>(start_.data(),
-                           cols_.data(),
-                           w_.data(),
-                           count,
-                           r_.data(),
-                           base_.data(),
-                           target_.data(),
-                           gamma,
-                           v,
-                           sumV,
-                           out);
-        return;
+    if (width_ == 8 && isa == Simd::Avx512) {
+        kernel = &rowSlicesAvx512;
+    } else if (width_ == 4 && isa != Simd::Scalar) {
+        kernel = &rowSlicesAvx2;
     }
-#ifdef DODGE_X86
-    if (isa != Simd::Scalar) {
-        rowSlicesAvx2(start_.data(),
-                      cols_.data(),
-                      w_.data(),
-                      count,
-                      r_.data(),
-                      base_.data(),
-                      target_.data(),
-                      gamma,
-                      v,
-                      sumV,
-                      out);
-        return;
-    }
+#else
+    (void)isa;
 #endif
-    rowSlicesScalar<4>(start_.data(),
-                       cols_.data(),
-                       w_.data(),
-                       count,
-                       r_.data(),
-                       base_.data(),
-                       target_.data(),
-                       gamma,
-                       v,
-                       sumV,
-                       out);
+    kernel(start_.data(),
+           cols_.data(),
+           w_.data(),
+           count,
+           r_.data(),
+           base_.data(),
+           target_.data(),
+           gamma,
+           v,
+           sumV,
+           out);
 }
 
 } // namespace dodge::learning::detail
