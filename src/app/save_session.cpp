@@ -266,10 +266,16 @@ void SaveSession::writerLoop() {
         lock.unlock();
         std::optional<std::string> e = write(s);
         lock.lock();
+        lastWriteFailed_ = e.has_value();
         if (e) {
             error_ = std::move(e);
         }
     }
+}
+
+bool SaveSession::lastWriteFailed() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return lastWriteFailed_;
 }
 
 std::optional<std::string> SaveSession::takeError() {

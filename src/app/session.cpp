@@ -217,7 +217,12 @@ OnlineStatus Session::onlineStatus() const {
 }
 
 bool Session::unsavedLearning() const {
-    return unsavedTicks_ > 0 && npc_->observations() > 0;
+    if (npc_->observations() == 0) {
+        return false;
+    }
+    // With a save the game writes it on the way out, so only a failing save (its last background
+    // write failed) would lose learning: what came since the last good write.
+    return saves_ != nullptr ? saves_->lastWriteFailed() : unsavedTicks_ > 0;
 }
 
 } // namespace dodge::app

@@ -1,15 +1,18 @@
 /** @file SaveSession: fresh start, reload, --new keeps the backup, config checks, bad files left
  *  byte-identical, the lock across processes, background autosave, write errors, default path. */
 #include "dodge/app/save_session.hpp"
+#include "dodge/app/session.hpp"
 #include "dodge/persist/atomic_file.hpp"
 #include "dodge/persist/save_codec.hpp"
 #include "dodge/persist/save_store.hpp"
 #include "persist/persist_support.hpp"
 
+#include <chrono>
 #include <csignal>
 #include <doctest/doctest.h>
 #include <filesystem>
 #include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
 
 using namespace dodge;
@@ -460,4 +463,43 @@ TEST_CASE("a symlinked save is written where it points; a folder in its place is
     REQUIRE(e.has_value());
     CHECK(e->find("is not a regular file; nothing was written") != std::string::npos);
     CHECK(std::filesystem::is_directory(folder));
+}
+
+TEST_CASE("quitting asks to confirm only when learning would be lost: no save, or a failing one") {
+    test::ScratchDir dir("session_quit_confirm");
+    const std::string folder = dir.file("sub");
+    const std::string path = folder + "/q.dbsave";
+    const persist::SaveConfig config = smallConfig();
+    auto s = SaveSession::open(path, config, false, fixedClock);
+    REQUIRE(s.ok());
+    app::Session::Options so;
+    so.game = config.game;
+    so.agent = config.agent;
+    so.mode = agent::Mode::Fsm;
+    app::Session session(so, std::move(s.npc));
+    for (int i = 0; i < 50; ++i) {
+        session.tick();
+    }
+    REQUIRE(session.npc()->observations() > 0);
+    CHECK(session.unsavedLearning()); // no save attached: quitting loses it
+    session.setSaves(s.session.get());
+    CHECK_FALSE(session.unsavedLearning()); // the game saves on the way out
+    // A failing save (its folder replaced by a file): the next autosave reports an error, and
+    // from then on quitting would lose the learning again.
+    std::filesystem::rename(folder, dir.file("moved"));
+    test::writeBytes(folder, "not a folder");
+    s.session->setAutosaveInterval(1e-6);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!session.unsavedLearning() && std::chrono::steady_clock::now() < deadline) {
+        if (session.world().matchOver) {
+            session.startNextMatch(); // the idle player loses quickly; keep the NPC learning
+        }
+        session.tick();
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    CHECK(session.unsavedLearning());
+    s.session->setAutosaveInterval(0);
+    (void)s.session->finish();
+    std::filesystem::remove(folder);
+    std::filesystem::rename(dir.file("moved"), folder);
 }

@@ -127,6 +127,8 @@ public:
     /** Seconds between autosaves; <= 0 turns autosaveIfDue() off. */
     void setAutosaveInterval(double seconds);
     /** The message of a failed background write, once; nullopt when none failed since. */
+    /** The last background write failed (until one succeeds): quitting may lose learning. */
+    bool lastWriteFailed() const;
     std::optional<std::string> takeError();
     /** Wait for the background writer to finish its queue and stop it; then takeError(). */
     std::optional<std::string> finish();
@@ -173,6 +175,7 @@ private:
     std::condition_variable wake_;
     std::optional<Snapshot> pending_;
     std::optional<std::string> error_;
+    bool lastWriteFailed_ = false; ///< guarded by mutex_
     bool stop_ = false;
     std::thread writer_;
 

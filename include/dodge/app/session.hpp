@@ -84,7 +84,8 @@ public:
     std::optional<std::string> handleKey(int key);
     /** Help overlay lines for the keys handleKey() takes. */
     std::vector<KeyHelp> keyHelp() const;
-    /** True when quitting now would lose learning that is not saved. */
+    /** True when quitting now would lose learning: there is no save to write on the way out, or
+     *  the last save attempt failed; and something was learned since the last save. */
     bool unsavedLearning() const;
     /** Mark the learning as saved (the save module calls this after writing). */
     void markSaved() { unsavedTicks_ = 0; }
