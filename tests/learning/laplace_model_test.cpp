@@ -3,9 +3,9 @@
 #include "dodge/learning/experience.hpp"
 #include "dodge/learning/laplace_model.hpp"
 
-#include <doctest/doctest.h>
 #include <algorithm>
 #include <cstdint>
+#include <doctest/doctest.h>
 #include <random>
 #include <vector>
 
