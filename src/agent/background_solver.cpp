@@ -24,7 +24,7 @@ BackgroundSolver::BackgroundSolver(LearningNpc& npc) : npc_(npc), config_(npc.co
     const auto levels = levelsOf(npc);
     for (std::size_t i = 0; i < levels.size(); ++i) {
         MdpLevel& l = *levels[i];
-        Level copy{l.experience(), l.humanActions(), {}};
+        Level copy{l.experience(), l.humanActions(), {}, std::nullopt, {}, true};
         if (l.solved()) {
             copy.warm = l.solved()->values;
         }
