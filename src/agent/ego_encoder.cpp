@@ -113,20 +113,12 @@ std::string EgoEncoder::describe(int s) const {
     return out;
 }
 
-namespace {
-double opponentTerm(const core::World& after, int self, const RewardWeights& w) {
-    const auto& me = after.chars[static_cast<std::size_t>(self)];
-    const auto& them = after.chars[static_cast<std::size_t>(core::other(self))];
-    const double d = core::manhattan(me.pos, them.pos);
-    return w.distance * std::max(0.0, 1.0 - std::abs(d - w.safeCells) / w.safeCells);
-}
-} // namespace
-
 int EgoEncoder::encodeWithReward(const core::World& after,
                                  int self,
                                  const RewardWeights& w,
                                  double& reward) const {
-    // reward() below from the features: ball 1 = hit, ball >= 2 with offset 0 = a ball on my line.
+    // The reward from the features: ball 1 = self was hit; ball >= 2 with offset 0 = an opponent
+    // ball on my line, coming at me; with the opponent features, the safe-distance bonus.
     const Features f = features(after, self);
     double r = 0;
     if (f.ball == 1) {
@@ -135,30 +127,13 @@ int EgoEncoder::encodeWithReward(const core::World& after,
         r -= w.near;
     }
     if (withOpponent_) {
-        r += opponentTerm(after, self, w);
+        const auto& me = after.chars[static_cast<std::size_t>(self)];
+        const auto& them = after.chars[static_cast<std::size_t>(core::other(self))];
+        const double d = core::manhattan(me.pos, them.pos);
+        r += w.distance * std::max(0.0, 1.0 - std::abs(d - w.safeCells) / w.safeCells);
     }
     reward = r;
     return compose(f);
-}
-
-double EgoEncoder::reward(const core::World& after, int self, const RewardWeights& w) const {
-    // Only features()'s ball part matters (ball 1 = hit; ball >= 2 with offset 0 = a ball on my
-    // line), so compute just that: the walls and the opponent part are not needed here.
-    const auto& me = after.chars[static_cast<std::size_t>(self)];
-    double r = 0;
-    if (me.hit) {
-        r -= w.hit;
-    } else {
-        const int speed = std::max(1, after.config.ballSpeed);
-        const core::Threat t = core::nearestThreat(after, self, kEtaBuckets * speed, 1);
-        if (t.found && t.offset == 0) {
-            r -= w.near; // a ball on my line, coming at me
-        }
-    }
-    if (withOpponent_) {
-        r += opponentTerm(after, self, w);
-    }
-    return r;
 }
 
 } // namespace dodge::agent

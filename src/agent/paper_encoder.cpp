@@ -28,24 +28,12 @@ std::string PaperEncoder::describe(int s) const {
            (f.threat ? ", ball near" : ", no ball near");
 }
 
-double PaperEncoder::reward(const core::World& after, int self, const RewardWeights& w) const {
-    const auto& me = after.chars[static_cast<std::size_t>(self)];
-    const auto& them = after.chars[static_cast<std::size_t>(core::other(self))];
-    const int myZone = zones_.zoneOf(me.pos);
-    const double d = zones_.cellZoneDistance(me.pos, them.pos);
-    const double closeness = std::max(0.0, 1.0 - std::abs(d - w.safeZones) / w.safeZones);
-    // The paper: "decreased when a ball is in the grid element occupied by the NPC".
-    const bool ballInZone = std::any_of(after.balls.begin(), after.balls.end(), [&](const auto& b) {
-        return b.owner != self && zones_.zoneOf(b.pos) == myZone;
-    });
-    return w.distance * closeness - (ballInZone ? w.near : 0.0) - (me.hit ? w.hit : 0.0);
-}
-
 int PaperEncoder::encodeWithReward(const core::World& after,
                                    int self,
                                    const RewardWeights& w,
                                    double& reward) const {
-    // encode() and reward() above, with the zones and the ball scan shared.
+    // The paper: the reward is "decreased when a ball is in the grid element occupied by the NPC";
+    // the same scan over the balls finds the threat of the state.
     const auto& me = after.chars[static_cast<std::size_t>(self)];
     const auto& them = after.chars[static_cast<std::size_t>(core::other(self))];
     const int myZone = zones_.zoneOf(me.pos);

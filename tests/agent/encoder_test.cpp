@@ -6,11 +6,13 @@
 #include "dodge/agent/zones.hpp"
 #include "dodge/control/demonstrators.hpp"
 #include "dodge/control/fsm_controller.hpp"
+#include "dodge/core/query.hpp"
 
 #include <array>
-#include <cstring>
+#include <cmath>
 #include <doctest/doctest.h>
 #include <set>
+#include <utility>
 
 using namespace dodge;
 
@@ -154,9 +156,11 @@ TEST_CASE("a hit is penalised more than a dodge, in the reward and in the learne
     }
 }
 
-TEST_CASE("encodeWithReward is encode and reward, bit for bit, on a played stream") {
-    // An FSM against the sidestepper, 20 000 ticks with obstacles and flying balls: every world
-    // of the stream, both selves, every encoder (the recorder relies on the fused path).
+TEST_CASE("encodeWithReward: encode()'s state and the documented reward, on a played stream") {
+    // An FSM against the sidestepper, 20 000 ticks with obstacles and flying balls: every world of
+    // the stream, both selves, every encoder. The state must be encode()'s; the reward must be
+    // the formula of RewardWeights, written out here independently (ego: a ball on my line coming
+    // at me within the state's window; paper: an opponent ball in my zone, distance in zones).
     core::GameConfig c;
     core::World w = core::makeWorld(c);
     control::FsmController fsm(3);
@@ -166,31 +170,65 @@ TEST_CASE("encodeWithReward is encode and reward, bit for bit, on a played strea
     const agent::PaperEncoder paper7(w.arena, 7);
     const agent::EgoEncoder ego(false);
     const agent::EgoEncoder egoOpp(true);
-    const std::array<const agent::StateEncoder*, 4> encoders{&paper, &paper7, &ego, &egoOpp};
-    int mismatches = 0;
+    auto closeness = [](double d, double safe) {
+        return std::max(0.0, 1.0 - std::abs(d - safe) / safe);
+    };
+    auto egoReward = [&](const agent::EgoEncoder& e, int self) {
+        const auto& me = w.chars[static_cast<std::size_t>(self)];
+        const auto& them = w.chars[static_cast<std::size_t>(core::other(self))];
+        const core::Threat t = core::nearestThreat(
+            w, self, agent::EgoEncoder::kEtaBuckets * std::max(1, w.config.ballSpeed), 1);
+        double r = me.hit ? -weights.hit : (t.found && t.offset == 0 ? -weights.near : 0.0);
+        if (e.withOpponent()) {
+            r += weights.distance * closeness(core::manhattan(me.pos, them.pos), weights.safeCells);
+        }
+        return r;
+    };
+    auto paperReward = [&](const agent::PaperEncoder& e, int self) {
+        const auto& z = e.zones();
+        const auto& me = w.chars[static_cast<std::size_t>(self)];
+        const auto& them = w.chars[static_cast<std::size_t>(core::other(self))];
+        const double d = z.zoneDistance(z.zoneOf(me.pos), z.zoneOf(them.pos));
+        bool ballInZone = false;
+        for (const core::Ball& b : w.balls) {
+            ballInZone = ballInZone || (b.owner != self && z.zoneOf(b.pos) == z.zoneOf(me.pos));
+        }
+        return weights.distance * closeness(d, weights.safeZones) -
+               (ballInZone ? weights.near : 0.0) - (me.hit ? weights.hit : 0.0);
+    };
+    int stateMismatches = 0;
+    int rewardMismatches = 0;
     int hits = 0;
     int threatened = 0;
+    int penalised = 0;
     for (int t = 0; t < 20000; ++t) {
         if (w.matchOver) {
             core::startNextMatch(w);
         }
         const auto ev = core::step(w, {player.decide(w, core::kPlayer), fsm.decide(w, core::kNpc)});
         hits += ev.hitsTaken[0] + ev.hitsTaken[1];
-        for (const agent::StateEncoder* e : encoders) {
-            for (int self = 0; self < 2; ++self) {
-                double fused = -12345;
-                const int s = e->encodeWithReward(w, self, weights, fused);
-                const double r = e->reward(w, self, weights);
+        for (int self = 0; self < 2; ++self) {
+            const std::array<std::pair<const agent::StateEncoder*, double>, 4> cases{
+                std::pair{&paper, paperReward(paper, self)},
+                std::pair{&paper7, paperReward(paper7, self)},
+                std::pair{&ego, egoReward(ego, self)},
+                std::pair{&egoOpp, egoReward(egoOpp, self)}};
+            for (const auto& [e, expected] : cases) {
+                double r = -12345;
+                const int s = e->encodeWithReward(w, self, weights, r);
                 threatened += e->threatened(s) ? 1 : 0;
-                if (s != e->encode(w, self) || std::memcmp(&fused, &r, sizeof r) != 0) {
-                    ++mismatches;
-                }
+                penalised += r < 0 ? 1 : 0;
+                stateMismatches += s != e->encode(w, self) ? 1 : 0;
+                rewardMismatches += std::abs(r - expected) > 1e-12 ? 1 : 0;
+                rewardMismatches += e->reward(w, self, weights) != r ? 1 : 0;
             }
         }
     }
-    CHECK(mismatches == 0);
+    CHECK(stateMismatches == 0);
+    CHECK(rewardMismatches == 0);
     CHECK(hits > 20);         // the stream has hits ...
-    CHECK(threatened > 1000); // ... and threatened states, so both reward branches ran
+    CHECK(threatened > 1000); // ... threatened states ...
+    CHECK(penalised > 1000);  // ... and penalties, so every reward branch ran
 }
 
 TEST_CASE("MdpLevel re-encodes when the world changed between endTick and the next beginTick") {

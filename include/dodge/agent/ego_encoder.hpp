@@ -27,7 +27,6 @@ public:
     int numStates() const override { return kBallValues * 16 * (withOpponent_ ? 12 : 1); }
     int encode(const core::World& world, int self) const override;
     std::string describe(int s) const override;
-    double reward(const core::World& after, int self, const RewardWeights& w) const override;
     int encodeWithReward(const core::World& after,
                          int self,
                          const RewardWeights& w,

@@ -22,7 +22,6 @@ public:
     int numStates() const override { return 2 * zones_.count() * zones_.count(); }
     int encode(const core::World& world, int self) const override;
     std::string describe(int s) const override;
-    double reward(const core::World& after, int self, const RewardWeights& w) const override;
     int encodeWithReward(const core::World& after,
                          int self,
                          const RewardWeights& w,

@@ -34,16 +34,18 @@ public:
     virtual int encode(const core::World& world, int self) const = 0;
     /** Human-readable features of state s, e.g. "self z7, opp z12, threat". */
     virtual std::string describe(int s) const = 0;
-    /** The reward self observes in `after` (the world at the end of the tick). */
-    virtual double reward(const core::World& after, int self, const RewardWeights& w) const = 0;
-    /** encode(after, self) and, into `reward`, reward(after, self, w), bit for bit: one pass where
-     *  the two share work (the recorder needs both every tick). */
+    /** The state encode(after, self) and, into `reward`, the reward self observes in `after` (the
+     *  world at the end of the tick), in one pass: the recorder needs both every tick, and the
+     *  two share most of their work. The only definition of the reward. */
     virtual int encodeWithReward(const core::World& after,
                                  int self,
                                  const RewardWeights& w,
-                                 double& reward) const {
-        reward = this->reward(after, self, w);
-        return encode(after, self);
+                                 double& reward) const = 0;
+    /** The reward alone (encodeWithReward's). */
+    double reward(const core::World& after, int self, const RewardWeights& w) const {
+        double r = 0;
+        encodeWithReward(after, self, w, r);
+        return r;
     }
     /** True when state s has an opponent ball that matters (the egocentric level acts there). */
     virtual bool threatened(int s) const = 0;
