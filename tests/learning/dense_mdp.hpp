@@ -1,14 +1,17 @@
 /** @file Test helpers: random count models and a dense reference MDP solver to check against. */
 #pragma once
 
+#include "dodge/learning/laplace_model.hpp"
 #include "dodge/learning/policy.hpp"
 #include "dodge/learning/rewards.hpp"
 #include "dodge/learning/transition_count.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace dodge::learning::test {
@@ -124,6 +127,43 @@ inline Eigen::VectorXd evaluatePolicy(const std::vector<Eigen::MatrixXd>& T,
         r[s] = R(s, static_cast<Eigen::Index>(a));
     }
     return M.partialPivLu().solve(r);
+}
+
+/** Which array of two models differs ("" when every one is equal, bit for bit): the CSR,
+ *  the per-row prior parts and visits, and the SIMD slices. */
+inline std::string firstDifference(const LaplaceModel& a, const LaplaceModel& b) {
+    auto same = [](auto x, auto y) { return std::equal(x.begin(), x.end(), y.begin(), y.end()); };
+    if (!same(a.rowStart(), b.rowStart())) {
+        return "rowStart";
+    }
+    if (!same(a.cols(), b.cols())) {
+        return "cols";
+    }
+    if (!same(a.weights(), b.weights())) {
+        return "weights";
+    }
+    if (!same(a.base(), b.base())) {
+        return "base";
+    }
+    for (std::size_t s = 0; s < a.stateCount(); ++s) {
+        for (std::size_t act = 0; act < a.actionCount(); ++act) {
+            if (a.visits(s, act) != b.visits(s, act)) {
+                return "visits";
+            }
+        }
+    }
+    const LaplaceModel::Slices sa = a.slices();
+    const LaplaceModel::Slices sb = b.slices();
+    if (sa.count != sb.count || !same(sa.start, sb.start)) {
+        return "slice starts";
+    }
+    if (!same(sa.cols, sb.cols)) {
+        return "slice cols";
+    }
+    if (!same(sa.weights, sb.weights)) {
+        return "slice weights";
+    }
+    return "";
 }
 
 } // namespace dodge::learning::test

@@ -156,23 +156,7 @@ TEST_CASE("LaplaceModel from an Experience has exactly the arrays of the one fro
         const LaplaceModel a(e, alpha);
         const std::vector<TransitionCount> list = e.transitions();
         const LaplaceModel b(37, 4, list, alpha);
-        auto same = [](auto x, auto y) {
-            return std::equal(x.begin(), x.end(), y.begin(), y.end());
-        };
-        CHECK(same(a.rowStart(), b.rowStart()));
-        CHECK(same(a.cols(), b.cols()));
-        CHECK(same(a.weights(), b.weights()));
-        CHECK(same(a.base(), b.base()));
-        const LaplaceModel::Slices sa = a.slices();
-        const LaplaceModel::Slices sb = b.slices();
-        CHECK(same(sa.start, sb.start));
-        CHECK(same(sa.cols, sb.cols));
-        CHECK(same(sa.weights, sb.weights));
-        for (std::size_t s = 0; s < 37; ++s) {
-            for (std::size_t act = 0; act < 4; ++act) {
-                CHECK(a.visits(s, act) == b.visits(s, act));
-            }
-        }
+        CHECK(t::firstDifference(a, b) == "");
     }
 }
 

@@ -147,22 +147,9 @@ TEST_CASE("LaplaceModel::update gives exactly the arrays of a fresh build") {
                 live.update(e, changed);
                 (live.nonZeros() == nnzBefore ? inPlace : spliced) += 1;
                 const LaplaceModel fresh(e, alpha);
-                auto same = [](auto x, auto y) {
-                    return std::equal(x.begin(), x.end(), y.begin(), y.end());
-                };
-                REQUIRE(same(live.rowStart(), fresh.rowStart()));
-                REQUIRE(same(live.cols(), fresh.cols()));
-                REQUIRE(same(live.weights(), fresh.weights()));
-                REQUIRE(same(live.base(), fresh.base()));
-                const LaplaceModel::Slices a = live.slices();
-                const LaplaceModel::Slices b = fresh.slices();
-                REQUIRE(a.count == b.count);
-                REQUIRE(same(a.start, b.start));
-                REQUIRE(same(a.cols, b.cols));
-                REQUIRE(same(a.weights, b.weights));
+                REQUIRE(t::firstDifference(live, fresh) == "");
                 for (std::size_t s = 0; s < S; ++s) {
                     for (std::size_t act = 0; act < A; ++act) {
-                        REQUIRE(live.visits(s, act) == fresh.visits(s, act));
                         for (std::size_t s1 = 0; s1 < S; ++s1) {
                             REQUIRE(live.count(s, act, s1) == fresh.count(s, act, s1));
                         }
