@@ -31,8 +31,10 @@ constexpr std::array<std::pair<std::string_view, Mode>, 4> kModes{
     {{"fsm", Mode::Fsm}, {"mdp", Mode::Mdp}, {"mdp-fsm", Mode::MdpFsm}, {"hybrid", Mode::Hybrid}}};
 constexpr std::array<std::pair<std::string_view, StateKind>, 2> kKinds{
     {{"paper", StateKind::Paper}, {"ego", StateKind::Ego}}};
-constexpr std::array<std::pair<std::string_view, RecordRule>, 2> kRules{
-    {{"tick", RecordRule::Tick}, {"change", RecordRule::Change}}};
+constexpr std::array<std::pair<std::string_view, RecordRule>, 3> kRules{
+    {{"tick", RecordRule::Tick}, {"change", RecordRule::Change}, {"option", RecordRule::Option}}};
+constexpr std::array<std::pair<std::string_view, PolicyKind>, 2> kPolicies{
+    {{"greedy", PolicyKind::Greedy}, {"soft", PolicyKind::Soft}}};
 constexpr std::array<std::pair<std::string_view, Source>, 3> kSources{
     {{"own", Source::Own}, {"human", Source::Human}, {"both", Source::Both}}};
 } // namespace
@@ -60,6 +62,13 @@ std::string_view sourceName(Source s) {
 }
 std::optional<Source> parseSource(std::string_view s) {
     return lookup(kSources, s);
+}
+
+std::string_view policyKindName(PolicyKind p) {
+    return nameOf(kPolicies, p);
+}
+std::optional<PolicyKind> parsePolicyKind(std::string_view s) {
+    return lookup(kPolicies, s);
 }
 
 } // namespace dodge::agent

@@ -24,7 +24,15 @@ BackgroundSolver::BackgroundSolver(LearningNpc& npc) : npc_(npc), config_(npc.co
     const auto levels = levelsOf(npc);
     for (std::size_t i = 0; i < levels.size(); ++i) {
         MdpLevel& l = *levels[i];
-        Level copy{l.experience(), l.humanActions(), {}, std::nullopt, {}, true};
+        Level copy{l.experience(),
+                   l.humanActions(),
+                   l.optionStats(),
+                   &l.shape(),
+                   l.recordRule() == RecordRule::Option,
+                   {},
+                   std::nullopt,
+                   {},
+                   true};
         if (l.solved()) {
             copy.warm = l.solved()->values;
         }
@@ -128,14 +136,15 @@ void BackgroundSolver::run() {
         }
         for (const JournalEntry& e : work) {
             Level& l = levels_[e.level];
-            applyJournal(e, l.experience, l.humanActions);
+            applyJournal(e, l.experience, l.humanActions, l.hasOptions ? &l.options : nullptr);
+            const auto A = static_cast<std::uint32_t>(l.experience.actionCount());
             if (e.kind == JournalEntry::Kind::Transition) {
-                l.dirty.push_back(e.s * kActions + e.a);
-                if (l.dirty.size() > l.experience.stateCount() * kActions) {
+                l.dirty.push_back(e.s * A + e.a);
+                if (l.dirty.size() > l.experience.stateCount() * A) {
                     l.rebuild = true; // a long time without a solve: rebuilding is cheaper
                     l.dirty.clear();
                 }
-            } else if (e.kind != JournalEntry::Kind::HumanAction) {
+            } else if (e.kind == JournalEntry::Kind::Decay || e.kind == JournalEntry::Kind::Clear) {
                 l.rebuild = true; // a decay or a clear: every row changed
                 l.dirty.clear();
             }
@@ -167,7 +176,9 @@ void BackgroundSolver::run() {
                                         true,
                                         l.warm.size() > 0 ? &l.warm : nullptr,
                                         tick,
-                                        &*l.model);
+                                        &*l.model,
+                                        l.shape,
+                                        l.hasOptions ? &l.options : nullptr);
             result[i]->solveMs += modelMs;
             l.warm = result[i]->values;
         }

@@ -3,6 +3,7 @@
 
 #include "dodge/agent/ego_encoder.hpp"
 #include "dodge/control/navigate.hpp"
+#include "dodge/core/query.hpp"
 
 #include <cmath>
 
@@ -14,7 +15,15 @@ LearningNpc::LearningNpc(const AgentConfig& config, const core::Arena& arena, st
     : config_(std::make_unique<AgentConfig>(config)),
       fsm_(core::deriveSeed(seed, 0xf5), config.fsm), rng_(core::deriveSeed(seed, 0x1ea)) {
     zone_ = std::make_unique<MdpLevel>(
-        std::make_unique<PaperEncoder>(arena, config.zones), config.zoneRecordRule(), *config_);
+        std::make_unique<PaperEncoder>(arena,
+                                       config.zones,
+                                       config.zoneOptions() ? PaperEncoder::Threat::Incoming
+                                                            : PaperEncoder::Threat::Near),
+        config.zoneOptions()
+            ? RecordRule::Option
+            : (config.zoneRecordRule() == RecordRule::Option ? RecordRule::Change
+                                                             : config.zoneRecordRule()),
+        *config_);
     if (config.state == StateKind::Ego) {
         ego_ = std::make_unique<MdpLevel>(
             std::make_unique<EgoEncoder>(config.egoOpponent), config.egoRecord, *config_);
@@ -33,6 +42,7 @@ void LearningNpc::reset() {
     fsm_.setGoal(std::nullopt);
     goalZone_ = -1;
     goalTimer_ = 0;
+    option_ = -1;
     zone_->breakSegments();
     if (ego_) {
         ego_->breakSegments();
@@ -93,13 +103,73 @@ void LearningNpc::endTick(const core::World& world,
 
 int LearningNpc::pickGoal(const core::World& world, int self) {
     const int s = zone_->encoder().encode(world, self);
-    const Dir a = zone_->act(s, config_->fallback);
+    const int a = zone_->chooseAction(s, config_->fallback, rng_);
     const int here = zoneEncoder().zones().zoneOf(world.chars[static_cast<std::size_t>(self)].pos);
-    if (a == Dir::None) {
+    if (a < 0) {
         return -1; // not confident here: let the FSM choose
     }
-    const int next = zoneEncoder().zones().neighbour(here, a);
+    if (a == kHold) {
+        return here;
+    }
+    const int next = zoneEncoder().zones().neighbour(here, core::dirFromIndex(a));
     return next < 0 ? here : next;
+}
+
+Dir LearningNpc::holdMove(const core::World& world, int self, int zone) {
+    // Keep moving sensibly inside the zone: the FSM's move (keeps its distance, wanders with
+    // persistence) when it stays in the zone, else a move that does, else stand.
+    const auto& zones = zoneEncoder().zones();
+    const core::Vec2 pos = world.chars[static_cast<std::size_t>(self)].pos;
+    const Dir m = fsm_.chooseMove(world, self);
+    const auto inZone = [&](Dir d) {
+        return core::canMove(world, self, d) && zones.zoneOf(core::stepFrom(pos, d)) == zone &&
+               !core::inBallPath(world, self, core::stepFrom(pos, d), 2);
+    };
+    if (m == Dir::None || inZone(m)) {
+        return m;
+    }
+    std::array<Dir, 4> order = core::kDirs;
+    const int start = rng_.below(4);
+    for (int i = 0; i < 4; ++i) {
+        const Dir d = order[static_cast<std::size_t>((start + i) % 4)];
+        if (d != core::opposite(lastMove_) && inZone(d)) {
+            return d;
+        }
+    }
+    return Dir::None;
+}
+
+Dir LearningNpc::optionMove(const core::World& world, int self) {
+    // The option executor; its end rules are the ones MdpLevel cuts trajectories by.
+    const auto& zones = zoneEncoder().zones();
+    const core::Vec2 pos = world.chars[static_cast<std::size_t>(self)].pos;
+    const int zone = zones.zoneOf(pos);
+    if (option_ != -1 && (zone != optionZone_ || optionTicks_ >= config_->holdTicks)) {
+        option_ = -1;
+    }
+    if (option_ == -1) {
+        const int s = zone_->encoder().encode(world, self);
+        const int a = zone_->chooseAction(s, config_->fallback, rng_);
+        option_ = a < 0 ? kFsmOption : a;
+        optionZone_ = zone;
+        optionTicks_ = 0;
+        goalZone_ = -1;
+    }
+    ++optionTicks_;
+    if (option_ == kFsmOption) {
+        ++fallbackMoves_;
+        return fsm_.chooseMove(world, self);
+    }
+    ++policyMoves_;
+    if (option_ == kHold) {
+        goalZone_ = zone;
+        return holdMove(world, self, zone);
+    }
+    goalZone_ = zones.neighbour(optionZone_, core::dirFromIndex(option_));
+    if (goalZone_ < 0) { // cannot happen: infeasible options are never chosen
+        return holdMove(world, self, zone);
+    }
+    return control::stepToward(world, self, zones.target(goalZone_), rng_);
 }
 
 Dir LearningNpc::zoneGoalMove(const core::World& world, int self) {
@@ -122,25 +192,27 @@ Dir LearningNpc::zoneGoalMove(const core::World& world, int self) {
 Dir LearningNpc::learnedMove(const core::World& world, int self) {
     if (!ego_) {
         // The paper's MDP steering: the zone policy's action, every tick.
-        const Dir a = zone_->act(zone_->encoder().encode(world, self), config_->fallback);
-        if (a == Dir::None) {
+        const int a =
+            zone_->chooseAction(zone_->encoder().encode(world, self), config_->fallback, rng_);
+        if (a < 0) {
             ++fallbackMoves_;
             return fsm_.chooseMove(world, self);
         }
         ++policyMoves_;
-        return a;
+        return core::dirFromIndex(a);
     }
     const int local = ego_->encoder().encode(world, self);
     if (ego_->encoder().threatened(local)) {
-        const Dir a = ego_->act(local, config_->fallback);
-        if (a == Dir::None) {
+        option_ = -1; // the takeover ends the zone level's option
+        const int a = ego_->chooseAction(local, config_->fallback, rng_);
+        if (a < 0) {
             ++fallbackMoves_;
             return fsm_.chooseMove(world, self);
         }
         ++policyMoves_;
-        return a;
+        return core::dirFromIndex(a);
     }
-    return zoneGoalMove(world, self);
+    return config_->zoneOptions() ? optionMove(world, self) : zoneGoalMove(world, self);
 }
 
 core::Command LearningNpc::decide(const core::World& world, int self) {
@@ -174,6 +246,9 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
     }
     if (m != Mode::Fsm && config_->mistakes > 0 && rng_.chance(config_->mistakes)) {
         move = core::kDirs[static_cast<std::size_t>(rng_.below(4))];
+    }
+    if (move != Dir::None) {
+        lastMove_ = move;
     }
     return {move, fsm_.throwFor(world, self, move)};
 }

@@ -1,11 +1,15 @@
 // One learned MDP level: recording rules, solving, confident actions.
 #include "dodge/agent/mdp_level.hpp"
 
+#include "dodge/agent/ego_encoder.hpp"
+#include "dodge/agent/paper_encoder.hpp"
 #include "dodge/learning/laplace_model.hpp"
 #include "dodge/learning/policy_solver.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <chrono>
+#include <cmath>
 #include <optional>
 
 namespace dodge::agent {
@@ -13,10 +17,68 @@ namespace dodge::agent {
 MdpLevel::MdpLevel(std::unique_ptr<StateEncoder> encoder,
                    RecordRule rule,
                    const AgentConfig& config)
-    : encoder_(std::move(encoder)), rule_(rule), config_(&config),
-      experience_(static_cast<std::size_t>(encoder_->numStates()), kActions),
-      humanActions_(learning::StateActionMatrix::Zero(encoder_->numStates(), kActions)),
-      divergence_(static_cast<std::size_t>(encoder_->numStates()), kActions) {}
+    : encoder_(std::move(encoder)), rule_(rule), shape_(makeShape(*encoder_, rule)),
+      config_(&config), experience_(static_cast<std::size_t>(encoder_->numStates()),
+                                    static_cast<std::size_t>(numActions())),
+      humanActions_(learning::StateActionMatrix::Zero(encoder_->numStates(), numActions())),
+      divergence_(static_cast<std::size_t>(encoder_->numStates()),
+                  static_cast<std::size_t>(numActions())) {
+    if (rule_ == RecordRule::Option) {
+        options_ = learning::OptionStats(static_cast<std::size_t>(numStates()),
+                                         static_cast<std::size_t>(numActions()),
+                                         static_cast<std::size_t>(config.holdTicks));
+    }
+}
+
+LevelShape MdpLevel::makeShape(const StateEncoder& encoder, RecordRule rule) {
+    LevelShape sh;
+    sh.states = encoder.numStates();
+    sh.actions = rule == RecordRule::Option ? kOptionActions : kActions;
+    const auto S = static_cast<std::size_t>(sh.states);
+    const auto A = static_cast<std::size_t>(sh.actions);
+    sh.feasible.assign(S * A, 1);
+    sh.role.assign(S, LevelShape::Decide);
+    sh.situation.assign(S, 0);
+    if (const auto* ego = dynamic_cast<const EgoEncoder*>(&encoder)) {
+        // Ball features only (walls and opponent dropped): side preferences relative to the
+        // ball's flight survive the back-off, blocked moves are masked anyway.
+        sh.situations = EgoEncoder::kBallValues;
+        for (std::size_t s = 0; s < S; ++s) {
+            const EgoEncoder::Features f = ego->decode(static_cast<int>(s));
+            sh.situation[s] = f.ball;
+            sh.role[s] = f.ball != 0 ? LevelShape::Decide : LevelShape::Follow;
+            for (std::size_t a = 0; a < A; ++a) {
+                sh.feasible[s * A + a] = ((f.walls >> a) & 1) == 0 ? 1 : 0;
+            }
+        }
+    } else if (const auto* zone = dynamic_cast<const PaperEncoder*>(&encoder)) {
+        // The opponent's zone relative to self's (dx, dy): "towards / away from the opponent"
+        // is what a player's zone-level style is about.
+        const ZoneGrid& zg = zone->zones();
+        const int G = zg.G();
+        sh.situations = (2 * G - 1) * (2 * G - 1);
+        for (std::size_t s = 0; s < S; ++s) {
+            const PaperEncoder::Features f = zone->decode(static_cast<int>(s));
+            const int dx = zg.zx(f.opponentZone) - zg.zx(f.selfZone) + G - 1;
+            const int dy = zg.zy(f.opponentZone) - zg.zy(f.selfZone) + G - 1;
+            sh.situation[s] = dy * (2 * G - 1) + dx;
+            if (rule != RecordRule::Option) {
+                continue;
+            }
+            for (std::size_t a = 0; a < kActions; ++a) {
+                sh.feasible[s * A + a] =
+                    zg.neighbour(f.selfZone, core::dirFromIndex(static_cast<int>(a))) >= 0 ? 1 : 0;
+            }
+            if (f.threat) {
+                sh.role[s] = LevelShape::Forced;
+                for (std::size_t a = 0; a < A; ++a) {
+                    sh.feasible[s * A + a] = a == kHold ? 1 : 0;
+                }
+            }
+        }
+    }
+    return sh;
+}
 
 void MdpLevel::record(int s, int a, int s1, double reward) {
     divergence_.beforeRecord(experience_, static_cast<std::size_t>(s), static_cast<std::size_t>(a));
@@ -63,6 +125,12 @@ void MdpLevel::endTick(const core::World& world,
         }
         const int s0 = before_[i];
         const core::Dir move = moves[i];
+        if (rule_ == RecordRule::Option) {
+            double r = 0;
+            after_.state[i] = encoder_->encodeWithReward(world, side, config_->rewards, r);
+            recordOptionTick(side, s0, after_.state[i], r, move);
+            continue;
+        }
         if (side == core::kPlayer && move != core::Dir::None) {
             humanActions_(s0, core::index(move)) += 1.0;
             journal(JournalEntry::Kind::HumanAction, s0, core::index(move), 0, 1.0);
@@ -99,17 +167,87 @@ void MdpLevel::endTick(const core::World& world,
     }
 }
 
+void MdpLevel::recordOptionTick(int side, int s0, int s1, double r, core::Dir move) {
+    // The executor's own end rules (LearningNpc runs the same ones): a go-d ends at the first
+    // zone change, a hold after holdTicks in the zone or when a ball comes (the takeover), a
+    // takeover when the ball has passed or after holdTicks. Whoever moved, a stretch that ends
+    // so is an execution of that option ("intra-option" data: the FSM's and the player's alike).
+    const auto& zoneEnc = static_cast<const PaperEncoder&>(*encoder_);
+    OptionSegment& seg = optionSegments_[static_cast<std::size_t>(side)];
+    if (seg.start < 0) {
+        const PaperEncoder::Features f = zoneEnc.decode(s0);
+        seg.start = s0;
+        seg.zone = f.selfZone;
+        seg.takeover = f.threat;
+        seg.lastMove = -1;
+        seg.ticks = 0;
+    }
+    seg.rewards[static_cast<std::size_t>(seg.ticks)] = r;
+    ++seg.ticks;
+    if (move != core::Dir::None) {
+        seg.lastMove = core::index(move);
+    }
+    const PaperEncoder::Features f1 = zoneEnc.decode(s1);
+    const bool full = seg.ticks >= config_->holdTicks;
+    int option = -1;
+    if (seg.takeover) {
+        if (!f1.threat || full) {
+            option = kHold;
+        }
+    } else if (f1.selfZone != seg.zone) {
+        const ZoneGrid& zg = zoneEnc.zones();
+        for (core::Dir d : core::kDirs) {
+            if (zg.neighbour(seg.zone, d) == f1.selfZone) {
+                option = core::index(d);
+            }
+        }
+        if (option < 0) { // not a neighbour (cannot happen by walking): drop the stretch
+            seg.start = -1;
+            return;
+        }
+    } else if (f1.threat) {
+        // A ball comes: the takeover ends the option. The stretch is attributed to the way
+        // self was heading (the go-d it is consistent with), or to a hold if it stood.
+        option = seg.lastMove >= 0 ? seg.lastMove : kHold;
+    } else if (full) {
+        option = kHold;
+    }
+    if (option < 0) {
+        return;
+    }
+    recordOption(side, seg.start, option, s1, seg);
+    seg.start = -1;
+}
+
+void MdpLevel::recordOption(int side, int s, int o, int s1, const OptionSegment& seg) {
+    const std::span<const double> rewards(seg.rewards.data(), static_cast<std::size_t>(seg.ticks));
+    double sum = 0;
+    for (const double r : rewards) {
+        sum += r;
+    }
+    record(s, o, s1, sum);
+    options_.add(static_cast<std::size_t>(s), static_cast<std::size_t>(o), rewards);
+    for (std::size_t t = 0; t < rewards.size(); ++t) {
+        journal(JournalEntry::Kind::OptionReward, s, o, static_cast<int>(t), rewards[t]);
+    }
+    journal(JournalEntry::Kind::OptionEnd, s, o, seg.ticks, 1.0);
+    if (side == core::kPlayer) {
+        humanActions_(s, o) += 1.0;
+        journal(JournalEntry::Kind::HumanAction, s, o, 0, 1.0);
+    }
+}
+
 void MdpLevel::breakSegments() {
+    optionSegments_ = {};
     segments_ = {};
     before_ = {-1, -1};
     after_ = {};
 }
 
 learning::Rewards MdpLevel::solverRewards() const {
-    return learning::buildRewards(experience_,
-                                  config_->imitation,
-                                  config_->imitation != 0.0 ? humanActions_
-                                                            : learning::StateActionMatrix());
+    const double lambda = config_->rewardImitation();
+    return learning::buildRewards(
+        experience_, lambda, lambda != 0.0 ? humanActions_ : learning::StateActionMatrix());
 }
 
 learning::LaplaceModel MdpLevel::model() const {
@@ -125,7 +263,137 @@ learning::ValueIterationSettings MdpLevel::solverSettings() const {
 
 void MdpLevel::solve(std::int64_t tick) {
     markSolving();
-    solved_ = solveExperience(experience_, humanActions_, *config_, false, nullptr, tick);
+    solved_ = solveExperience(experience_,
+                              humanActions_,
+                              *config_,
+                              false,
+                              nullptr,
+                              tick,
+                              nullptr,
+                              &shape_,
+                              rule_ == RecordRule::Option ? &options_ : nullptr);
+}
+
+namespace {
+
+/** Pseudo-count of each back-off level: a state's own counts outweigh it after a few visits. */
+constexpr double kBackoff = 2.0;
+
+/**
+ * Smoothed frequencies of `counts` per state, backing off to the state's situation, then to
+ * all states, then to uniform: (n(s,a) + k b(a|c)) / (n(s) + k), b(a|c) = (n_c(a) + k g(a)) /
+ * (n_c + k), g(a) = (n(a) + 1) / (n + A). Never zero.
+ */
+learning::StateActionMatrix backedOff(const learning::StateActionMatrix& counts,
+                                      const LevelShape& shape) {
+    const Eigen::Index S = counts.rows();
+    const Eigen::Index A = counts.cols();
+    Eigen::MatrixXd bySituation = Eigen::MatrixXd::Zero(shape.situations, A);
+    for (Eigen::Index s = 0; s < S; ++s) {
+        bySituation.row(shape.situation[static_cast<std::size_t>(s)]) += counts.row(s);
+    }
+    const Eigen::RowVectorXd overall = bySituation.colwise().sum();
+    const Eigen::RowVectorXd g = (overall.array() + 1.0) / (overall.sum() + static_cast<double>(A));
+    Eigen::MatrixXd b(shape.situations, A);
+    for (int c = 0; c < shape.situations; ++c) {
+        b.row(c) = (bySituation.row(c) + kBackoff * g) / (bySituation.row(c).sum() + kBackoff);
+    }
+    learning::StateActionMatrix out(S, A);
+    for (Eigen::Index s = 0; s < S; ++s) {
+        const auto c = shape.situation[static_cast<std::size_t>(s)];
+        out.row(s) = (counts.row(s) + kBackoff * b.row(c)) / (counts.row(s).sum() + kBackoff);
+    }
+    return out;
+}
+
+} // namespace
+
+learning::ActingSpec actingSpec(const learning::Experience& experience,
+                                const learning::StateActionMatrix& humanActions,
+                                const AgentConfig& config,
+                                const LevelShape& shape) {
+    const auto S = static_cast<Eigen::Index>(shape.states);
+    const auto A = static_cast<Eigen::Index>(shape.actions);
+    learning::StateActionMatrix own(S, A);
+    for (Eigen::Index s = 0; s < S; ++s) {
+        for (Eigen::Index a = 0; a < A; ++a) {
+            own(s, a) = std::max(
+                0.0,
+                experience.visits(static_cast<std::size_t>(s), static_cast<std::size_t>(a)) -
+                    humanActions(s, a));
+        }
+    }
+    const learning::StateActionMatrix player = backedOff(humanActions, shape);
+    const learning::StateActionMatrix fsm = backedOff(own, shape);
+    const double beta = config.policyKind() == PolicyKind::Soft ? config.imitationWeight() : 0.0;
+    learning::ActingSpec spec;
+    spec.allowed = learning::StateActionMatrix::Zero(S, A);
+    spec.prior = learning::StateActionMatrix::Zero(S, A);
+    spec.follow = learning::StateActionMatrix::Zero(S, A);
+    spec.decide.assign(static_cast<std::size_t>(S), 0);
+    spec.valueLoss = config.policyKind() == PolicyKind::Soft ? config.valueLoss : 0.0;
+    for (Eigen::Index s = 0; s < S; ++s) {
+        const auto su = static_cast<std::size_t>(s);
+        const std::uint8_t* feasible = shape.feasible.data() + su * static_cast<std::size_t>(A);
+        double visits = 0;
+        for (Eigen::Index a = 0; a < A; ++a) {
+            visits += experience.visits(su, static_cast<std::size_t>(a));
+        }
+        bool decide = shape.role[su] == LevelShape::Decide &&
+                      (!config.fallback || visits >= config.confidence);
+        if (decide) {
+            for (Eigen::Index a = 0; a < A; ++a) {
+                const bool tried = experience.visits(su, static_cast<std::size_t>(a)) > 0;
+                if (feasible[a] && (!config.fallback || tried)) {
+                    spec.allowed(s, a) = 1.0;
+                    spec.prior(s, a) = beta == 0.0 ? 1.0 : std::pow(player(s, a), beta);
+                }
+            }
+            decide = spec.allowed.row(s).sum() > 0;
+        }
+        spec.decide[su] = decide ? 1 : 0;
+        if (decide) {
+            continue;
+        }
+        // Follow: what moves the NPC here (its own observed moves), over the feasible actions.
+        double z = 0;
+        for (Eigen::Index a = 0; a < A; ++a) {
+            spec.follow(s, a) = feasible[a] ? fsm(s, a) : 0.0;
+            z += spec.follow(s, a);
+        }
+        if (z > 0) {
+            spec.follow.row(s) /= z;
+        }
+    }
+    return spec;
+}
+
+learning::StateActionMatrix levelDiscounts(const learning::Experience& experience,
+                                           const learning::OptionStats* options,
+                                           double gamma,
+                                           double alpha) {
+    const auto S = experience.stateCount();
+    const auto A = experience.actionCount();
+    learning::StateActionMatrix g(static_cast<Eigen::Index>(S), static_cast<Eigen::Index>(A));
+    if (options == nullptr) {
+        g.setConstant(gamma);
+        return g;
+    }
+    // E[gamma^k] with the Laplace prior's mass given the option's mean duration seen anywhere:
+    // otherwise an untried option would be discounted by gamma^1 against gamma^k of tried ones.
+    const double aS = alpha * static_cast<double>(S);
+    const double unseen = std::pow(gamma, 0.5 * static_cast<double>(options->maxTicks()));
+    for (std::size_t o = 0; o < A; ++o) {
+        const double prior = options->meanDiscount(o, gamma, unseen);
+        for (std::size_t s = 0; s < S; ++s) {
+            const double n = options->count(s, o);
+            const double sum = n > 0 ? n * options->discount(s, o, gamma, 0.0) : 0.0;
+            const double den = n + aS;
+            g(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(o)) =
+                den > 0 ? (sum + aS * prior) / den : prior;
+        }
+    }
+    return g;
 }
 
 SolvedPolicy solveExperience(const learning::Experience& experience,
@@ -134,7 +402,9 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
                              bool fast,
                              const Eigen::VectorXd* warm,
                              std::int64_t tick,
-                             const learning::LaplaceModel* prebuilt) {
+                             const learning::LaplaceModel* prebuilt,
+                             const LevelShape* shape,
+                             const learning::OptionStats* options) {
     const auto S = static_cast<int>(experience.stateCount());
     const double alpha = config.alpha ? *config.alpha : 1.0 / S;
     const auto t0 = std::chrono::steady_clock::now();
@@ -145,12 +415,47 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
         built.emplace(experience, alpha);
     }
     const learning::LaplaceModel& model = prebuilt != nullptr ? *prebuilt : *built;
+    const double lambda = config.rewardImitation();
     learning::Rewards R = learning::buildRewards(
-        experience,
-        config.imitation,
-        config.imitation != 0.0 ? humanActions : learning::StateActionMatrix());
+        experience, lambda, lambda != 0.0 ? humanActions : learning::StateActionMatrix());
     SolvedPolicy p;
-    if (fast) {
+    if (config.actingSolver() && shape != nullptr) {
+        // Back up what is acted on: the acting set, the fallback's moves, the soft policy,
+        // the options' folded discounts (learning::solveActing, max-norm stopping).
+        learning::Rewards RA(R.rows(), R.cols());
+        if (options != nullptr) {
+            for (Eigen::Index s = 0; s < R.rows(); ++s) {
+                for (Eigen::Index a = 0; a < R.cols(); ++a) {
+                    RA(s, a) = options->discountedReward(
+                        static_cast<std::size_t>(s), static_cast<std::size_t>(a), config.gamma);
+                }
+            }
+        } else {
+            RA = learning::meanRewards(experience);
+        }
+        if (lambda != 0.0) {
+            RA += lambda * learning::imitationLogPolicy(humanActions);
+        }
+        p.spec = actingSpec(experience, humanActions, config, *shape);
+        learning::ActingSettings settings;
+        settings.epsilon = config.epsilon;
+        const learning::StateActionMatrix g =
+            levelDiscounts(experience, options, config.gamma, alpha);
+        learning::ActingSolution sol =
+            learning::solveActing(model,
+                                  RA,
+                                  g,
+                                  p.spec,
+                                  warm != nullptr && warm->size() == S ? *warm : Eigen::VectorXd(),
+                                  settings);
+        p.values = std::move(sol.values);
+        p.q = std::move(sol.q);
+        p.policy = std::move(sol.policy);
+        p.sweeps = sol.sweeps;
+        p.residual = sol.residual;
+        p.bound = 2 * config.epsilon * config.gamma / (1 - config.gamma);
+        p.converged = sol.converged;
+    } else if (fast) {
         learning::PolicySolverSettings settings;
         settings.gamma = config.gamma;
         settings.epsilon = config.epsilon;
@@ -177,9 +482,10 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
         p.bound = vi.bound();
         p.converged = vi.converged();
     }
-    p.visits = learning::StateActionMatrix::Zero(S, kActions);
+    const auto A = static_cast<int>(experience.actionCount());
+    p.visits = learning::StateActionMatrix::Zero(S, A);
     for (int st = 0; st < S; ++st) {
-        for (int a = 0; a < kActions; ++a) {
+        for (int a = 0; a < A; ++a) {
             p.visits(st, a) =
                 experience.visits(static_cast<std::size_t>(st), static_cast<std::size_t>(a));
         }
@@ -193,8 +499,19 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
 
 void applyJournal(const JournalEntry& e,
                   learning::Experience& experience,
-                  learning::StateActionMatrix& humanActions) {
+                  learning::StateActionMatrix& humanActions,
+                  learning::OptionStats* options) {
     switch (e.kind) {
+    case JournalEntry::Kind::OptionReward:
+        if (options != nullptr) {
+            options->addRewardAt(e.s, e.a, e.s1, e.value);
+        }
+        break;
+    case JournalEntry::Kind::OptionEnd:
+        if (options != nullptr) {
+            options->addExecutions(e.s, e.a, e.s1, e.value);
+        }
+        break;
     case JournalEntry::Kind::Transition:
         experience.record(e.s, e.a, e.s1, e.value);
         break;
@@ -204,17 +521,23 @@ void applyJournal(const JournalEntry& e,
     case JournalEntry::Kind::Decay:
         experience.decay(e.value);
         humanActions *= e.value;
+        if (options != nullptr) {
+            options->decay(e.value);
+        }
         break;
     case JournalEntry::Kind::Clear:
         experience.clear();
         humanActions.setZero();
+        if (options != nullptr) {
+            options->clear();
+        }
         break;
     }
 }
 
 double MdpLevel::stateVisits(int s) const {
     double n = 0;
-    for (int a = 0; a < kActions; ++a) {
+    for (int a = 0; a < numActions(); ++a) {
         n += experience_.visits(static_cast<std::size_t>(s), static_cast<std::size_t>(a));
     }
     return n;
@@ -243,11 +566,65 @@ core::Dir MdpLevel::act(int s, bool fallback) const {
     return core::dirFromIndex(best);
 }
 
+std::array<double, kOptionActions> MdpLevel::actionDistribution(int s) const {
+    std::array<double, kOptionActions> out{};
+    if (!solved_ || !solved_->acting()) {
+        const core::Dir d = act(s, config_->fallback);
+        if (d != core::Dir::None) {
+            out[static_cast<std::size_t>(core::index(d))] = 1.0;
+        }
+        return out;
+    }
+    const learning::ActingSpec& spec = solved_->spec;
+    const auto su = static_cast<std::size_t>(s);
+    if (!spec.decide[su]) {
+        return out;
+    }
+    const auto A = static_cast<std::size_t>(numActions());
+    learning::actingDistribution({solved_->q.data() + su * A, A},
+                                 {spec.allowed.data() + su * A, A},
+                                 {spec.prior.data() + su * A, A},
+                                 spec.valueLoss,
+                                 {out.data(), A});
+    return out;
+}
+
+int MdpLevel::chooseAction(int s, bool fallback, core::Rng& rng) const {
+    if (!solved_) {
+        return -1;
+    }
+    if (!solved_->acting()) {
+        const core::Dir d = act(s, fallback);
+        return d == core::Dir::None ? -1 : core::index(d);
+    }
+    const std::array<double, kOptionActions> p = actionDistribution(s);
+    int support = 0;
+    int only = -1;
+    for (int a = 0; a < numActions(); ++a) {
+        if (p[static_cast<std::size_t>(a)] > 0) {
+            ++support;
+            only = a;
+        }
+    }
+    if (support <= 1) {
+        return only;
+    }
+    double u = rng.uniform();
+    for (int a = 0; a < numActions(); ++a) {
+        u -= p[static_cast<std::size_t>(a)];
+        if (u < 0) {
+            return a;
+        }
+    }
+    return only; // rounding: the last action with mass
+}
+
 void MdpLevel::clear() {
     journal(JournalEntry::Kind::Clear, 0, 0, 0, 0);
     divergence_.reset();
     experience_.clear();
     humanActions_.setZero();
+    options_.clear();
     breakSegments();
     solved_.reset();
 }
@@ -256,6 +633,7 @@ void MdpLevel::decay(double factor) {
     journal(JournalEntry::Kind::Decay, 0, 0, 0, factor);
     experience_.decay(factor);
     humanActions_ *= factor;
+    options_.decay(factor);
 }
 
 } // namespace dodge::agent

@@ -1,13 +1,25 @@
 // The paper's zone state.
 #include "dodge/agent/paper_encoder.hpp"
 
+#include "dodge/agent/ego_encoder.hpp"
+#include "dodge/core/query.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 namespace dodge::agent {
 
-PaperEncoder::PaperEncoder(const core::Arena& arena, int G) : zones_(arena, G) {}
+PaperEncoder::PaperEncoder(const core::Arena& arena, int G, Threat threat)
+    : zones_(arena, G), threat_(threat) {}
+
+bool PaperEncoder::ballIncoming(const core::World& w, int self) {
+    if (w.chars[static_cast<std::size_t>(self)].hit) {
+        return true;
+    }
+    const int speed = std::max(1, w.config.ballSpeed);
+    return core::nearestThreat(w, self, EgoEncoder::kEtaBuckets * speed, 1).found;
+}
 
 bool PaperEncoder::ballNear(const core::World& w, int self) {
     const core::Vec2 me = w.chars[static_cast<std::size_t>(self)].pos;
@@ -19,7 +31,7 @@ bool PaperEncoder::ballNear(const core::World& w, int self) {
 int PaperEncoder::encode(const core::World& w, int self) const {
     return compose({zones_.zoneOf(w.chars[static_cast<std::size_t>(self)].pos),
                     zones_.zoneOf(w.chars[static_cast<std::size_t>(core::other(self))].pos),
-                    ballNear(w, self)});
+                    threat(w, self)});
 }
 
 std::string PaperEncoder::describe(int s) const {
@@ -48,7 +60,9 @@ int PaperEncoder::encodeWithReward(const core::World& after,
     const double d = zones_.cellZoneDistance(me.pos, them.pos);
     const double closeness = std::max(0.0, 1.0 - std::abs(d - w.safeZones) / w.safeZones);
     reward = w.distance * closeness - (ballInZone ? w.near : 0.0) - (me.hit ? w.hit : 0.0);
-    return compose({myZone, zones_.zoneOf(them.pos), near});
+    return compose({myZone,
+                    zones_.zoneOf(them.pos),
+                    threat_ == Threat::Near ? near : ballIncoming(after, self)});
 }
 
 } // namespace dodge::agent

@@ -138,7 +138,7 @@ int runSaveInfo(const std::string& path, std::ostream& out, std::ostream& err) {
                     a.alpha ? num(*a.alpha) : std::string("auto"),
                     num(a.gamma),
                     num(a.epsilon),
-                    num(a.imitation),
+                    num(a.imitationWeight()),
                     num(a.halfLife)));
     row("play",
         fmt::format("fallback {}, confidence {}, replan {}, mdp-share {}, mistakes {}",

@@ -72,7 +72,7 @@ std::string configFields(const ExperimentOptions& o, agent::StateKind state) {
     return fmt::format("{},{},{:g},{},{},{},{},{:g},{},{}",
                        a.zones,
                        a.alpha ? fmt::format("{:g}", *a.alpha) : std::string("auto"),
-                       a.imitation,
+                       a.imitationWeight(),
                        agent::sourceName(a.source),
                        agent::recordRuleName(a.zoneRecordRule()),
                        agent::recordRuleName(a.egoRecord),

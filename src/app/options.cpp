@@ -1,6 +1,7 @@
 // Shared command-line flags for the game rules and the learning NPC.
 #include "dodge/app/options.hpp"
 
+#include "dodge/agent/mdp_level.hpp"
 #include "dodge/agent/zones.hpp"
 #include "dodge/core/limits.hpp"
 
@@ -87,10 +88,28 @@ void addLearnerFlags(CLI::App& app, GameOptions& o) {
         ->check(CLI::Range(1e-15, 1.0))
         ->capture_default_str();
     app.add_option("--imitation",
-                   a.imitation,
-                   "lambda: R'(s,a) = R(s,a) + lambda * log pi_human(a|s) (0 = the paper)")
+                   o.imitation,
+                   "beta, the weight of log pi_player: soft policy pi ~ pi_player^beta "
+                   "exp(Q/tau); greedy: the reward term beta * log pi_player(a|s); auto = 1 for "
+                   "soft, 0 for greedy (the paper); 0..100")
+        ->capture_default_str();
+    app.add_option("--policy",
+                   o.policy,
+                   "How the learned levels act: greedy (argmax, the paper), soft (imitates the "
+                   "player where it costs at most --value-loss), auto (greedy for paper, soft "
+                   "for ego)")
+        ->check(CLI::IsMember({"auto", "greedy", "soft"}))
+        ->capture_default_str();
+    app.add_option("--value-loss",
+                   a.valueLoss,
+                   "Soft policy: the most a decision may lose in expected Q, in reward units")
         ->check(kFinite)
-        ->check(CLI::Range(0.0, 100.0))
+        ->check(CLI::Range(0.0, 1e6))
+        ->capture_default_str();
+    app.add_option("--hold-ticks",
+                   a.holdTicks,
+                   "Option zone level: ticks a hold (and a takeover segment) lasts at most")
+        ->check(CLI::Range(1, agent::kMaxHoldTicks))
         ->capture_default_str();
     app.add_option("--half-life",
                    a.halfLife,
@@ -105,9 +124,10 @@ void addLearnerFlags(CLI::App& app, GameOptions& o) {
         ->capture_default_str();
     app.add_option("--record-rule",
                    o.zoneRecord,
-                   "When the zone level records a transition: change (state changed), tick, or "
-                   "auto (change for the paper state, tick for ego)")
-        ->check(CLI::IsMember({"auto", "change", "tick"}))
+                   "When the zone level records a transition: change (state changed), tick, "
+                   "option (ego only: the options its executor runs, a semi-MDP), or auto "
+                   "(change for the paper state, option for ego)")
+        ->check(CLI::IsMember({"auto", "change", "tick", "option"}))
         ->capture_default_str();
     app.add_option("--ego-record-rule", o.egoRecord, "Same for the egocentric level")
         ->check(CLI::IsMember({"change", "tick"}))
@@ -196,6 +216,24 @@ std::optional<std::string> finalize(GameOptions& o) {
         o.agent.zoneRecord = *agent::parseRecordRule(o.zoneRecord);
     }
     o.agent.egoRecord = *agent::parseRecordRule(o.egoRecord);
+    if (o.agent.zoneRecord == agent::RecordRule::Option && o.agent.state != agent::StateKind::Ego) {
+        return std::string("--record-rule option: only the ego state has an option zone level");
+    }
+    o.agent.policy = o.policy == "auto"
+                         ? std::nullopt
+                         : std::optional<agent::PolicyKind>(*agent::parsePolicyKind(o.policy));
+    if (o.imitation == "auto") {
+        o.agent.imitation.reset();
+    } else {
+        double v = -1;
+        const char* e = o.imitation.data() + o.imitation.size();
+        const auto r = std::from_chars(o.imitation.data(), e, v);
+        if (r.ec != std::errc{} || r.ptr != e || !(v >= 0 && v <= 100)) {
+            return fmt::format("--imitation: expected a number in 0..100 or 'auto', got '{}'",
+                               o.imitation);
+        }
+        o.agent.imitation = v;
+    }
     o.agent.fallback = !o.noFallback;
     if (o.alpha == "auto") {
         o.agent.alpha.reset();

@@ -146,6 +146,12 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
             created = save.data.meta.created;
             result.npc = persist::restore(save.data, arena, config.game.seed);
             result.loaded = true;
+            if (!save.data.meta.upgraded.empty()) {
+                result.notes.push_back(path + " was " + save.data.meta.upgraded);
+                // Its policies were dropped with the old zone level: solve again from what is
+                // kept, so the NPC plays by what it learned from the first tick.
+                result.npc->computePolicy(0);
+            }
         }
     }
     result.session =

@@ -26,7 +26,7 @@ constexpr std::uint8_t code(agent::StateKind k) {
     return k == agent::StateKind::Paper ? 0 : 1;
 }
 constexpr std::uint8_t code(agent::RecordRule r) {
-    return r == agent::RecordRule::Tick ? 0 : 1;
+    return r == agent::RecordRule::Tick ? 0 : r == agent::RecordRule::Change ? 1 : 2;
 }
 constexpr std::uint8_t code(agent::Source s) {
     return s == agent::Source::Own ? 0 : s == agent::Source::Human ? 1 : 2;
@@ -212,7 +212,7 @@ void writeAgent(Writer& w, const agent::AgentConfig& a, std::uint16_t minor) {
     w.f64(a.gamma);
     w.f64(a.epsilon);
     if (minor >= 1) {
-        w.f64(a.imitation);
+        w.f64(a.imitationWeight());
     }
     w.f64(a.halfLife);
     w.boolean(a.fallback);
@@ -232,6 +232,19 @@ void writeAgent(Writer& w, const agent::AgentConfig& a, std::uint16_t minor) {
     w.f64(a.fsm.mistakeRate);
     w.f64(a.fsm.throwProbability);
     w.i32(a.fsm.wanderPersistence);
+    if (minor >= 2) {
+        w.u8(a.policyKind() == agent::PolicyKind::Greedy ? 0 : 1);
+        w.f64(a.valueLoss);
+        w.i32(a.holdTicks);
+    }
+}
+
+void writeSigned(Writer& w, const std::vector<SavedEntry>& entries) {
+    w.size32(entries.size());
+    for (const SavedEntry& e : entries) {
+        w.u32(e.row);
+        w.f64(e.value);
+    }
 }
 
 void writeEntries(Writer& w, const std::vector<SavedEntry>& entries) {
@@ -260,6 +273,10 @@ void writeLevel(Writer& w, const SavedLevel& l, std::uint16_t minor) {
     if (minor >= 1) {
         writeEntries(w, l.human);
     }
+    if (minor >= 2) {
+        writeEntries(w, l.optionExecutions);
+        writeSigned(w, l.optionRewards);
+    }
     w.boolean(l.solved.has_value());
     if (!l.solved) {
         return;
@@ -281,6 +298,14 @@ void writeLevel(Writer& w, const SavedLevel& l, std::uint16_t minor) {
     w.f64(p.solveMs);
     w.u64(p.observationsAtSolve);
     w.i64(p.tickAtSolve);
+    if (minor >= 2) {
+        w.boolean(p.acting);
+        if (p.acting) {
+            writeEntries(w, p.allowed);
+            writeEntries(w, p.prior);
+            writeEntries(w, p.follow);
+        }
+    }
 }
 
 // ---- decoding -------------------------------------------------------------------------------
@@ -308,15 +333,16 @@ agent::AgentConfig readAgent(Reader& r, const core::GameConfig& g, std::uint16_t
     a.state = state == 0 ? agent::StateKind::Paper : agent::StateKind::Ego;
     a.zones = r.intIn("zones", 2, std::min({kMaxZones, g.width, g.height}));
     a.egoOpponent = r.boolean("ego opponent");
-    auto rule = [&r](const char* what) {
+    auto rule = [&r](const char* what, std::uint8_t maxCode) {
         const std::uint8_t v = r.u8(what);
-        if (v > 1) {
+        if (v > maxCode) {
             r.fail(std::string(what) + ": unknown code " + std::to_string(v));
         }
-        return v == 0 ? agent::RecordRule::Tick : agent::RecordRule::Change;
+        return v == 0 ? agent::RecordRule::Tick
+                      : (v == 1 ? agent::RecordRule::Change : agent::RecordRule::Option);
     };
-    a.zoneRecord = rule("zone record rule");
-    a.egoRecord = rule("ego record rule");
+    a.zoneRecord = rule("zone record rule", minor >= 2 && a.state == agent::StateKind::Ego ? 2 : 1);
+    a.egoRecord = rule("ego record rule", 1);
     const std::uint8_t source = r.u8("observation source");
     if (source > 2) {
         r.fail("observation source: unknown code " + std::to_string(source));
@@ -355,6 +381,25 @@ agent::AgentConfig readAgent(Reader& r, const core::GameConfig& g, std::uint16_t
     a.fsm.mistakeRate = r.inRange("fsm mistake rate", 0.0, 1.0);
     a.fsm.throwProbability = r.inRange("fsm throw probability", 0.0, 1.0);
     a.fsm.wanderPersistence = r.intIn("fsm wander persistence", 1, INT32_MAX);
+    if (minor >= 2) {
+        const std::uint8_t policy = r.u8("policy kind");
+        if (policy > 1) {
+            r.fail("policy kind: unknown code " + std::to_string(policy));
+        }
+        a.policy = policy == 0 ? agent::PolicyKind::Greedy : agent::PolicyKind::Soft;
+        a.valueLoss = r.inRange("value loss", 0.0, 1e6);
+        a.holdTicks = r.intIn("hold ticks", 1, agent::kMaxHoldTicks);
+    } else if (a.state == agent::StateKind::Ego) {
+        // Before 1.2 every level acted greedily and the zone level recorded moves: upgrade to
+        // today's defaults (the decoder empties the zone level and drops the policies).
+        a.zoneRecord.reset();
+        a.policy.reset();
+        if (a.imitation == 0.0) {
+            a.imitation.reset();
+        }
+    } else {
+        a.policy = agent::PolicyKind::Greedy;
+    }
     return a;
 }
 
@@ -386,6 +431,21 @@ std::vector<SavedEntry> readEntries(Reader& r, const char* what, std::uint64_t r
     return out;
 }
 
+std::vector<SavedEntry> readSignedEntries(Reader& r, const char* what, std::uint64_t rows) {
+    const std::size_t n = r.count(what, 12);
+    std::vector<SavedEntry> out;
+    out.reserve(n);
+    std::int64_t previous = -1;
+    for (std::size_t i = 0; i < n; ++i) {
+        SavedEntry e;
+        e.row = rowIn(r, what, rows, previous);
+        previous = e.row;
+        e.value = r.finite(what);
+        out.push_back(e);
+    }
+    return out;
+}
+
 SavedLevel
 readLevel(Reader& r, LevelKind expected, const agent::AgentConfig& config, std::uint16_t minor) {
     SavedLevel l;
@@ -402,9 +462,11 @@ readLevel(Reader& r, LevelKind expected, const agent::AgentConfig& config, std::
                std::to_string(S));
     }
     l.actions = r.u32("actions");
-    if (l.actions != agent::kActions) {
-        r.fail("actions: " + std::to_string(l.actions) + ", expected " +
-               std::to_string(agent::kActions));
+    const std::uint32_t A = minor >= 2 && expected == LevelKind::Zone && config.zoneOptions()
+                                ? agent::kOptionActions
+                                : agent::kActions;
+    if (l.actions != A) {
+        r.fail("actions: " + std::to_string(l.actions) + ", expected " + std::to_string(A));
     }
     const std::uint64_t rows = S * l.actions;
     l.records = r.u64("record count");
@@ -445,6 +507,15 @@ readLevel(Reader& r, LevelKind expected, const agent::AgentConfig& config, std::
     if (minor >= 1) {
         l.human = readEntries(r, "human actions", rows);
     }
+    if (minor >= 2) {
+        const std::uint64_t cells = rows * static_cast<std::uint64_t>(config.holdTicks);
+        l.optionExecutions = readEntries(r, "option executions", cells);
+        l.optionRewards = readSignedEntries(r, "option rewards", cells);
+        if (l.actions != agent::kOptionActions &&
+            !(l.optionExecutions.empty() && l.optionRewards.empty())) {
+            r.fail("option statistics stored for a level without options");
+        }
+    }
     if (!r.boolean("policy stored")) {
         return l;
     }
@@ -475,6 +546,14 @@ readLevel(Reader& r, LevelKind expected, const agent::AgentConfig& config, std::
     p.solveMs = r.nonNegative("solve time");
     p.observationsAtSolve = r.u64("observations at solve");
     p.tickAtSolve = r.i64("tick at solve");
+    if (minor >= 2) {
+        p.acting = r.boolean("acting spec stored");
+        if (p.acting) {
+            p.allowed = readEntries(r, "allowed actions", rows);
+            p.prior = readEntries(r, "policy prior", rows);
+            p.follow = readEntries(r, "follow distribution", rows);
+        }
+    }
     l.solved = std::move(p);
     return l;
 }
@@ -603,6 +682,23 @@ DecodeResult decodePayload(std::string_view payload, std::uint16_t minor) {
         }
         if (r.left() != 0) {
             r.fail(std::to_string(r.left()) + " trailing bytes after the content");
+        }
+        if (minor < 2 && expected == 2) {
+            // The zone level of 1.0/1.1 counted one-tick moves; today's is a semi-MDP over
+            // options: start it empty. The ego level keeps its counts; both policies were
+            // greedy solves without an acting spec, so they are dropped and re-solved.
+            SavedLevel& zone = d.levels[0];
+            const std::uint64_t dropped = zone.records;
+            zone = SavedLevel{};
+            zone.kind = LevelKind::Zone;
+            zone.states = static_cast<std::uint32_t>(expectedStates(LevelKind::Zone, d.agent));
+            zone.actions = agent::kOptionActions;
+            d.levels[1].solved.reset();
+            d.meta.upgraded = "made by an older version (format 1." + std::to_string(minor) +
+                              "): the zone level is re-learned as options (" +
+                              std::to_string(dropped) + " observations dropped), the ego " +
+                              "level's " + std::to_string(d.levels[1].records) +
+                              " observations are kept";
         }
         DecodeResult out;
         out.data = std::move(d);

@@ -47,8 +47,45 @@ SavedLevel captureLevel(const agent::MdpLevel& level, LevelKind kind) {
             }
         }
     }
+    const learning::OptionStats& os = level.optionStats();
+    if (os.stateCount() > 0) {
+        const std::size_t H = os.maxTicks();
+        for (std::size_t s = 0; s < S; ++s) {
+            for (std::size_t a = 0; a < A; ++a) {
+                for (std::size_t k = 0; k < H; ++k) {
+                    const auto cell = static_cast<std::uint32_t>((s * A + a) * H + k);
+                    if (const double n = os.executions(s, a, k + 1); n != 0.0) {
+                        out.optionExecutions.push_back({cell, n});
+                    }
+                    if (const double r = os.rewardAt(s, a, k); r != 0.0) {
+                        out.optionRewards.push_back({cell, r});
+                    }
+                }
+            }
+        }
+    }
     if (const auto& solved = level.solved()) {
         SavedPolicy p;
+        if (solved->acting()) {
+            p.acting = true;
+            const auto sparse = [A](const learning::StateActionMatrix& m) {
+                std::vector<SavedEntry> v;
+                for (Eigen::Index s = 0; s < m.rows(); ++s) {
+                    for (Eigen::Index a = 0; a < m.cols(); ++a) {
+                        if (m(s, a) != 0.0) {
+                            v.push_back(
+                                {static_cast<std::uint32_t>(static_cast<std::size_t>(s) * A +
+                                                            static_cast<std::size_t>(a)),
+                                 m(s, a)});
+                        }
+                    }
+                }
+                return v;
+            };
+            p.allowed = sparse(solved->spec.allowed);
+            p.prior = sparse(solved->spec.prior);
+            p.follow = sparse(solved->spec.follow);
+        }
         p.values.assign(solved->values.data(), solved->values.data() + solved->values.size());
         p.policy.reserve(solved->policy.size());
         for (const std::size_t action : solved->policy) {
@@ -92,6 +129,16 @@ void restoreLevel(const SavedLevel& in, agent::MdpLevel& level, const agent::Age
     for (const SavedEntry& e : in.human) {
         h(static_cast<Eigen::Index>(e.row / A), static_cast<Eigen::Index>(e.row % A)) = e.value;
     }
+    learning::OptionStats& os = level.optionStats();
+    if (os.stateCount() > 0) {
+        const std::size_t H = os.maxTicks();
+        for (const SavedEntry& e : in.optionExecutions) {
+            os.addExecutions(e.row / H / A, (e.row / H) % A, e.row % H + 1, e.value);
+        }
+        for (const SavedEntry& e : in.optionRewards) {
+            os.addRewardAt(e.row / H / A, (e.row / H) % A, e.row % H, e.value);
+        }
+    }
     if (!in.solved) {
         return;
     }
@@ -116,6 +163,25 @@ void restoreLevel(const SavedLevel& in, agent::MdpLevel& level, const agent::Age
     out.solveMs = p.solveMs;
     out.observationsAtSolve = p.observationsAtSolve;
     out.tickAtSolve = p.tickAtSolve;
+    if (p.acting) {
+        learning::ActingSpec& spec = out.spec;
+        const auto dense = [&](const std::vector<SavedEntry>& v) {
+            learning::StateActionMatrix m = learning::StateActionMatrix::Zero(S, cols);
+            for (const SavedEntry& e : v) {
+                m(static_cast<Eigen::Index>(e.row / A), static_cast<Eigen::Index>(e.row % A)) =
+                    e.value;
+            }
+            return m;
+        };
+        spec.allowed = dense(p.allowed);
+        spec.prior = dense(p.prior);
+        spec.follow = dense(p.follow);
+        spec.decide.assign(static_cast<std::size_t>(S), 0);
+        for (Eigen::Index s = 0; s < S; ++s) {
+            spec.decide[static_cast<std::size_t>(s)] = spec.allowed.row(s).sum() > 0 ? 1 : 0;
+        }
+        spec.valueLoss = config.policyKind() == agent::PolicyKind::Soft ? config.valueLoss : 0.0;
+    }
     level.setSolved(std::move(out));
 }
 
@@ -143,13 +209,14 @@ bool sameAgentConfig(const agent::AgentConfig& a, const agent::AgentConfig& b) {
     return a.state == b.state && a.zones == b.zones && a.egoOpponent == b.egoOpponent &&
            a.zoneRecordRule() == b.zoneRecordRule() && a.egoRecord == b.egoRecord &&
            a.source == b.source && a.alpha == b.alpha && a.gamma == b.gamma &&
-           a.epsilon == b.epsilon && a.imitation == b.imitation && a.halfLife == b.halfLife &&
-           a.fallback == b.fallback && a.confidence == b.confidence && a.replan == b.replan &&
-           a.mdpShare == b.mdpShare && a.mistakes == b.mistakes && a.rewards == b.rewards &&
-           f.threatWindow == g.threatWindow && f.nearDistance == g.nearDistance &&
-           f.farDistance == g.farDistance && f.throwRange == g.throwRange &&
-           f.mistakeRate == g.mistakeRate && f.throwProbability == g.throwProbability &&
-           f.wanderPersistence == g.wanderPersistence;
+           a.epsilon == b.epsilon && a.imitationWeight() == b.imitationWeight() &&
+           a.policyKind() == b.policyKind() && a.valueLoss == b.valueLoss &&
+           a.holdTicks == b.holdTicks && a.halfLife == b.halfLife && a.fallback == b.fallback &&
+           a.confidence == b.confidence && a.replan == b.replan && a.mdpShare == b.mdpShare &&
+           a.mistakes == b.mistakes && a.rewards == b.rewards && f.threatWindow == g.threatWindow &&
+           f.nearDistance == g.nearDistance && f.farDistance == g.farDistance &&
+           f.throwRange == g.throwRange && f.mistakeRate == g.mistakeRate &&
+           f.throwProbability == g.throwProbability && f.wanderPersistence == g.wanderPersistence;
 }
 
 std::uint64_t expectedStates(LevelKind kind, const agent::AgentConfig& config) {

@@ -27,8 +27,8 @@ bool exportMdp(const SaveData& data, LevelKind kind, std::ostream& out) {
     const agent::AgentConfig& c = npc->config();
     out << "# exported by dodgeball " << kVersion << ": "
         << (kind == LevelKind::Zone ? "zone" : "ego") << " level, state "
-        << agent::stateKindName(c.state) << ", zones " << c.zones << ", imitation " << c.imitation
-        << "\n";
+        << agent::stateKindName(c.state) << ", zones " << c.zones << ", imitation "
+        << c.imitationWeight() << "\n";
     const SavedLevel* saved = findLevel(data, kind);
     if (saved != nullptr && saved->solved) {
         out << "# policy solved at tick " << saved->solved->tickAtSolve << " from "

@@ -154,7 +154,7 @@ std::vector<std::string> keptSettings(const agent::AgentConfig& s, const agent::
          r.alpha ? formatNumber(*r.alpha) : "auto");
     num("gamma", s.gamma, r.gamma);
     num("epsilon", s.epsilon, r.epsilon);
-    num("imitation", s.imitation, r.imitation);
+    num("imitation", s.imitationWeight(), r.imitationWeight());
     num("half-life", s.halfLife, r.halfLife);
     word("fallback", s.fallback ? "on" : "off", r.fallback ? "on" : "off");
     num("confidence", s.confidence, r.confidence);

@@ -21,8 +21,16 @@ enum class StateKind { Paper, Ego };
  * index changes (the action is self's last move in the segment; the reward is the segment's mean
  * plus every hit in full). Recording every tick at zone level teaches "stay where you are" (most
  * ticks never leave the zone), which is why the zone level defaults to Change.
+ * Option (zone level only, the ego design's default): both sides' trajectories are cut into the
+ * options the NPC executes (go to the neighbouring zone N/E/S/W, hold in this zone, and in a
+ * threatened state the egocentric level's takeover), by the executor's own end rules, and the
+ * zone level becomes a semi-MDP over them (see MdpLevel).
  */
-enum class RecordRule { Tick, Change };
+enum class RecordRule { Tick, Change, Option };
+
+/** How a learned level picks its action: the argmax (the paper), or the stochastic policy that
+ *  imitates the player where it costs little (learning::actingDistribution). */
+enum class PolicyKind { Greedy, Soft };
 
 /** Whose moves are observed: the NPC's own, the human's role-swapped, or both. */
 enum class Source { Own, Human, Both };
@@ -32,8 +40,8 @@ struct AgentConfig {
     int zones = 5;
     bool egoOpponent = false; ///< add the opponent's direction and distance band to the ego state
     /** When the zone level records; nullopt = the state's own rule (zoneRecordRule()): change
-     *  for the paper's state (as in the paper), tick for ego, whose zone level only picks goals
-     *  and learns to move on rather than oscillate when it counts the ticks spent in a zone. */
+     *  for the paper's state (as in the paper), option for ego, whose zone level is a semi-MDP
+     *  over the options its executor runs. */
     std::optional<RecordRule> zoneRecord;
     RecordRule egoRecord = RecordRule::Tick;
     Source source = Source::Both;
@@ -41,20 +49,49 @@ struct AgentConfig {
     std::optional<double> alpha;
     double gamma = 0.95;
     double epsilon = 1e-6;
-    double imitation = 0.0; ///< lambda of R'(s,a) = R(s,a) + lambda log pi_human(a|s)
-    double halfLife = 0.0;  ///< ticks; 0 = never fade old observations
-    bool fallback = true;   ///< use the FSM in states the policy has barely seen
-    int confidence = 3;     ///< visits of a state before its policy is trusted
-    int replan = 20;        ///< ticks between zone goals (mdp-fsm, and ego's zone level)
-    double mdpShare = 0.9;  ///< hybrid: share of ticks the MDP steers
-    double mistakes = 0.0;  ///< share of learned-mode moves replaced by random ones (difficulty)
+    /** beta, the weight of log pi_player(a|s). Greedy policy: the reward term of
+     *  R'(s,a) = R(s,a) + beta log pi_player(a|s). Soft policy: pi ∝ pi_player^beta exp(Q/tau),
+     *  the same term applied where the action is chosen instead of folded into the values
+     *  (a reward term lambda gives exp(Q/tau) the factor pi^(lambda/tau): beta = lambda / tau).
+     *  nullopt = auto: 0 for greedy (the paper), 1 for soft (imitationWeight()). */
+    std::optional<double> imitation;
+    /** nullopt = auto: greedy for the paper's state, soft for ego (policyKind()). */
+    std::optional<PolicyKind> policy;
+    /** Soft policy: the most a decision may lose in expected Q against the best action, in
+     *  reward units (sets each state's temperature). */
+    double valueLoss = 0.1;
+    int holdTicks = 8; ///< option zone level: a hold (and a takeover segment) lasts at most this
+    double halfLife = 0.0; ///< ticks; 0 = never fade old observations
+    bool fallback = true;  ///< use the FSM in states the policy has barely seen
+    int confidence = 3;    ///< visits of a state before its policy is trusted
+    int replan = 20;       ///< ticks between zone goals (mdp-fsm, and ego's zone level)
+    double mdpShare = 0.9; ///< hybrid: share of ticks the MDP steers
+    double mistakes = 0.0; ///< share of learned-mode moves replaced by random ones (difficulty)
     RewardWeights rewards;
     control::FsmController::Params fsm;
     /** The zone level's record rule in effect. */
     RecordRule zoneRecordRule() const {
         return zoneRecord.value_or(state == StateKind::Paper ? RecordRule::Change
-                                                             : RecordRule::Tick);
+                                                             : RecordRule::Option);
     }
+    /** The zone level is a semi-MDP over options. */
+    bool zoneOptions() const {
+        return state == StateKind::Ego && zoneRecordRule() == RecordRule::Option;
+    }
+    PolicyKind policyKind() const {
+        return policy.value_or(state == StateKind::Paper ? PolicyKind::Greedy : PolicyKind::Soft);
+    }
+    double imitationWeight() const {
+        return imitation.value_or(policyKind() == PolicyKind::Soft ? 1.0 : 0.0);
+    }
+    /** lambda of the reward term lambda log pi_player: the imitation weight under the greedy
+     *  policy, 0 under the soft one (which applies it where it acts, not in the values). */
+    double rewardImitation() const {
+        return policyKind() == PolicyKind::Greedy ? imitationWeight() : 0.0;
+    }
+    /** The levels solve with learning::solveActing (acting-set backups, options, soft policy)
+     *  rather than the paper's value iteration over every action. */
+    bool actingSolver() const { return zoneOptions() || policyKind() == PolicyKind::Soft; }
     friend bool operator==(const AgentConfig&, const AgentConfig&) = default;
 };
 
@@ -65,6 +102,8 @@ std::optional<StateKind> parseStateKind(std::string_view s);
 std::string_view recordRuleName(RecordRule r);
 std::optional<RecordRule> parseRecordRule(std::string_view s);
 std::string_view sourceName(Source s);
+std::string_view policyKindName(PolicyKind p);
+std::optional<PolicyKind> parsePolicyKind(std::string_view s);
 std::optional<Source> parseSource(std::string_view s);
 
 } // namespace dodge::agent

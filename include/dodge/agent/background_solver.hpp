@@ -47,6 +47,9 @@ private:
     struct Level {
         learning::Experience experience;
         learning::StateActionMatrix humanActions;
+        learning::OptionStats options;     ///< empty unless the level records options
+        const LevelShape* shape = nullptr; ///< the level's (immutable, shared read-only)
+        bool hasOptions = false;
         Eigen::VectorXd warm;
         /** The Laplace model of `experience` as of the last solve, and the rows changed since
          *  (`rebuild`: a decay or a clear changed every row, or there is no model yet). */

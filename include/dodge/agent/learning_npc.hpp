@@ -75,6 +75,10 @@ private:
     core::Dir learnedMove(const core::World& world, int self);
     core::Dir zoneGoalMove(const core::World& world, int self);
     int pickGoal(const core::World& world, int self);
+    /** The option zone level's executor (config.zoneOptions()). */
+    core::Dir optionMove(const core::World& world, int self);
+    core::Dir holdMove(const core::World& world, int self, int zone);
+    static constexpr int kFsmOption = -2; ///< option_: the FSM moves (fallback) until it ends
 
     std::unique_ptr<AgentConfig> config_; // stable address: levels keep a pointer to it
     std::unique_ptr<MdpLevel> zone_;
@@ -84,6 +88,10 @@ private:
     Mode mode_ = Mode::Mdp;
     int goalZone_ = -1;
     int goalTimer_ = 0;
+    int option_ = -1; ///< the option being executed (-1 none, kFsmOption, 0..3 go, kHold)
+    int optionZone_ = -1;
+    int optionTicks_ = 0;
+    core::Dir lastMove_ = core::Dir::None;
     std::int64_t ticksObserved_ = 0;
     std::int64_t policyMoves_ = 0;
     std::int64_t fallbackMoves_ = 0;

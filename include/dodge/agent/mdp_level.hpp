@@ -4,8 +4,11 @@
 #include "dodge/agent/agent_config.hpp"
 #include "dodge/agent/model_divergence.hpp"
 #include "dodge/agent/state_encoder.hpp"
+#include "dodge/core/rng.hpp"
+#include "dodge/learning/acting_solver.hpp"
 #include "dodge/learning/experience.hpp"
 #include "dodge/learning/laplace_model.hpp"
+#include "dodge/learning/option_stats.hpp"
 #include "dodge/learning/policy.hpp"
 #include "dodge/learning/rewards.hpp"
 #include "dodge/learning/value_iteration.hpp"
@@ -18,7 +21,29 @@
 
 namespace dodge::agent {
 
-inline constexpr int kActions = 4; ///< N, E, S, W
+inline constexpr int kActions = 4;       ///< N, E, S, W
+inline constexpr int kOptionActions = 5; ///< option zone level: go N, E, S, W; hold (or takeover)
+inline constexpr int kHold = 4;          ///< the hold option (the takeover in threatened states)
+inline constexpr int kMaxHoldTicks = 64; ///< upper bound of AgentConfig::holdTicks
+
+/**
+ * What a level's states allow, fixed by its encoder (immutable after construction, so a worker
+ * thread may read it): which actions can be executed where, who acts in each state, and a
+ * coarse situation per state for the player prior's back-off.
+ */
+struct LevelShape {
+    enum Role : std::uint8_t {
+        Decide, ///< the level's policy acts here
+        Follow, ///< something else moves (ego level, no ball coming): back up the NPC's own moves
+        Forced, ///< one action only (option zone level, threatened: the takeover, kHold)
+    };
+    int states = 0;
+    int actions = 0;
+    std::vector<std::uint8_t> feasible; ///< S x A: the action can be executed in s
+    std::vector<Role> role;             ///< S
+    std::vector<int> situation;         ///< S: coarse class for the prior back-off
+    int situations = 1;
+};
 
 /** The result of the last solve of a level. */
 struct SolvedPolicy {
@@ -30,6 +55,10 @@ struct SolvedPolicy {
     double bound = 0;
     bool converged = false;
     double solveMs = 0; ///< wall-clock, for display only (never in deterministic output)
+    /** The acting solver's spec (empty for the paper's solver): what chooseAction() samples
+     *  from, exactly what the values were backed up with. */
+    learning::ActingSpec spec;
+    bool acting() const { return !spec.decide.empty(); }
     /** visits(s, a) when solved, S x A: the confidence test uses what the policy was built on. */
     learning::StateActionMatrix visits;
     std::uint64_t observationsAtSolve = 0;
@@ -38,7 +67,16 @@ struct SolvedPolicy {
 
 /** One change to a level's experience, replayed by a background solver on its own copy. */
 struct JournalEntry {
-    enum class Kind : std::uint8_t { Transition, HumanAction, Decay, Clear };
+    /** OptionReward: reward `value` at tick s1 of an option execution of (s, a); OptionEnd:
+     *  that execution lasted s1 ticks (its transition comes as a Transition entry). */
+    enum class Kind : std::uint8_t {
+        Transition,
+        HumanAction,
+        Decay,
+        Clear,
+        OptionReward,
+        OptionEnd
+    };
     Kind kind = Kind::Transition;
     std::uint8_t level = 0;
     std::uint32_t s = 0;
@@ -57,11 +95,34 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
                              bool fast,
                              const Eigen::VectorXd* warm,
                              std::int64_t tick,
-                             const learning::LaplaceModel* prebuilt = nullptr);
-/** Apply a journal entry to an experience copy. */
+                             const learning::LaplaceModel* prebuilt = nullptr,
+                             const LevelShape* shape = nullptr,
+                             const learning::OptionStats* options = nullptr);
+/** Apply a journal entry to an experience copy (`options` may be null for a level without). */
 void applyJournal(const JournalEntry& entry,
                   learning::Experience& experience,
-                  learning::StateActionMatrix& humanActions);
+                  learning::StateActionMatrix& humanActions,
+                  learning::OptionStats* options = nullptr);
+
+/**
+ * The acting solver's spec for one level (config.actingSolver()): per state, Decide over the
+ * feasible actions (only those tried before, with the fallback on and a confident state), or
+ * Follow the NPC's own observed moves (the FSM's, when the fallback decides or another level
+ * steers), or the Forced takeover. The prior is the player's frequencies with a back-off
+ * (state, then the state's situation, then overall, then uniform: never zero), to the power
+ * config.imitationWeight().
+ */
+learning::ActingSpec actingSpec(const learning::Experience& experience,
+                                const learning::StateActionMatrix& humanActions,
+                                const AgentConfig& config,
+                                const LevelShape& shape);
+/** Folded discounts and option rewards of a level: gamma and the observed means for a
+ *  one-tick level (options null); E[gamma^k] with a Laplace prior of the option's mean
+ *  duration, and E[sum gamma^t r_t], for the option zone level. */
+learning::StateActionMatrix levelDiscounts(const learning::Experience& experience,
+                                           const learning::OptionStats* options,
+                                           double gamma,
+                                           double alpha);
 
 /**
  * Observation and solving for one encoder. Two observation streams (side 0 = the player seen as
@@ -74,6 +135,12 @@ public:
 
     const StateEncoder& encoder() const { return *encoder_; }
     int numStates() const { return encoder_->numStates(); }
+    /** 5 for the option zone level (kOptionActions), else 4. */
+    int numActions() const { return rule_ == RecordRule::Option ? kOptionActions : kActions; }
+    const LevelShape& shape() const { return shape_; }
+    /** The option statistics (empty unless the level records options). */
+    const learning::OptionStats& optionStats() const { return options_; }
+    learning::OptionStats& optionStats() { return options_; }
     RecordRule recordRule() const { return rule_; }
     double alpha() const;
 
@@ -102,6 +169,17 @@ public:
      * never seen hit anyone.
      */
     core::Dir act(int s, bool fallback) const;
+    /**
+     * The action to take in s as an index (0..numActions()-1), or -1 when the policy does not
+     * decide there (no policy, not confident, a Follow or Forced state: the caller's fallback).
+     * For the paper's solver this is act(). For the acting solver it samples the acting
+     * distribution of the solve (drawing from `rng` only when more than one action has
+     * probability > 0).
+     */
+    int chooseAction(int s, bool fallback, core::Rng& rng) const;
+    /** The acting distribution in s (numActions() entries; all zero where the policy does not
+     *  decide). */
+    std::array<double, kOptionActions> actionDistribution(int s) const;
     bool confident(int s) const;
     double stateVisits(int s) const;
 
@@ -134,8 +212,20 @@ private:
         double hitReward = 0; ///< hit penalties, counted in full
         int ticks = 0;
     };
+    /** An option execution being cut from one side's trajectory. */
+    struct OptionSegment {
+        int start = -1; ///< state where it started, -1 = none
+        int zone = -1;  ///< self's zone there
+        bool takeover = false;
+        int lastMove = -1;
+        int ticks = 0;
+        std::array<double, kMaxHoldTicks> rewards{};
+    };
 
     void record(int s, int a, int s1, double reward);
+    void recordOptionTick(int side, int s0, int s1, double r, core::Dir move);
+    void recordOption(int side, int s, int o, int s1, const OptionSegment& seg);
+    static LevelShape makeShape(const StateEncoder& encoder, RecordRule rule);
     void journal(JournalEntry::Kind kind, int s, int a, int s1, double value) {
         if (journal_ != nullptr) {
             journal_->push_back({kind,
@@ -149,6 +239,7 @@ private:
 
     std::unique_ptr<StateEncoder> encoder_;
     RecordRule rule_;
+    LevelShape shape_;
     const AgentConfig* config_;
     learning::Experience experience_;
     learning::StateActionMatrix humanActions_;
@@ -167,6 +258,8 @@ private:
     };
     EncodedAfter after_;
     std::array<Segment, 2> segments_{};
+    std::array<OptionSegment, 2> optionSegments_{};
+    learning::OptionStats options_;
     std::optional<SolvedPolicy> solved_;
     ModelDivergence divergence_;
     std::vector<JournalEntry>* journal_ = nullptr;

@@ -16,8 +16,14 @@ namespace dodge::agent {
 class PaperEncoder final : public StateEncoder {
 public:
     static constexpr int kNearCells = 4;
+    /** What sets the threat bit: the paper's "a ball near" (Near), or, for the option zone
+     *  level of the ego design, exactly the condition under which the egocentric level takes
+     *  over (Incoming: self was hit this tick, or an opponent ball will cross self's line within
+     *  EgoEncoder::kEtaBuckets ticks, passing within one cell), so that threatened zone states
+     *  are the takeover states and the others are where the zone level decides. */
+    enum class Threat { Near, Incoming };
 
-    PaperEncoder(const core::Arena& arena, int G);
+    PaperEncoder(const core::Arena& arena, int G, Threat threat = Threat::Near);
 
     int numStates() const override { return 2 * zones_.count() * zones_.count(); }
     int encode(const core::World& world, int self) const override;
@@ -45,9 +51,16 @@ public:
 
     /** True when an opponent ball is within kNearCells of self. */
     static bool ballNear(const core::World& world, int self);
+    /** The Incoming threat (see Threat). */
+    static bool ballIncoming(const core::World& world, int self);
+    Threat threatRule() const { return threat_; }
 
 private:
+    bool threat(const core::World& world, int self) const {
+        return threat_ == Threat::Near ? ballNear(world, self) : ballIncoming(world, self);
+    }
     ZoneGrid zones_;
+    Threat threat_ = Threat::Near;
 };
 
 } // namespace dodge::agent

@@ -29,6 +29,8 @@ struct GameOptions {
     std::string zoneRecord = "auto";
     std::string egoRecord = "tick";
     std::string alpha = "auto";
+    std::string imitation = "auto";
+    std::string policy = "auto";
     bool noFallback = false;
 
     /** The options given explicitly on the command line (they beat script directives). */

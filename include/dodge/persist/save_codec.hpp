@@ -18,9 +18,13 @@ namespace dodge::persist {
  * the minor (docs/SAVES.md lists what each minor added); anything newer is refused by name.
  *   1.0  first format
  *   1.1  adds AgentConfig::imitation and each level's human-action counts (1.0 reads as 0 / none)
+ *   1.2  the option zone level (record rule code 2, 5 actions, option statistics), the policy
+ *        kind, value loss and hold ticks, and the acting solver's spec with a solved policy.
+ *        An ego save of 1.0 or 1.1 loads with its ego counts kept and the zone level emptied
+ *        (re-learned as options): SaveData::meta.upgraded says so.
  */
 inline constexpr std::uint16_t kFormatMajor = 1;
-inline constexpr std::uint16_t kFormatMinor = 1;
+inline constexpr std::uint16_t kFormatMinor = 2;
 
 /** "\x89DBS\r\n\x1a\n": the high byte and the CR LF / ^Z catch 7-bit and newline-mangling copies.
  */

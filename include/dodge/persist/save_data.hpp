@@ -55,6 +55,13 @@ struct SavedPolicy {
     double solveMs = 0.0; ///< finite, >= 0
     std::uint64_t observationsAtSolve = 0;
     std::int64_t tickAtSolve = 0;
+    /** The acting solver's spec (1.2+; all empty for the paper's solver): nonzeros of the
+     *  allowed mask, the prior and the follow distribution. A state decides when it has an
+     *  allowed action. */
+    bool acting = false;
+    std::vector<SavedEntry> allowed;
+    std::vector<SavedEntry> prior;
+    std::vector<SavedEntry> follow;
     friend bool operator==(const SavedPolicy&, const SavedPolicy&) = default;
 };
 
@@ -66,6 +73,10 @@ struct SavedLevel {
     std::uint64_t records = 0;     ///< Experience::recordCount()
     std::vector<SavedPair> pairs;  ///< rows strictly increasing
     std::vector<SavedEntry> human; ///< rows strictly increasing (format 1.1+)
+    /** Option zone level (1.2+): nonzero executions(s, o, k) at cell (s*A + o)*H + k-1 and
+     *  rewardAt(s, o, t) at (s*A + o)*H + t, H = AgentConfig::holdTicks. */
+    std::vector<SavedEntry> optionExecutions;
+    std::vector<SavedEntry> optionRewards; ///< values may be negative (finite, nonzero)
     std::optional<SavedPolicy> solved;
 
     std::size_t nonZeros() const;
@@ -81,6 +92,9 @@ struct SaveMeta {
     std::int64_t updated = 0; ///< when this file was written
     std::int64_t ticksObserved = 0;
     std::int64_t sessionTick = 0; ///< the game tick of the writing session at the write
+    /** Set by the decoder when an older format was upgraded (e.g. "the zone level is re-learned
+     *  as options; the ego level's 12345 observations are kept"); empty otherwise. */
+    std::string upgraded;
     friend bool operator==(const SaveMeta&, const SaveMeta&) = default;
 };
 
