@@ -10,7 +10,8 @@ import os
 import sys
 
 HERE = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
-DEMOS = ["sidestepper", "kiter", "charger", "random"]
+# The demonstrators in the order of summary.csv (filled in by main()).
+DEMOS = []
 
 
 def load(path):
@@ -82,6 +83,20 @@ def detail(rows, demo, metrics, title, conds=None, states=None):
     print()
 
 
+def demo_own(rows, metrics, title, cond="fsm"):
+    """The demonstrators' own figures, as measured against the `cond` NPC (first state)."""
+    print(f"<!-- table: {title} -->")
+    print("| demonstrator | " + " | ".join(h for _, h in metrics) + " |")
+    print("|---|" + "---|" * len(metrics))
+    state = rows[0]["state"] if rows else ""
+    for d in DEMOS:
+        r = find(rows, state, cond, d)
+        if r is None:
+            continue
+        print(f"| {d} | " + " | ".join(cell(r, m) for m, _ in metrics) + " |")
+    print()
+
+
 def ablation(variants, demos, conds, metrics, title, states=("paper", "ego")):
     """variants: (label, folder under ablations/[, only this state])."""
     print(f"<!-- table: {title} -->")
@@ -104,6 +119,9 @@ def ablation(variants, demos, conds, metrics, title, states=("paper", "ego")):
 
 def main():
     rows = load(os.path.join(HERE, "summary.csv"))
+    for r in rows:
+        if r["demonstrator"] not in DEMOS:
+            DEMOS.append(r["demonstrator"])
     by_demo(rows, "npc_hit_rate", "hit-rate")
     by_demo(rows, "stuck_index", "stuck-index")
     by_demo(rows, "cell_coverage", "cell-coverage")
@@ -113,6 +131,21 @@ def main():
             ("npc_style_share", "style share (NPC)"), ("demo_style_share", "style (demo)"),
             ("distance_dev", "mean abs(d - 8)"), ("policy_share", "policy share")],
            "sidestepper-detail")
+    # Movement, engagement, style and distance (issues 11 and 16); empty cells for older CSVs.
+    by_demo(rows, "npc_jitter", "jitter")
+    by_demo(rows, "npc_balls_at_per_1000", "balls-faced")
+    by_demo(rows, "npc_throws_per_1000", "balls-thrown")
+    by_demo(rows, "stalemates", "stalemates")
+    by_demo(rows, "imitation_jsd", "imitation-jsd")
+    by_demo(rows, "npc_side_ball", "side-ball")
+    by_demo(rows, "npc_side_compass", "side-compass")
+    by_demo(rows, "mean_distance", "mean-distance")
+    demo_own(rows, [("demo_train_distance", "distance kept (training)"),
+                    ("demo_stand_share", "standing"), ("demo_jitter", "jitter"),
+                    ("demo_stuck_index", "stuck"), ("demo_cell_coverage", "cells"),
+                    ("demo_throws_per_1000", "throws / 1000"),
+                    ("demo_side_compass", "side (compass)"), ("demo_side_ball", "side (ball)")],
+             "demonstrators")
     detail(rows, "sidestepper",
            [("observations", "observations"), ("zone_pairs", "zone (s,a) pairs"),
             ("ego_pairs", "ego (s,a) pairs"), ("zone_sweeps", "zone sweeps"),

@@ -118,6 +118,66 @@ double meanAbsDeviation(std::span<const int> distances, double safe) {
     return sum / static_cast<double>(distances.size());
 }
 
+double mean(std::span<const int> values) {
+    if (values.empty()) {
+        return kUndefined;
+    }
+    double sum = 0;
+    for (int v : values) {
+        sum += v;
+    }
+    return sum / static_cast<double>(values.size());
+}
+
+void JitterCount::add(core::Dir move) {
+    if (move == core::Dir::None) {
+        return;
+    }
+    if (last != core::Dir::None) {
+        ++moves;
+        reversals += move == core::opposite(last) ? 1 : 0;
+    }
+    last = move;
+}
+
+JitterCount jitter(std::span<const core::Dir> movesPerTick) {
+    JitterCount j;
+    for (core::Dir d : movesPerTick) {
+        j.add(d);
+    }
+    return j;
+}
+
+bool throwingLine(const core::World& world) {
+    const core::Vec2 a = world.chars[0].pos;
+    const core::Vec2 b = world.chars[1].pos;
+    return core::manhattan(a, b) <= kLineRange && core::inLine(world.arena, a, b);
+}
+
+std::int64_t stalemates(std::span<const TickFlags> ticks, int window) {
+    if (window <= 0) {
+        return 0;
+    }
+    std::int64_t count = 0;
+    int inWindow = 0;  // ticks of the current window so far (0 after a throw)
+    bool line = false; // a line existed in the current window
+    for (const TickFlags& f : ticks) {
+        if (f.thrown) {
+            inWindow = 0;
+            line = false;
+            continue;
+        }
+        ++inWindow;
+        line = line || f.line;
+        if (inWindow == window) {
+            count += line ? 1 : 0;
+            inWindow = 0;
+            line = false;
+        }
+    }
+    return count;
+}
+
 int distanceBand(int manhattan) {
     return manhattan <= 4 ? 0 : (manhattan <= 10 ? 1 : 2);
 }
@@ -141,16 +201,19 @@ int situationOf(const core::World& world, int self) {
 }
 
 void MoveCounts::add(int situation, core::Dir move) {
-    if (move == core::Dir::None || situation < 0 || situation >= kSituations) {
+    if (situation < 0 || situation >= kSituations) {
         return;
     }
-    n[static_cast<std::size_t>(situation)][static_cast<std::size_t>(core::index(move))] += 1.0;
+    const std::size_t m =
+        move == core::Dir::None ? kStand : static_cast<std::size_t>(core::index(move));
+    n[static_cast<std::size_t>(situation)][m] += 1.0;
 }
 
-double MoveCounts::total(int situation) const {
+double MoveCounts::total(int situation, std::size_t moves) const {
+    const auto& row = n[static_cast<std::size_t>(situation)];
     double s = 0;
-    for (double x : n[static_cast<std::size_t>(situation)]) {
-        s += x;
+    for (std::size_t i = 0; i < std::min(moves, row.size()); ++i) {
+        s += row[i];
     }
     return s;
 }
@@ -183,12 +246,13 @@ double jensenShannon(std::span<const double> p, std::span<const double> q) {
     return std::max(0.0, js);
 }
 
-double imitationDistance(const MoveCounts& a, const MoveCounts& b) {
+double imitationDistance(const MoveCounts& a, const MoveCounts& b, std::size_t moves) {
+    moves = std::clamp<std::size_t>(moves, 1, MoveCounts::kStand + 1);
     double ta = 0;
     double tb = 0;
     for (int s = 0; s < kSituations; ++s) {
-        ta += a.total(s);
-        tb += b.total(s);
+        ta += a.total(s, moves);
+        tb += b.total(s, moves);
     }
     if (ta <= 0 || tb <= 0) {
         return kUndefined;
@@ -196,14 +260,15 @@ double imitationDistance(const MoveCounts& a, const MoveCounts& b) {
     double weighted = 0;
     double weights = 0;
     for (int s = 0; s < kSituations; ++s) {
-        const double na = a.total(s);
-        const double nb = b.total(s);
+        const double na = a.total(s, moves);
+        const double nb = b.total(s, moves);
         if (na <= 0 || nb <= 0) {
             continue;
         }
         const double w = 0.5 * (na / ta + nb / tb);
         const auto i = static_cast<std::size_t>(s);
-        weighted += w * jensenShannon(a.n[i], b.n[i]);
+        weighted += w * jensenShannon(std::span<const double>(a.n[i]).first(moves),
+                                      std::span<const double>(b.n[i]).first(moves));
         weights += w;
     }
     return ratio(weighted, weights);
@@ -216,6 +281,10 @@ core::Dir preferredSide(core::Dir ballDir) {
     return core::isVertical(ballDir) ? core::Dir::W : core::Dir::N;
 }
 
+core::Dir leftOfBall(core::Dir ballDir) {
+    return core::turnLeft(core::opposite(ballDir));
+}
+
 void StyleCount::add(core::Dir ballDir, core::Dir move) {
     if (ballDir == core::Dir::None || move == core::Dir::None) {
         return;
@@ -225,6 +294,7 @@ void StyleCount::add(core::Dir ballDir, core::Dir move) {
     }
     ++dodges;
     preferred += move == preferredSide(ballDir) ? 1 : 0;
+    ballLeft += move == leftOfBall(ballDir) ? 1 : 0;
 }
 
 Summary
@@ -255,16 +325,20 @@ summarize(const Trajectory& t, int self, const ZoneGrid& zones, int freeCells, d
     distances.reserve(mine.size());
     MoveCounts myMoves;
     MoveCounts theirMoves;
+    std::int64_t stood = 0;
     for (std::size_t i = 0; i < mine.size(); ++i) {
         const Sample& s = mine[i];
         if (s.newMatch) {
             zoneSeq.push_back(kBreak);
+            m.jitter.breakMatch();
         }
+        m.jitter.add(core::dominantDir(s.before, s.pos));
         const int z = zones.zoneOf(s.pos);
         zoneSeq.push_back(z);
         zoneIds.push_back(z);
         cells.push_back(s.pos.y * 65536 + s.pos.x); // distinct per cell
         myMoves.add(s.situation, s.move);
+        stood += s.move == core::Dir::None ? 1 : 0;
         m.style.add(s.threat, s.move);
         if (i < theirs.size()) {
             distances.push_back(core::manhattan(s.pos, theirs[i].pos));
@@ -278,8 +352,14 @@ summarize(const Trajectory& t, int self, const ZoneGrid& zones, int freeCells, d
     m.cellCoverage = coverage(cells, freeCells);
     m.zoneCoverage = coverage(zoneIds, zones.count());
     m.twoZoneShare = topTwoShare(zoneIds);
-    m.imitation = imitationDistance(myMoves, theirMoves);
+    m.imitation = imitationDistance(myMoves, theirMoves, 5);
+    m.imitation4 = imitationDistance(myMoves, theirMoves, 4);
     m.distanceDeviation = meanAbsDeviation(distances, safeCells);
+    m.meanDistance = mean(distances);
+    m.ballsAtPer1000 = perThousandTicks(m.ballsAt, m.ticks);
+    m.throwsPer1000 = perThousandTicks(m.throws, m.ticks);
+    m.stalemates = stalemates(t.flags);
+    m.standShare = ratio(static_cast<double>(stood), static_cast<double>(mine.size()));
     return m;
 }
 

@@ -9,10 +9,12 @@
 #include "dodge/app/recorder.hpp"
 #include "dodge/app/save_session.hpp"
 #include "dodge/app/session.hpp"
+#include "dodge/control/demonstrators.hpp"
 #include "dodge/ui/terminal.hpp"
 #include "dodge/version.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <iostream>
 
 namespace dodge::app {
@@ -121,10 +123,11 @@ int runCli(int argc, char** argv) {
     ticksOpt =
         app.add_option("--ticks", ticks, "Headless: run this many ticks (default: one match)")
             ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
+    const auto demos = control::demonstratorNames();
     app.add_option("--player",
                    h.player,
-                   "Headless: a bot plays the player: sidestepper, kiter, charger, random")
-        ->check(CLI::IsMember({"sidestepper", "kiter", "charger", "random"}));
+                   "Headless: a bot plays the player: " + fmt::format("{}", fmt::join(demos, ", ")))
+        ->check(CLI::IsMember(std::vector<std::string>(demos.begin(), demos.end())));
     app.add_option("--record", h.record, "Write this session's commands as a replayable script");
     app.add_option("--color", color, "Colours: auto (honours NO_COLOR), always, never")
         ->check(CLI::IsMember({"auto", "always", "never"}))

@@ -111,7 +111,8 @@ void addExperimentCommand(CLI::App& root, CommandContext& ctx) {
         ->capture_default_str();
     sub->add_option("--demonstrator",
                     f->demonstrators,
-                    "Comma-separated: sidestepper, kiter, charger, random (default: all)")
+                    "Comma-separated: sidestepper, kiter, charger, random, lefty, sniper, "
+                    "brawler, wallrunner (default: all)")
         ->delimiter(',');
     sub->add_option("--state", f->states, "Comma-separated state encoders: paper, ego")
         ->delimiter(',')

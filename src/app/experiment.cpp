@@ -64,6 +64,7 @@ public:
         agent::metrics::Sample s;
         s.situation = agent::metrics::situationOf(world, self);
         s.threat = agent::metrics::threatOnLine(world, self);
+        s.before = world.chars[static_cast<std::size_t>(self)].pos;
         s.newMatch = newMatch_;
         newMatch_ = false;
         const core::Command c = inner_->decide(world, self);
@@ -144,7 +145,18 @@ void runUnit(const ExperimentOptions& o,
     auto trainer = control::makeDemonstrator(demo, core::deriveSeed(unit, kTrainPlayer));
     agent::LearningNpc learner(cfg, world.arena, core::deriveSeed(unit, kTrainNpc));
     learner.setMode(agent::Mode::Fsm);
-    agent::play(world, *trainer, learner, &learner, o.trainTicks);
+    // The distance the demonstrator keeps from the FSM in training (issue 16's reference).
+    double trainDistanceSum = 0;
+    std::int64_t trainDistanceTicks = 0;
+    const auto trainObserver = [&](const core::World& after,
+                                   const std::array<core::Command, 2>&,
+                                   const core::TickEvents&) {
+        trainDistanceSum += core::manhattan(after.chars[0].pos, after.chars[1].pos);
+        ++trainDistanceTicks;
+    };
+    agent::play(world, *trainer, learner, &learner, o.trainTicks, trainObserver);
+    const double trainDistance =
+        agent::metrics::ratio(trainDistanceSum, static_cast<double>(trainDistanceTicks));
     timings.push_back({u.state, u.demonstrator, u.seed, "train", msSince(t0)});
 
     // 2. The policy.
@@ -213,6 +225,7 @@ void runUnit(const ExperimentOptions& o,
             static_cast<std::size_t>(std::min<std::int64_t>(o.evalTicks, 1 << 22));
         traj.samples[0].reserve(expected);
         traj.samples[1].reserve(expected);
+        traj.flags.reserve(expected);
         Recording recPlayer(*player, traj.samples[0]);
         Recording recNpc(*npc, traj.samples[1]);
         const auto observer = [&traj](const core::World& after,
@@ -224,6 +237,7 @@ void runUnit(const ExperimentOptions& o,
             for (int b = 0; b < ev.endedCount; ++b) {
                 traj.ballEnds.push_back(ev.ended[static_cast<std::size_t>(b)]);
             }
+            traj.flags.push_back({ev.threw[0] || ev.threw[1], agent::metrics::throwingLine(after)});
         };
         const agent::PlayStats stats =
             agent::play(w, recPlayer, recNpc, nullptr, o.evalTicks, observer);
@@ -239,6 +253,7 @@ void runUnit(const ExperimentOptions& o,
         r.demo =
             agent::metrics::summarize(traj, core::kPlayer, zones, freeCells, cfg.rewards.safeCells);
         r.cost = cost;
+        r.trainDistance = trainDistance;
         if (learned != nullptr && cond.kind != Condition::Kind::MdpFsm) {
             r.policyShare = agent::metrics::ratio(
                 static_cast<double>(learned->policyMoves()),

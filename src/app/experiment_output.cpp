@@ -44,6 +44,26 @@ const std::vector<MetricColumn> kColumns{
     {"demo_two_zone_share", false, true, [](const RunResult& r) { return r.demo.twoZoneShare; }},
     {"demo_cell_coverage", false, true, [](const RunResult& r) { return r.demo.cellCoverage; }},
     {"policy_share", false, true, [](const RunResult& r) { return r.policyShare; }},
+    // Movement, engagement and style of both sides (metrics.hpp has the definitions).
+    {"npc_jitter", false, true, [](const RunResult& r) { return r.npc.jitter.share(); }},
+    {"demo_jitter", false, true, [](const RunResult& r) { return r.demo.jitter.share(); }},
+    {"npc_balls_at_per_1000", false, true, [](const RunResult& r) { return r.npc.ballsAtPer1000; }},
+    {"npc_throws_per_1000", false, true, [](const RunResult& r) { return r.npc.throwsPer1000; }},
+    {"demo_balls_at_per_1000",
+     false,
+     true,
+     [](const RunResult& r) { return r.demo.ballsAtPer1000; }},
+    {"demo_throws_per_1000", false, true, [](const RunResult& r) { return r.demo.throwsPer1000; }},
+    {"stalemates", true, true, [](const RunResult& r) { return num(r.npc.stalemates); }},
+    {"npc_side_compass", false, true, [](const RunResult& r) { return r.npc.style.share(); }},
+    {"npc_side_ball", false, true, [](const RunResult& r) { return r.npc.style.shareBall(); }},
+    {"demo_side_compass", false, true, [](const RunResult& r) { return r.demo.style.share(); }},
+    {"demo_side_ball", false, true, [](const RunResult& r) { return r.demo.style.shareBall(); }},
+    {"imitation_jsd4", false, true, [](const RunResult& r) { return r.npc.imitation4; }},
+    {"mean_distance", false, true, [](const RunResult& r) { return r.npc.meanDistance; }},
+    {"demo_train_distance", false, true, [](const RunResult& r) { return r.trainDistance; }},
+    {"demo_stand_share", false, true, [](const RunResult& r) { return r.demo.standShare; }},
+    {"npc_stand_share", false, true, [](const RunResult& r) { return r.npc.standShare; }},
     {"observations", true, true, [](const RunResult& r) { return num(r.cost.observations); }},
     {"zone_pairs", true, true, [](const RunResult& r) { return num(r.cost.zonePairs); }},
     {"ego_pairs", true, true, [](const RunResult& r) { return num(r.cost.egoPairs); }},
@@ -226,7 +246,7 @@ std::string resultTable(const ExperimentOptions& o, const ExperimentResults& r) 
         const char* title;
         int width;
     };
-    static constexpr std::array<Col, 10> kCols{{{"npc_hit_rate", "hit/ball", 16},
+    static constexpr std::array<Col, 15> kCols{{{"npc_hit_rate", "hit/ball", 16},
                                                 {"dodge_rate", "dodge", 14},
                                                 {"stuck_index", "stuck", 14},
                                                 {"two_zone_share", "2-zone", 14},
@@ -235,6 +255,11 @@ std::string resultTable(const ExperimentOptions& o, const ExperimentResults& r) 
                                                 {"npc_style_share", "style", 14},
                                                 {"demo_style_share", "demo style", 14},
                                                 {"distance_dev", "|d-safe|", 14},
+                                                {"npc_jitter", "jitter", 14},
+                                                {"npc_balls_at_per_1000", "faced/1k", 14},
+                                                {"stalemates", "stale", 14},
+                                                {"imitation_jsd4", "JSD4", 16},
+                                                {"mean_distance", "dist", 14},
                                                 {"policy_share", "policy", 0}}};
     std::string out = fmt::format(
         "dodgeball experiment: {} seeds x {} train + {} eval ticks; mean ± 95% CI (t, n-1 df)\n",

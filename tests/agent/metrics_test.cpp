@@ -122,21 +122,149 @@ TEST_CASE("metrics: imitation distance, identical move distributions have diverg
     }
     npc.add(s1, Dir::W);
     demo.add(s1, Dir::W);
-    npc.add(s1, Dir::None); // standing still is not a move
-    CHECK(m::imitationDistance(npc, demo) == doctest::Approx(0.0));
+    npc.add(s1, Dir::None); // standing still: not a move of the four, the fifth of five
+    CHECK(m::imitationDistance(npc, demo, 4) == doctest::Approx(0.0));
+    CHECK(m::imitationDistance(npc, demo) > 0.0); // five moves by default: the stand counts
 
     // Disjoint moves in s1 only. Weights: s0 = (3/4 + 6/7) / 2, s1 = (1/4 + 1/7) / 2.
     m::MoveCounts other = demo;
     other.n[static_cast<std::size_t>(s1)] = {0, 1, 0, 0}; // E instead of W
     const double w0 = (3.0 / 4 + 6.0 / 7) / 2;
     const double w1 = (1.0 / 4 + 1.0 / 7) / 2;
-    CHECK(m::imitationDistance(npc, other) == doctest::Approx(w1 / (w0 + w1)));
+    CHECK(m::imitationDistance(npc, other, 4) == doctest::Approx(w1 / (w0 + w1)));
 
     // A situation only one side has moves in does not count.
     m::MoveCounts extra = demo;
     extra.add(m::situationIndex(Dir::S, 2, false), Dir::S);
-    CHECK(m::imitationDistance(npc, extra) == doctest::Approx(0.0));
+    CHECK(m::imitationDistance(npc, extra, 4) == doctest::Approx(0.0));
     CHECK(std::isnan(m::imitationDistance(npc, m::MoveCounts{})));
+}
+
+TEST_CASE("metrics: imitation distance with standing as a fifth move") {
+    const int s0 = m::situationIndex(Dir::E, 1, false);
+    const int s1 = m::situationIndex(Dir::W, 2, false);
+    // a stands half the time in s0 and walks E otherwise; b walks E only. Over four moves they
+    // are identical; over five, s0 compares (1/2, 1/2) with (1, 0) on (E, stand).
+    m::MoveCounts a;
+    m::MoveCounts b;
+    for (int i = 0; i < 4; ++i) {
+        a.add(s0, Dir::E);
+        a.add(s0, Dir::None);
+        b.add(s0, Dir::E);
+        b.add(s0, Dir::E);
+    }
+    CHECK(a.n[static_cast<std::size_t>(s0)][m::MoveCounts::kStand] == doctest::Approx(4.0));
+    CHECK(a.total(s0) == doctest::Approx(8.0));
+    CHECK(a.total(s0, 4) == doctest::Approx(4.0));
+    CHECK(m::imitationDistance(a, b, 4) == doctest::Approx(0.0));
+    const double js = 0.5 * std::log2(4.0 / 3.0) + 0.25 * std::log2(2.0 / 3.0) + 0.25;
+    CHECK(m::imitationDistance(a, b, 5) == doctest::Approx(js));
+    // A situation where one side only stands: no moves of four, so it does not count there, but
+    // it counts over five (JS 1: disjoint). Weights over five: s0 (8/9 + 8/16)/2 = 25/36,
+    // s1 (1/9 + 8/16)/2 = 11/36.
+    a.add(s1, Dir::None);
+    for (int i = 0; i < 8; ++i) {
+        b.add(s1, Dir::S);
+    }
+    CHECK(m::imitationDistance(a, b, 4) == doctest::Approx(0.0));
+    CHECK(m::imitationDistance(a, b, 5) == doctest::Approx((25.0 * js + 11.0) / 36.0));
+    // Only standing on one side at all: undefined over four moves, defined over five.
+    m::MoveCounts idle;
+    idle.add(s0, Dir::None);
+    CHECK(std::isnan(m::imitationDistance(idle, b, 4)));
+    CHECK(m::imitationDistance(idle, b, 5) > 0.0);
+}
+
+TEST_CASE("metrics: jitter, the share of moves that reverse the previous move") {
+    using V = std::vector<Dir>;
+    // A-B-A-B: every move after the first reverses the one before.
+    CHECK(m::jitter(V{Dir::E, Dir::W, Dir::E, Dir::W}).share() == doctest::Approx(1.0));
+    CHECK(m::jitter(V{Dir::E, Dir::W, Dir::E, Dir::W}).moves == 3);
+    // A straight walk and a square never turn straight back.
+    CHECK(m::jitter(V{Dir::N, Dir::N, Dir::N}).share() == doctest::Approx(0.0));
+    CHECK(m::jitter(V{Dir::N, Dir::E, Dir::S, Dir::W, Dir::N}).share() == doctest::Approx(0.0));
+    // Standing ticks are skipped: E, stand, stand, W is a reversal.
+    const m::JitterCount j = m::jitter(V{Dir::E, Dir::None, Dir::None, Dir::W, Dir::W});
+    CHECK(j.moves == 2);
+    CHECK(j.reversals == 1);
+    CHECK(j.share() == doctest::Approx(0.5));
+    // No move, or a single one: nothing eligible.
+    CHECK(std::isnan(m::jitter(V{Dir::None, Dir::None}).share()));
+    CHECK(std::isnan(m::jitter(V{Dir::S}).share()));
+    // A new match forgets the last move.
+    m::JitterCount c;
+    c.add(Dir::E);
+    c.breakMatch();
+    c.add(Dir::W);
+    CHECK(c.moves == 0);
+    c.add(Dir::E);
+    CHECK(c.moves == 1);
+    CHECK(c.reversals == 1);
+}
+
+TEST_CASE("metrics: stalemates, 200-tick windows without a throw while a line existed") {
+    using F = m::TickFlags;
+    const auto run = [](int n, bool line) {
+        return std::vector<F>(static_cast<std::size_t>(n), F{false, line});
+    };
+    const auto cat = [](std::vector<F> a, const std::vector<F>& b) {
+        a.insert(a.end(), b.begin(), b.end());
+        return a;
+    };
+    const std::vector<F> thrown{F{true, true}};
+    CHECK(m::stalemates(run(199, true)) == 0); // not a full window
+    CHECK(m::stalemates(run(200, true)) == 1);
+    CHECK(m::stalemates(run(599, true)) == 2);  // one per full 200 ticks of the stretch
+    CHECK(m::stalemates(run(600, false)) == 0); // no line: hiding from each other is no stalemate
+    // One line tick anywhere in the window is enough; a window without one does not count.
+    CHECK(m::stalemates(cat(cat(run(150, false), run(1, true)), run(249, false))) == 1);
+    CHECK(m::stalemates(cat(run(200, false), cat(run(199, false), run(1, true)))) == 1);
+    // A throw ends the stretch: 150 + 150 ticks around a throw are two short stretches.
+    CHECK(m::stalemates(cat(cat(run(150, true), thrown), run(150, true))) == 0);
+    CHECK(m::stalemates(cat(cat(run(250, true), thrown), run(400, true))) == 3);
+    CHECK(m::stalemates({}) == 0);
+    CHECK(m::stalemates(run(30, true), 10) == 3); // the window is a parameter
+}
+
+TEST_CASE("metrics: a throwing line is a clear row or column within 12 cells") {
+    core::World w = openWorld();
+    w.chars[core::kPlayer].pos = {2, 5};
+    w.chars[core::kNpc].pos = {14, 5};
+    CHECK(m::throwingLine(w)); // 12 cells
+    w.chars[core::kNpc].pos = {15, 5};
+    CHECK_FALSE(m::throwingLine(w)); // 13
+    w.chars[core::kNpc].pos = {2, 13};
+    CHECK(m::throwingLine(w)); // a column, 8 cells
+    w.arena.setObstacle({2, 9}, true);
+    CHECK_FALSE(m::throwingLine(w)); // blocked
+    w.chars[core::kNpc].pos = {3, 6};
+    CHECK_FALSE(m::throwingLine(w)); // diagonal
+}
+
+TEST_CASE("metrics: side share in the ball's frame, the left as seen facing the ball") {
+    // A ball flying east comes from the west; facing west, the left hand is south.
+    CHECK(m::leftOfBall(Dir::E) == Dir::S);
+    CHECK(m::leftOfBall(Dir::W) == Dir::N);
+    CHECK(m::leftOfBall(Dir::S) == Dir::W);
+    CHECK(m::leftOfBall(Dir::N) == Dir::E);
+    m::StyleCount c;
+    c.add(Dir::E, Dir::S); // left of the ball; compass: not preferred (north)
+    c.add(Dir::W, Dir::N); // left of the ball and compass-preferred
+    c.add(Dir::N, Dir::E); // left of the ball; compass: not preferred (west)
+    c.add(Dir::S, Dir::E); // right of the ball, not preferred
+    c.add(Dir::E, Dir::E); // along the line: not a dodge
+    CHECK(c.dodges == 4);
+    CHECK(c.ballLeft == 3);
+    CHECK(c.shareBall() == doctest::Approx(0.75));
+    CHECK(c.share() == doctest::Approx(0.25));
+    CHECK(std::isnan(m::StyleCount{}.shareBall()));
+    // The two frames are independent: always dodging north is compass share 1, ball share 1/2
+    // over E and W balls.
+    m::StyleCount north;
+    north.add(Dir::E, Dir::N);
+    north.add(Dir::W, Dir::N);
+    CHECK(north.share() == doctest::Approx(1.0));
+    CHECK(north.shareBall() == doctest::Approx(0.5));
 }
 
 TEST_CASE("metrics: situations cover direction x distance band x threat exactly once") {
@@ -213,9 +341,16 @@ TEST_CASE("metrics: summarize a hand-made trajectory of an NPC oscillating betwe
     REQUIRE(zones.zoneOf(east) == zones.zoneOf(cellInZone(2, 1)));
     for (int i = 0; i < 8; ++i) {
         const bool e = i % 2 == 0;
-        t.samples[core::kNpc].push_back(at(e ? east : west, e ? Dir::E : Dir::W));
-        t.samples[core::kPlayer].push_back(at({1, 4}));
+        m::Sample npc = at(e ? east : west, e ? Dir::E : Dir::W);
+        npc.before = e ? west : east;
+        t.samples[core::kNpc].push_back(npc);
+        m::Sample player = at({1, 4});
+        player.before = {1, 4};
+        t.samples[core::kPlayer].push_back(player);
     }
+    // A line (row 4, 8 cells) on every tick, one throw on tick 2: no 200-tick stretch.
+    t.flags.assign(8, m::TickFlags{false, true});
+    t.flags[2].thrown = true;
     t.samples[core::kNpc][3].threat = Dir::S; // moving W with a ball flying S: a preferred dodge
     t.ticks = 8;
     t.thrown = {4, 1};
@@ -235,7 +370,20 @@ TEST_CASE("metrics: summarize a hand-made trajectory of an NPC oscillating betwe
     CHECK(s.distanceDeviation == doctest::Approx((1.0 + 0.0) / 2.0)); // 9 and 8 cells
     CHECK(s.style.dodges == 1);
     CHECK(s.style.share() == doctest::Approx(1.0));
-    CHECK(std::isnan(s.imitation)); // the player never moved: nothing to compare
+    CHECK(std::isnan(s.imitation4));            // the player never moved: no four-move distribution
+    CHECK(s.imitation == doctest::Approx(1.0)); // over five: stands vs walks, disjoint
+    CHECK(s.jitter.moves == 7);                 // A-B-A-B: every move reverses the last
+    CHECK(s.jitter.share() == doctest::Approx(1.0));
+    CHECK(s.meanDistance == doctest::Approx(8.5));
+    CHECK(s.ballsAtPer1000 == doctest::Approx(500.0)); // 4 balls in 8 ticks
+    CHECK(s.throwsPer1000 == doctest::Approx(125.0));
+    CHECK(s.stalemates == 0);
+    CHECK(s.standShare == doctest::Approx(0.0));
+    CHECK(s.style.shareBall() == doctest::Approx(1.0)); // a ball flying S: facing N, W is left
+    const m::Summary p = m::summarize(t, core::kPlayer, zones, w.arena.freeCount(), 8.0);
+    CHECK(std::isnan(p.jitter.share())); // never moved
+    CHECK(p.standShare == doctest::Approx(1.0));
+    CHECK(p.meanDistance == doctest::Approx(8.5));
 }
 
 TEST_CASE("metrics: t quantiles, mean with 95% interval, Welch's t") {

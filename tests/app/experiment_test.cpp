@@ -258,3 +258,78 @@ TEST_CASE("experiment: with the ego state, mdp and hybrid are hit far less than 
               *std::min_element(random.begin(), random.end()));
     }
 }
+
+TEST_CASE("experiment: the movement, engagement and style columns are present and finite") {
+    app::ExperimentOptions o = smallOptions();
+    o.seeds = 1;
+    o.trainTicks = 1000;
+    o.evalTicks = 1500;
+    o.states = {agent::StateKind::Ego};
+    o.demonstrators = {"lefty", "sniper", "brawler", "wallrunner"};
+    o.conditions = {*app::parseCondition("fsm", 0.9), *app::parseCondition("mdp", 0.9)};
+    const app::ExperimentResults r = app::runExperiment(o);
+    REQUIRE(r.runs.size() == 8);
+    const std::string results = app::resultsCsv(o, r);
+    const std::string summary = app::summaryCsv(o, r);
+    for (const char* col : {"npc_jitter",
+                            "demo_jitter",
+                            "npc_balls_at_per_1000",
+                            "npc_throws_per_1000",
+                            "demo_balls_at_per_1000",
+                            "demo_throws_per_1000",
+                            "stalemates",
+                            "npc_side_compass",
+                            "npc_side_ball",
+                            "demo_side_compass",
+                            "demo_side_ball",
+                            "imitation_jsd",
+                            "imitation_jsd4",
+                            "mean_distance",
+                            "demo_train_distance",
+                            "demo_stand_share",
+                            "npc_stand_share"}) {
+        const std::string name = col;
+        CAPTURE(name);
+        CHECK(results.find(std::string(",") + col + ",") != std::string::npos);
+        CHECK(summary.find(std::string(",") + col + "_mean,") != std::string::npos);
+        const app::MetricColumn* c = nullptr;
+        for (const app::MetricColumn& m : app::metricColumns()) {
+            c = std::string_view(m.name) == col ? &m : c;
+        }
+        REQUIRE(c != nullptr);
+        for (const app::RunResult& run : r.runs) {
+            const std::string demo = o.demonstrators[run.key.demonstrator];
+            const std::string cond = o.conditions[run.key.condition].name;
+            CAPTURE(demo);
+            CAPTURE(cond);
+            const double v = c->get(run);
+            // A side share is a ratio over dodges: undefined (an empty field) exactly when the
+            // side made none in the run.
+            const std::string_view n = name;
+            const bool side = n.find("_side_") != std::string_view::npos;
+            const bool noDodges = (n.rfind("npc_", 0) == 0 ? run.npc : run.demo).style.dodges == 0;
+            if (side && noDodges) {
+                CHECK(std::isnan(v));
+                continue;
+            }
+            CHECK(std::isfinite(v));
+            CHECK(v >= 0.0);
+        }
+    }
+    std::int64_t dodges = 0;
+    for (const app::RunResult& run : r.runs) {
+        dodges += run.npc.style.dodges + run.demo.style.dodges;
+    }
+    CHECK(dodges > 50); // the side shares are mostly defined
+    for (const app::RunResult& run : r.runs) {
+        // Shares are shares; the two engagement views of one run mirror each other.
+        CHECK(run.npc.jitter.share() <= 1.0);
+        CHECK((run.npc.style.dodges == 0 || run.npc.style.shareBall() <= 1.0));
+        CHECK(run.npc.ballsAtPer1000 == doctest::Approx(run.demo.throwsPer1000));
+        CHECK(run.npc.throwsPer1000 == doctest::Approx(run.demo.ballsAtPer1000));
+        CHECK(run.npc.meanDistance == doctest::Approx(run.demo.meanDistance));
+        CHECK(run.npc.stalemates == run.demo.stalemates);
+        CHECK(run.npc.imitation4 <= 1.0);
+        CHECK(run.npc.imitation <= 1.0);
+    }
+}

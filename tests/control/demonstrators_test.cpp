@@ -1,4 +1,5 @@
 // Demonstrator bots: sidestepper's side preference, kiter's distance, charger's closing in.
+#include "dodge/agent/metrics.hpp"
 #include "dodge/control/demonstrators.hpp"
 #include "dodge/control/fsm_controller.hpp"
 #include "dodge/control/simple_controllers.hpp"
@@ -250,7 +251,14 @@ TEST_CASE("demonstrators: the charger closes in and hits an idle opponent") {
 
 TEST_CASE("demonstrators: all are Controllers made by name, deterministic, and play legal moves") {
     const std::vector<std::string_view> names = dodge::control::demonstratorNames();
-    CHECK(names == std::vector<std::string_view>{"sidestepper", "kiter", "charger", "random"});
+    CHECK(names == std::vector<std::string_view>{"sidestepper",
+                                                 "kiter",
+                                                 "charger",
+                                                 "random",
+                                                 "lefty",
+                                                 "sniper",
+                                                 "brawler",
+                                                 "wallrunner"});
     CHECK(dodge::control::makeDemonstrator("nobody", 1) == nullptr);
     for (const std::string_view name : names) {
         CAPTURE(name);
@@ -292,4 +300,251 @@ TEST_CASE("demonstrators: all are Controllers made by name, deterministic, and p
             CHECK(thrown > 0);
         }
     }
+}
+
+// --- The four styles unlike the FSM: lefty, sniper, brawler, wallrunner -------------------------
+
+namespace {
+
+/** What one demonstrator did as the player against the FSM over a long run. */
+struct StyleStats {
+    double meanDistance = 0;
+    double standShare = 0;   ///< ticks it commanded no move
+    double wallShare = 0;    ///< ticks it ended beside a wall or an obstacle
+    double leftOfBall = 0;   ///< dodges to the left of the ball, as seen facing it
+    double compass = 0;      ///< dodges to the compass-preferred side (north / west)
+    std::int64_t dodges = 0; ///< moves perpendicular to a ball on its line
+    std::int64_t thrown = 0;
+    std::int64_t badThrows = 0; ///< throws not in the direction it faces after the move
+    std::int64_t intoPath = 0;  ///< moves into an approaching ball's path (inBallPath, 1 tick)
+    dodge::agent::metrics::MoveCounts moves;
+};
+
+StyleStats playAgainstFsm(Controller& demo, std::uint64_t seed, int ticks) {
+    namespace m = dodge::agent::metrics;
+    dodge::core::GameConfig c;
+    c.seed = seed;
+    World w = dodge::core::makeWorld(c);
+    dodge::control::FsmController fsm(seed + 1000);
+    StyleStats s;
+    m::StyleCount style;
+    std::int64_t distance = 0;
+    std::int64_t stand = 0;
+    std::int64_t wall = 0;
+    for (int t = 0; t < ticks; ++t) {
+        if (w.matchOver) {
+            dodge::core::startNextMatch(w);
+            demo.reset();
+            fsm.reset();
+        }
+        const Command cd = demo.decide(w, kPlayer);
+        const Command cf = fsm.decide(w, kNpc);
+        const Dir ball = m::threatOnLine(w, kPlayer);
+        style.add(ball, cd.move);
+        s.moves.add(m::situationOf(w, kPlayer), cd.move);
+        const auto& me = w.chars[kPlayer];
+        if (cd.throwDir != Dir::None) {
+            const Dir facing = cd.move != Dir::None ? cd.move : me.facing;
+            s.badThrows += cd.throwDir != facing ? 1 : 0;
+        }
+        if (cd.move != Dir::None && dodge::core::canMove(w, kPlayer, cd.move) &&
+            dodge::core::inBallPath(w, kPlayer, dodge::core::stepFrom(me.pos, cd.move), 1)) {
+            ++s.intoPath;
+        }
+        stand += cd.move == Dir::None ? 1 : 0;
+        const auto ev = dodge::core::step(w, {cd, cf});
+        s.thrown += ev.threw[kPlayer] ? 1 : 0;
+        distance += dodge::core::manhattan(w.chars[0].pos, w.chars[1].pos);
+        wall += dodge::control::besideWall(w.arena, w.chars[kPlayer].pos) ? 1 : 0;
+    }
+    const double n = ticks;
+    s.meanDistance = static_cast<double>(distance) / n;
+    s.standShare = static_cast<double>(stand) / n;
+    s.wallShare = static_cast<double>(wall) / n;
+    s.leftOfBall = style.shareBall();
+    s.compass = style.share();
+    s.dodges = style.dodges;
+    return s;
+}
+
+constexpr int kStyleTicks = 6000;
+constexpr std::uint64_t kStyleSeed = 41;
+
+StyleStats styleOf(std::string_view name) {
+    if (name == "fsm") {
+        dodge::control::FsmController fsm(kStyleSeed);
+        return playAgainstFsm(fsm, kStyleSeed, kStyleTicks);
+    }
+    std::unique_ptr<Controller> d = dodge::control::makeDemonstrator(name, kStyleSeed);
+    REQUIRE(d);
+    return playAgainstFsm(*d, kStyleSeed, kStyleTicks);
+}
+
+void report(std::string_view name, const StyleStats& s) {
+    MESSAGE(name << ": distance " << s.meanDistance << ", stand " << s.standShare << ", wall "
+                 << s.wallShare << ", left-of-ball " << s.leftOfBall << ", compass " << s.compass
+                 << " (" << s.dodges << " dodges), thrown " << s.thrown);
+}
+
+} // namespace
+
+TEST_CASE("demonstrators: facingThrow throws only the way the character will face") {
+    // Player at (2,5) facing E, the NPC at (10,5): in line, 8 cells.
+    World w = worldFromAscii({
+        "...............",
+        "...............",
+        "...............",
+        "...............",
+        "...............",
+        "..@.......N....",
+        "...............",
+    });
+    w.chars[kPlayer].facing = Dir::E;
+    CHECK(dodge::control::facingThrow(w, kPlayer, Dir::None, 12) == Dir::E);   // stands, faces E
+    CHECK(dodge::control::facingThrow(w, kPlayer, Dir::E, 12) == Dir::E);      // steps toward
+    CHECK(dodge::control::facingThrow(w, kPlayer, Dir::W, 12) == Dir::None);   // turns away
+    CHECK(dodge::control::facingThrow(w, kPlayer, Dir::N, 12) == Dir::None);   // leaves the line
+    CHECK(dodge::control::facingThrow(w, kPlayer, Dir::None, 7) == Dir::None); // out of range
+    w.chars[kPlayer].facing = Dir::N;
+    CHECK(dodge::control::facingThrow(w, kPlayer, Dir::None, 12) == Dir::None);
+    w.chars[kPlayer].cooldown = 1;
+    CHECK(dodge::control::facingThrow(w, kPlayer, Dir::E, 12) == Dir::None);
+}
+
+TEST_CASE("demonstrators: the lefty dodges to its left as seen facing the ball") {
+    // The same trial set as the sidestepper's: in compass terms it has no preference.
+    constexpr int kTrials = 2000;
+    int left = 0;
+    int compass = 0;
+    for (int i = 0; i < kTrials; ++i) {
+        const Dir ballDir = dodge::core::kDirs[static_cast<std::size_t>(i % 4)];
+        World w = incoming(ballDir);
+        dodge::control::Lefty l(static_cast<std::uint64_t>(i) * 7919u + 1u);
+        const Command c = l.decide(w, kPlayer);
+        const Dir leftSide = dodge::core::turnLeft(dodge::core::opposite(ballDir));
+        REQUIRE((c.move == leftSide || c.move == dodge::core::opposite(leftSide)));
+        left += c.move == leftSide ? 1 : 0;
+        compass += c.move == dodge::agent::metrics::preferredSide(ballDir) ? 1 : 0;
+    }
+    const double share = static_cast<double>(left) / kTrials;
+    const double compassShare = static_cast<double>(compass) / kTrials;
+    CAPTURE(share);
+    CAPTURE(compassShare);
+    // Binomial sd 0.008 at p = 0.85: +-0.05 is six of them. In compass terms 0.5 +- 0.05.
+    CHECK(share > 0.80);
+    CHECK(share < 0.90);
+    CHECK(compassShare > 0.45);
+    CHECK(compassShare < 0.55);
+    CHECK(dodge::control::Lefty(1).leftShare() == doctest::Approx(0.85));
+}
+
+TEST_CASE("demonstrators: each new style's defining property against the FSM") {
+    // 6000 ticks against the FSM, default arena (obstacles), seed 41.
+    const StyleStats lefty = styleOf("lefty");
+    const StyleStats sniper = styleOf("sniper");
+    const StyleStats brawler = styleOf("brawler");
+    const StyleStats wallrunner = styleOf("wallrunner");
+    const StyleStats fsm = styleOf("fsm");
+    report("lefty", lefty);
+    report("sniper", sniper);
+    report("brawler", brawler);
+    report("wallrunner", wallrunner);
+    report("fsm", fsm);
+    for (const StyleStats* s : {&lefty, &sniper, &brawler, &wallrunner}) {
+        CHECK(s->thrown > 50);    // they play: they throw
+        CHECK(s->badThrows == 0); // only the way they face
+        CHECK(s->intoPath == 0);  // never into an approaching ball's path
+    }
+    CHECK(lefty.dodges > 100);
+    CHECK(lefty.leftOfBall >= 0.75);
+    CHECK(lefty.leftOfBall <= 0.95);
+    CHECK(lefty.meanDistance > 5.0);
+    CHECK(lefty.meanDistance < 10.0);
+    // The FSM approaches whenever it is more than 9 cells away, as fast as anyone walks, so no
+    // style that stands most ticks keeps 14 cells from it (seen: 9.0 at 61% standing; fleeing
+    // every tick, 9.7 at 6%). Against an opponent that does not chase it keeps its range (below).
+    CHECK(sniper.meanDistance >= 8.5);
+    CHECK(sniper.meanDistance > lefty.meanDistance + 1);
+    CHECK(sniper.standShare >= 0.5);
+    CHECK(brawler.meanDistance <= 6.0);
+    CHECK(wallrunner.wallShare >= 0.7);
+    CHECK(wallrunner.wallShare > fsm.wallShare + 0.2);
+    // Distances kept: the brawler closest, the sniper furthest, the FSM unlike both.
+    CHECK(brawler.meanDistance + 2 < fsm.meanDistance);
+    CHECK(sniper.meanDistance > fsm.meanDistance + 1);
+    // The FSM dodges either side: no ball-relative preference like the lefty's.
+    CHECK(std::abs(fsm.leftOfBall - 0.5) < 0.1);
+}
+
+TEST_CASE("demonstrators: the new styles move unlike each other and unlike the FSM") {
+    // The imitation distance (JS of five-move distributions per situation) between any two.
+    const std::vector<std::string_view> names{"fsm", "lefty", "sniper", "brawler", "wallrunner"};
+    std::vector<StyleStats> stats;
+    for (const std::string_view n : names) {
+        stats.push_back(styleOf(n));
+    }
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        for (std::size_t j = i + 1; j < names.size(); ++j) {
+            const double d =
+                dodge::agent::metrics::imitationDistance(stats[i].moves, stats[j].moves);
+            CAPTURE(names[i]);
+            CAPTURE(names[j]);
+            CAPTURE(d);
+            CHECK(d > 0.05);
+        }
+    }
+    // A demonstrator against itself under another seed stays close (the metric separates
+    // styles, not seeds).
+    std::unique_ptr<Controller> again = dodge::control::makeDemonstrator("sniper", 99);
+    const StyleStats sniper2 = playAgainstFsm(*again, 99, kStyleTicks);
+    const double self = dodge::agent::metrics::imitationDistance(stats[2].moves, sniper2.moves);
+    CAPTURE(self);
+    CHECK(self < 0.05);
+}
+
+TEST_CASE("demonstrators: the brawler notices a ball on its line only after its delay") {
+    for (std::uint64_t seed = 0; seed < 50; ++seed) {
+        CAPTURE(seed);
+        // A ball 6 cells away flying at it is on its line from the first tick: with a delay of
+        // 3 it does not dodge for 3 ticks and dodges on the 4th; with delay 0 at once.
+        World w = incoming(Dir::E);
+        w.balls[0].pos.x -= 2; // 6 cells away
+        dodge::control::Brawler late(seed, 4, 3);
+        dodge::control::Brawler quick(seed, 4, 0);
+        const Command q = quick.decide(w, kPlayer);
+        CHECK((q.move == Dir::N || q.move == Dir::S));
+        // Unaware, it keeps walking to the opponent (west, toward the ball): no sidestep.
+        for (int k = 0; k < 3; ++k) {
+            const Dir m = late.decide(w, kPlayer).move;
+            CHECK(m != Dir::N);
+            CHECK(m != Dir::S);
+        }
+        const Command c = late.decide(w, kPlayer);
+        CHECK((c.move == Dir::N || c.move == Dir::S));
+    }
+}
+
+TEST_CASE("demonstrators: the new styles take their distance as a parameter") {
+    // Against a walker that wanders at random and never throws (the kiter's test): the sniper
+    // keeps its range when nobody chases it.
+    for (std::uint64_t seed : {1ull, 2ull, 3ull}) {
+        CAPTURE(seed);
+        dodge::control::Sniper nearSniper(seed, 8);
+        dodge::control::Sniper farSniper(seed, 14);
+        dodge::control::RandomController w1(seed + 100, false);
+        dodge::control::RandomController w2(seed + 100, false);
+        const DistanceStats n = distances(nearSniper, w1, seed, 8, 3);
+        const DistanceStats f = distances(farSniper, w2, seed, 14, 3);
+        CAPTURE(n.mean);
+        CAPTURE(f.mean);
+        CHECK(f.mean >= 12.0);
+        CHECK(n.mean + 3 < f.mean);
+    }
+    dodge::control::Brawler close(5, 3);
+    dodge::control::Brawler mid(5, 8);
+    const double c = playAgainstFsm(close, 5, 3000).meanDistance;
+    const double m = playAgainstFsm(mid, 5, 3000).meanDistance;
+    CAPTURE(c);
+    CAPTURE(m);
+    CHECK(c + 2 < m);
 }

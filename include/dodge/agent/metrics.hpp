@@ -74,6 +74,54 @@ double coverage(std::span<const int> ids, int total);
 /** Mean |distance - safe| over the samples; kUndefined when empty. */
 double meanAbsDeviation(std::span<const int> distances, double safe);
 
+/** Mean of the samples (e.g. Manhattan distances to the opponent); kUndefined when empty. */
+double mean(std::span<const int> values);
+
+/**
+ * Jitter: the share of moves that reverse the previous move. A move is a tick on which the
+ * character changed cell (its direction, N/E/S/W); standing ticks (Dir::None) are skipped, so a
+ * move is compared with the last actual move before it, and breakMatch() forgets that move (the
+ * first move of a match has nothing to reverse and is not eligible). A pure A-B-A-B walk has
+ * jitter 1; a walk that never turns straight back, 0.
+ */
+struct JitterCount {
+    std::int64_t moves = 0;     ///< moves that have a previous move in the match (eligible)
+    std::int64_t reversals = 0; ///< of those, the ones opposite to the previous move
+    core::Dir last = core::Dir::None;
+    void add(core::Dir move);
+    void breakMatch() { last = core::Dir::None; }
+    double share() const {
+        return ratio(static_cast<double>(reversals), static_cast<double>(moves));
+    }
+};
+/** Jitter of one stretch of per-tick moves (None = stood). */
+JitterCount jitter(std::span<const core::Dir> movesPerTick);
+
+// --- Engagement --------------------------------------------------------------------------------
+
+/** The throw range of the stalemate rule: the FSM's (FsmController::Params::throwRange). */
+inline constexpr int kLineRange = 12;
+/** Ticks without a throw that make one stalemate. */
+inline constexpr int kStalemateTicks = 200;
+
+/** A throwing line exists: the two characters share a row or column with a clear path between
+ *  them and are at most kLineRange cells apart (symmetric: either one could throw). */
+bool throwingLine(const core::World& world);
+
+/** What the engagement metrics need from one tick. */
+struct TickFlags {
+    bool thrown = false; ///< either side threw this tick
+    bool line = false;   ///< throwingLine() after the tick
+};
+
+/**
+ * Stalemates: cut the ticks into maximal stretches in which neither side threw; cut each stretch,
+ * from its start, into disjoint windows of `window` consecutive ticks (a stretch of length L has
+ * floor(L / window) of them; the remainder is not counted); a window is a stalemate when a
+ * throwing line existed on at least one of its ticks.
+ */
+std::int64_t stalemates(std::span<const TickFlags> ticks, int window = kStalemateTicks);
+
 // --- Imitation ---------------------------------------------------------------------------------
 
 /**
@@ -91,11 +139,13 @@ int situationOf(const core::World& world, int self);
 /** The flight direction of the opponent ball on self's line within kThreatWindow, or None. */
 core::Dir threatOnLine(const core::World& world, int self);
 
-/** Move counts (N, E, S, W; standing still is not a move) per situation. */
+/** Move counts per situation over five moves: N, E, S, W and standing still (index 4). */
 struct MoveCounts {
-    std::array<std::array<double, 4>, kSituations> n{};
+    static constexpr std::size_t kStand = 4;
+    std::array<std::array<double, 5>, kSituations> n{};
     void add(int situation, core::Dir move);
-    double total(int situation) const;
+    /** Count of the first `moves` entries (4: moves only, 5: standing included). */
+    double total(int situation, std::size_t moves = 5) const;
 };
 
 /** Jensen-Shannon divergence in bits (0 = identical, 1 = disjoint) of two count vectors, each
@@ -105,23 +155,42 @@ double jensenShannon(std::span<const double> p, std::span<const double> q);
 /**
  * Imitation distance: the JS divergence of a's and b's move distributions in each situation,
  * averaged with weight = the situation's mean frequency in a and b ((f_a + f_b) / 2), over the
- * situations both have moves in. kUndefined when there is no such situation.
+ * situations both have moves in. `moves` = 5 counts standing as a fifth move (the
+ * `imitation_jsd` column); 4 ignores standing ticks altogether (`imitation_jsd4`, the figure of
+ * earlier runs). kUndefined when there is no such situation.
  */
-double imitationDistance(const MoveCounts& a, const MoveCounts& b);
+double imitationDistance(const MoveCounts& a, const MoveCounts& b, std::size_t moves = 5);
 
 // --- Style ------------------------------------------------------------------------------------
 
-/** The sidestepper's preferred side: north for balls flying east or west, west for north/south. */
+/** The sidestepper's preferred side: north for balls flying east or west, west for north/south.
+ *  The compass frame (`side_compass`). */
 core::Dir preferredSide(core::Dir ballDir);
 
-/** Dodges = moves perpendicular to a ball on self's line; the share taken to the preferred side. */
+/**
+ * The left of the ball's flight as seen by its target facing the ball: the ball comes from
+ * opposite(ballDir), so this is turnLeft(opposite(ballDir)) (a ball flying east comes from the
+ * west; facing west, left is south). The ball-relative frame (`side_ball`); the lefty
+ * demonstrator dodges to this side. None for None.
+ */
+core::Dir leftOfBall(core::Dir ballDir);
+
+/**
+ * Dodges = moves perpendicular to a ball on self's line (commanded moves, the ball as seen before
+ * the tick); the share taken to the compass-preferred side (share(), `side_compass`, the old
+ * `style_share`) and to the left of the ball (shareBall(), `side_ball`).
+ */
 struct StyleCount {
     std::int64_t dodges = 0;
     std::int64_t preferred = 0;
+    std::int64_t ballLeft = 0;
     /** Count `move` made while a ball flying `ballDir` was on self's line (None: no ball). */
     void add(core::Dir ballDir, core::Dir move);
     double share() const {
         return ratio(static_cast<double>(preferred), static_cast<double>(dodges));
+    }
+    double shareBall() const {
+        return ratio(static_cast<double>(ballLeft), static_cast<double>(dodges));
     }
 };
 
@@ -130,6 +199,7 @@ struct StyleCount {
 /** One tick of one character, as the recorder saw it. */
 struct Sample {
     core::Vec2 pos;                     ///< cell after the tick
+    core::Vec2 before;                  ///< cell before the tick
     core::Dir move = core::Dir::None;   ///< commanded move
     int situation = 0;                  ///< situationOf before the tick
     core::Dir threat = core::Dir::None; ///< threatOnLine before the tick
@@ -140,6 +210,7 @@ struct Sample {
 struct Trajectory {
     std::array<std::vector<Sample>, 2> samples; ///< [side][tick]
     std::vector<core::BallEnd> ballEnds;
+    std::vector<TickFlags> flags;            ///< [tick] (empty: no stalemate count)
     std::array<std::int64_t, 2> thrown{};    ///< balls thrown by each side
     std::array<std::int64_t, 2> hitsTaken{}; ///< hits each side took
     std::int64_t ticks = 0;
@@ -159,10 +230,17 @@ struct Summary {
     double cellCoverage = kUndefined;
     double zoneCoverage = kUndefined;
     double twoZoneShare = kUndefined; ///< share of ticks in self's two most visited zones
-    double imitation = kUndefined;    ///< JS divergence of self's moves against the opponent's
+    double imitation = kUndefined;    ///< JS divergence of self's moves against the opponent's (5)
+    double imitation4 = kUndefined;   ///< the same over the four moves only
     StyleCount style;                 ///< self's dodges
     StyleCount opponentStyle;         ///< the opponent's dodges
     double distanceDeviation = kUndefined;
+    JitterCount jitter;                 ///< self's actual moves (cell changes)
+    double ballsAtPer1000 = kUndefined; ///< balls the opponent threw per 1000 ticks
+    double throwsPer1000 = kUndefined;  ///< balls self threw per 1000 ticks
+    std::int64_t stalemates = 0;        ///< of the whole trajectory (the same for both sides)
+    double meanDistance = kUndefined;   ///< mean Manhattan distance to the opponent after a tick
+    double standShare = kUndefined;     ///< share of ticks self commanded no move
 };
 
 /** Compute every metric for `self`. `freeCells` = the arena's free cells; `safeCells` the safe

@@ -80,6 +80,9 @@ struct RunResult {
     /** Share of the learned-move decisions the policy took (the rest fell back to the FSM);
      *  undefined where no learned move is decided per tick (random, fsm, mdp-fsm). */
     double policyShare = agent::metrics::kUndefined;
+    /** Mean Manhattan distance between the demonstrator and the FSM over the training ticks (the
+     *  distance the demonstrator keeps; the same for every condition of a unit). */
+    double trainDistance = agent::metrics::kUndefined;
     TrainingCost cost;
 };
 

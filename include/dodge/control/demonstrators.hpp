@@ -55,7 +55,109 @@ private:
     core::Rng rng_;
 };
 
-/** The demonstrator names: sidestepper, kiter, charger, random. */
+/**
+ * The throw rule a player has: a ball goes only the way the character faces after this tick's
+ * move (the move's direction when it moves, else its current facing), and only when the
+ * opponent is in line with a clear path within `range` cells of the cell the move lands on.
+ * Returns the throw direction or None (also None while the cooldown runs).
+ */
+core::Dir facingThrow(const core::World& world, int self, core::Dir move, int range);
+
+/**
+ * Side-biased relative to the ball: when a ball comes along its line it dodges to its own left
+ * as seen facing the ball (turnLeft(opposite(ballDir)), the frame of metrics::leftOfBall) with
+ * probability `leftShare`, else to its right. In compass terms that is no preference at all.
+ * Otherwise keeps about `range` cells (Manhattan) from the opponent, strafing sideways to it,
+ * and throws by the player's rule (facingThrow), turning to the opponent when in line. Never
+ * steps into an approaching ball's path.
+ */
+class Lefty final : public Controller {
+public:
+    explicit Lefty(std::uint64_t seed, int range = 7, double leftShare = 0.85)
+        : rng_(seed), range_(range), leftShare_(leftShare) {}
+    core::Command decide(const core::World& world, int self) override;
+    std::string_view name() const override { return "lefty"; }
+    double leftShare() const { return leftShare_; }
+
+private:
+    core::Rng rng_;
+    int range_;
+    double leftShare_;
+    bool strafeLeft_ = true;
+};
+
+/**
+ * Keeps far away (about `range` cells Manhattan) and stands still most ticks: it steps only to
+ * restore its distance, to get a line on the opponent, to turn to it for a throw, or to dodge
+ * (either side). Throws from any range along a clear line, by the player's facing rule.
+ */
+class Sniper final : public Controller {
+public:
+    explicit Sniper(std::uint64_t seed, int range = 14) : rng_(seed), range_(range) {}
+    core::Command decide(const core::World& world, int self) override;
+    std::string_view name() const override { return "sniper"; }
+
+private:
+    core::Rng rng_;
+    int range_;
+};
+
+/**
+ * Closes to about `range` cells and circles the opponent there counter-clockwise; throws at every
+ * chance (turning to the opponent when in line). Reacts late: it notices a ball coming along its
+ * line only after the ball has been there `reactionDelay` ticks, and until then neither dodges it
+ * nor moves out of its path (it still never steps into a ball's path on purpose).
+ */
+class Brawler final : public Controller {
+public:
+    explicit Brawler(std::uint64_t seed, int range = 4, int reactionDelay = 3)
+        : rng_(seed), range_(range), delay_(reactionDelay) {}
+    core::Command decide(const core::World& world, int self) override;
+    std::string_view name() const override { return "brawler"; }
+    void reset() override {
+        seenBall_ = -1;
+        seenTicks_ = 0;
+    }
+
+private:
+    core::Rng rng_;
+    int range_;
+    int delay_;
+    int seenBall_ = -1; ///< id of the ball on its line it is watching
+    int seenTicks_ = 0; ///< ticks that ball has been on its line
+};
+
+/**
+ * Runs along the walls and obstacle edges (a wall follower, wall on its right hand at first),
+ * keeping about `range` cells from the opponent: when the opponent blocks its way (its next step
+ * along the wall brings it inside range - 3 cells, or onto the opponent) it turns round and
+ * follows the wall the other way. Dodges to the side that keeps it by a wall when it can; throws
+ * by the player's facing rule, sometimes stepping off the wall to face the opponent.
+ */
+class Wallrunner final : public Controller {
+public:
+    explicit Wallrunner(std::uint64_t seed, int range = 10) : rng_(seed), range_(range) {}
+    core::Command decide(const core::World& world, int self) override;
+    std::string_view name() const override { return "wallrunner"; }
+    void reset() override {
+        heading_ = core::Dir::N;
+        rightHand_ = true;
+        sinceReverse_ = 0;
+    }
+
+private:
+    core::Rng rng_;
+    int range_;
+    core::Dir heading_ = core::Dir::N;
+    bool rightHand_ = true; ///< the wall is on its right (else on its left)
+    int sinceReverse_ = 0;
+};
+
+/** True when a 4-neighbour of `p` is a wall or an obstacle (not free). */
+bool besideWall(const core::Arena& arena, core::Vec2 p);
+
+/** The demonstrator names: sidestepper, kiter, charger, random, lefty, sniper, brawler,
+ *  wallrunner. */
 std::vector<std::string_view> demonstratorNames();
 /** A demonstrator by name, or nullptr for an unknown name. */
 std::unique_ptr<Controller> makeDemonstrator(std::string_view name, std::uint64_t seed);
