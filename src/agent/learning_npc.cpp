@@ -175,7 +175,8 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
     if (m != Mode::Fsm && config_->mistakes > 0 && rng_.chance(config_->mistakes)) {
         move = core::kDirs[static_cast<std::size_t>(rng_.below(4))];
     }
-    return {move, fsm_.throwFor(world, self, move)};
+    // Fair throwing: only the way it faces, after the difficulty's reaction delay (issue 12).
+    return {move, fsm_.throwFor(world, self, move, config_->reactionTicks())};
 }
 
 } // namespace dodge::agent

@@ -123,8 +123,9 @@ int runCli(int argc, char** argv) {
             ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
     app.add_option("--player",
                    h.player,
-                   "Headless: a bot plays the player: sidestepper, kiter, charger, random")
-        ->check(CLI::IsMember({"sidestepper", "kiter", "charger", "random"}));
+                   "Headless: a bot plays the player: sidestepper, kiter, charger, random, "
+                   "keyboard (a human's reaction time and facing rule)")
+        ->check(CLI::IsMember({"sidestepper", "kiter", "charger", "random", "keyboard"}));
     app.add_option("--record", h.record, "Write this session's commands as a replayable script");
     app.add_option("--color", color, "Colours: auto (honours NO_COLOR), always, never")
         ->check(CLI::IsMember({"auto", "always", "never"}))

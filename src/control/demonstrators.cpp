@@ -1,6 +1,7 @@
 // Scripted demonstrator styles: sidestepper, kiter, charger.
 #include "dodge/control/demonstrators.hpp"
 
+#include "dodge/control/keyboard_model.hpp"
 #include "dodge/control/navigate.hpp"
 #include "dodge/control/simple_controllers.hpp"
 #include "dodge/core/query.hpp"
@@ -136,7 +137,7 @@ core::Command Charger::decide(const core::World& w, int self) {
 }
 
 std::vector<std::string_view> demonstratorNames() {
-    return {"sidestepper", "kiter", "charger", "random"};
+    return {"sidestepper", "kiter", "charger", "random", "keyboard"};
 }
 
 std::unique_ptr<Controller> makeDemonstrator(std::string_view name, std::uint64_t seed) {
@@ -151,6 +152,9 @@ std::unique_ptr<Controller> makeDemonstrator(std::string_view name, std::uint64_
     }
     if (name == "random") {
         return std::make_unique<RandomController>(seed);
+    }
+    if (name == "keyboard") { // the fair-throwing yardstick (issue 12)
+        return std::make_unique<KeyboardModel>(seed);
     }
     return nullptr;
 }

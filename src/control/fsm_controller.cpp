@@ -2,6 +2,7 @@
 #include "dodge/control/fsm_controller.hpp"
 
 #include "dodge/control/navigate.hpp"
+#include "dodge/control/script.hpp"
 #include "dodge/core/query.hpp"
 
 namespace dodge::control {
@@ -25,6 +26,8 @@ const char* stateName(FsmController::State s) {
         return "dodge";
     case FsmController::State::Goal:
         return "goal";
+    case FsmController::State::Aim:
+        return "aim";
     }
     return "?";
 }
@@ -35,6 +38,7 @@ FsmController::FsmController(std::uint64_t seed, Params params) : rng_(seed), pa
 void FsmController::reset() {
     enter(State::Wander, "new match");
     wanderDir_ = Dir::None;
+    chanceTicks_ = 0;
 }
 
 void FsmController::enter(State s, const char* why) {
@@ -94,6 +98,15 @@ Dir FsmController::chooseMove(const core::World& w, int self) {
             enter(State::Wander, "opponent at a good distance");
             move = wanderMove(w, self);
         }
+        // A throw is due this tick (the chance in sight long enough): face the opponent, as the
+        // player must: stand when already facing them, else step towards them (the only turn
+        // that keeps the line).
+        const Dir aim = aimFrom(w, self, me.pos, params_.throwRange);
+        const int reaction = lastReaction_ >= 0 ? lastReaction_ : params_.reactionTicks;
+        if (aim != Dir::None && me.cooldown == 0 && chanceTicks_ + 1 > reaction) {
+            enter(State::Aim, "opponent in line: facing them to throw");
+            move = me.facing == aim ? Dir::None : aim;
+        }
     }
     if (params_.mistakeRate > 0 && rng_.chance(params_.mistakeRate)) {
         move = core::kDirs[static_cast<std::size_t>(rng_.below(4))];
@@ -121,14 +134,24 @@ core::Command FsmController::decide(const core::World& w, int self) {
 }
 
 Dir FsmController::throwFor(const core::World& w, int self, Dir move) {
+    return throwFor(w, self, move, params_.reactionTicks);
+}
+
+Dir FsmController::throwFor(const core::World& w, int self, Dir move, int reaction) {
     const auto& me = w.chars[static_cast<std::size_t>(self)];
-    if (me.cooldown > 0) {
+    lastReaction_ = reaction;
+    // Seeing a chance: the opponent in line from where self stands, whichever way it faces.
+    const bool inSight = aimFrom(w, self, me.pos, params_.throwRange) != Dir::None;
+    chanceTicks_ = inSight ? chanceTicks_ + 1 : 0;
+    if (me.cooldown > 0 || chanceTicks_ <= reaction) {
         return Dir::None;
     }
-    // The ball starts from where this tick's move lands.
+    // The keyboard's rule: the throw goes where self faces after this tick's move; the ball
+    // starts from where the move lands.
+    const Dir facing = control::ScriptCommand{move, Dir::None, true}.resolve(me.facing).throwDir;
     const core::Vec2 from = core::canMove(w, self, move) ? core::stepFrom(me.pos, move) : me.pos;
     const Dir aim = aimFrom(w, self, from, params_.throwRange);
-    if (aim != Dir::None && rng_.chance(params_.throwProbability)) {
+    if (aim != Dir::None && aim == facing && rng_.chance(params_.throwProbability)) {
         return aim;
     }
     return Dir::None;

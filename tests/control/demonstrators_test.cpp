@@ -250,7 +250,8 @@ TEST_CASE("demonstrators: the charger closes in and hits an idle opponent") {
 
 TEST_CASE("demonstrators: all are Controllers made by name, deterministic, and play legal moves") {
     const std::vector<std::string_view> names = dodge::control::demonstratorNames();
-    CHECK(names == std::vector<std::string_view>{"sidestepper", "kiter", "charger", "random"});
+    CHECK(names ==
+          std::vector<std::string_view>{"sidestepper", "kiter", "charger", "random", "keyboard"});
     CHECK(dodge::control::makeDemonstrator("nobody", 1) == nullptr);
     for (const std::string_view name : names) {
         CAPTURE(name);

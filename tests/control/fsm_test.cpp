@@ -358,27 +358,103 @@ TEST_CASE("fsm: over a game against an idle player it closes in and keeps some d
     CHECK(w.chars[kNpc].score > 0);
 }
 
-TEST_CASE("fsm: throws when in line with the cooldown ready, not otherwise") {
-    // A one-row corridor: every move keeps the NPC in line with the player.
+/** Calls throwFor on an unchanged world until it throws; the tick (1-based) it threw, or 0. */
+int ticksToThrow(FsmController& fsm, const World& w, Dir move, Dir* thrown, int maxTicks = 20) {
+    for (int t = 1; t <= maxTicks; ++t) {
+        const Dir d = fsm.throwFor(w, kNpc, move);
+        if (d != Dir::None) {
+            *thrown = d;
+            return t;
+        }
+    }
+    return 0;
+}
+
+TEST_CASE(
+    "fsm: fair throwing: in line, facing that way, after the reaction delay, cooldown ready") {
+    // A one-row corridor: every move keeps the NPC in line with the player. The NPC starts
+    // facing W (towards the player).
     for (std::uint64_t seed = 0; seed < 50; ++seed) {
         CAPTURE(seed);
         World w = worldFromAscii({"@......N......."}, {});
+        REQUIRE(w.chars[kNpc].facing == Dir::W);
         FsmController fsm(seed, noMistakes());
-        const Command c = fsm.decide(w, kNpc);
-        INFO(render(w));
-        CHECK(c.throwDir == Dir::W);
-        w.chars[kNpc].cooldown = 3;
+        REQUIRE(fsm.params().reactionTicks == 3);
+        Dir d = Dir::None;
+        // Seen on tick 1, taken 3 ticks later (300 ms at 10 tps): not on sight, as it used to.
+        CHECK(ticksToThrow(fsm, w, Dir::None, &d) == 4);
+        CHECK(d == Dir::W);
+        // A zero reaction throws at once.
+        FsmController quick(seed, [] {
+            auto p = noMistakes();
+            p.reactionTicks = 0;
+            return p;
+        }());
+        CHECK(quick.throwFor(w, kNpc, Dir::None) == Dir::W);
+        // Facing away, standing: no throw however long it waits (its arrow is not decoration).
+        World away = w;
+        away.chars[kNpc].facing = Dir::E;
+        FsmController back(seed, noMistakes());
+        CHECK(ticksToThrow(back, away, Dir::None, &d) == 0);
+        // Turning costs what it costs the player: a step that way, then the throw goes with it.
+        CHECK(back.throwFor(away, kNpc, Dir::W) == Dir::W);
+        // Moving away from the player while facing it does not throw backwards either.
+        FsmController leaving(seed, noMistakes());
+        CHECK(ticksToThrow(leaving, w, Dir::E, &d) == 0);
+        // Cooldown: none while it runs.
+        w.chars[kNpc].cooldown = 30;
         FsmController cooling(seed, noMistakes());
-        CHECK(cooling.decide(w, kNpc).throwDir == Dir::None);
-        CHECK(cooling.throwFor(w, kNpc, Dir::None) == Dir::None);
+        CHECK(ticksToThrow(cooling, w, Dir::None, &d) == 0);
         // Out of throwRange (12): 14 cells, still 13 after a step west.
         World far = worldFromAscii({"@.............N."}, {});
         FsmController f(seed, noMistakes());
-        CHECK(f.decide(far, kNpc).throwDir == Dir::None);
-        // Vertically too.
+        CHECK(ticksToThrow(f, far, Dir::W, &d) == 0);
+        // Vertically: facing W, the player north: only once it faces (moves) north.
         World col = worldFromAscii({"@", ".", ".", ".", "N", "."}, {});
         FsmController v(seed, noMistakes());
-        CHECK(v.throwFor(col, kNpc, Dir::None) == Dir::N);
+        CHECK(ticksToThrow(v, col, Dir::None, &d) == 0);
+        CHECK(v.throwFor(col, kNpc, Dir::N) == Dir::N);
+    }
+}
+
+TEST_CASE("fsm: a chance lost restarts the reaction delay") {
+    World w = worldFromAscii({"@......N......."}, {});
+    World off = worldFromAscii({"@..............", ".......N......."}, {});
+    FsmController fsm(1, noMistakes());
+    CHECK(fsm.throwFor(w, kNpc, Dir::None) == Dir::None);
+    CHECK(fsm.throwFor(w, kNpc, Dir::None) == Dir::None);
+    CHECK(fsm.chanceTicks() == 2);
+    CHECK(fsm.throwFor(off, kNpc, Dir::None) == Dir::None);
+    CHECK(fsm.chanceTicks() == 0);
+    Dir d = Dir::None;
+    CHECK(ticksToThrow(fsm, w, Dir::None, &d) == 4);
+}
+
+TEST_CASE("fsm: when a throw is due it turns to face the opponent, then throws that way") {
+    for (std::uint64_t seed = 0; seed < 50; ++seed) {
+        CAPTURE(seed);
+        // The player 6 cells west (a good distance: wander), the NPC facing E.
+        World w = worldFromAscii({"...............", "..@.....N......", "..............."}, {});
+        w.chars[kNpc].facing = Dir::E;
+        FsmController fsm(seed, noMistakes());
+        for (int t = 0; t < 3; ++t) {
+            // Keep the world still: only the controller's counters move on.
+            (void)fsm.decide(w, kNpc);
+        }
+        const Command c = fsm.decide(w, kNpc);
+        CHECK(fsm.state() == FsmController::State::Aim);
+        CHECK(c.move == Dir::W);
+        CHECK(c.throwDir == Dir::W);
+        // Already facing them: it stands and throws.
+        World facing = w;
+        facing.chars[kNpc].facing = Dir::W;
+        FsmController g(seed, noMistakes());
+        for (int t = 0; t < 3; ++t) {
+            (void)g.decide(facing, kNpc);
+        }
+        const Command s = g.decide(facing, kNpc);
+        CHECK(s.move == Dir::None);
+        CHECK(s.throwDir == Dir::W);
     }
 }
 
@@ -396,8 +472,8 @@ TEST_CASE("fsm: does not throw through an obstacle") {
             {});
         FsmController fsm(seed, noMistakes());
         INFO(render(blocked));
-        CHECK(fsm.decide(blocked, kNpc).throwDir == Dir::None);
-        CHECK(fsm.throwFor(blocked, kNpc, Dir::None) == Dir::None);
+        Dir d = Dir::None;
+        CHECK(ticksToThrow(fsm, blocked, Dir::None, &d) == 0);
         // Control: the same board without the obstacle is a throw.
         const World open = worldFromAscii(
             {
@@ -409,7 +485,8 @@ TEST_CASE("fsm: does not throw through an obstacle") {
             },
             {});
         FsmController g(seed, noMistakes());
-        CHECK(g.throwFor(open, kNpc, Dir::None) == Dir::W);
+        CHECK(ticksToThrow(g, open, Dir::None, &d) == 4);
+        CHECK(d == Dir::W);
     }
 }
 

@@ -4,6 +4,7 @@
 #include "dodge/agent/state_encoder.hpp"
 #include "dodge/control/fsm_controller.hpp"
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -50,6 +51,12 @@ struct AgentConfig {
     double mistakes = 0.0;  ///< share of learned-mode moves replaced by random ones (difficulty)
     RewardWeights rewards;
     control::FsmController::Params fsm;
+    /** Fair throwing (issue 12): ticks between seeing a throw chance and taking it, set by the
+     *  difficulty with the mistake share: the FSM's reaction (fsm.reactionTicks) plus one tick
+     *  per 10% of `mistakes`, so + / - change both. */
+    int reactionTicks() const {
+        return fsm.reactionTicks + static_cast<int>(std::lround(mistakes * 10.0));
+    }
     /** The zone level's record rule in effect. */
     RecordRule zoneRecordRule() const {
         return zoneRecord.value_or(state == StateKind::Paper ? RecordRule::Change

@@ -19,16 +19,24 @@ namespace dodge::control {
  *   --(opponent closer than nearDistance)------------------------------> Retreat
  *   --(otherwise)-------------------------------------------------------> Wander
  *
+ *   --(not dodging, the opponent in line within throwRange, the cooldown over and the reaction
+ *      delay spent)---------------------------------------------------> Aim (face them, throw)
+ *
  * Dodge steps perpendicular to the ball (a random safe side); every move, in every state, is
  * refused if it lands in the path of an approaching ball (without that rule a simulated FSM was hit
- * more often than a random walker). Throwing is independent of the state: throw when in line with
- * a clear path within throwRange and the cooldown allows. `mistakeRate` replaces the chosen move by
- * a uniformly random one (the deliberate mistakes that make it beatable). Every switch records a
- * reason, for the debug pane.
+ * more often than a random walker). `mistakeRate` replaces the chosen move by a uniformly random
+ * one (the deliberate mistakes that make it beatable). Every switch records a reason.
+ *
+ * Throwing follows the player's rules (issue 12, "fair throwing"): a throw goes only the way the
+ * NPC faces after this tick's move (the move when moving, else its facing: ScriptCommand::resolve's
+ * rule for the keyboard), so turning costs it a step that way, as it costs the player; and a chance
+ * (the opponent in line with a clear path within throwRange) must have been in sight for more than
+ * `reactionTicks` consecutive ticks before it is taken: the human's reaction time. The rule lives
+ * here, in the controller, not in the engine, so scripts and recordings keep their meaning.
  */
 class FsmController final : public Controller {
 public:
-    enum class State { Wander, Approach, Retreat, Dodge, Goal };
+    enum class State { Wander, Approach, Retreat, Dodge, Goal, Aim };
 
     struct Params {
         int threatWindow = 8; ///< cells ahead of a ball at which it is dodged
@@ -38,6 +46,9 @@ public:
         double mistakeRate = 0.2;
         double throwProbability = 1.0; ///< chance to take an available throw
         int wanderPersistence = 4;     ///< ticks a wander direction is kept (on average)
+        /** Ticks between first seeing a throw chance and taking it (3 = 300 ms at 10 tps, a
+         *  human's reaction; the learning NPC adds its difficulty, see AgentConfig). */
+        int reactionTicks = 3;
         friend bool operator==(const Params&, const Params&) = default;
     };
 
@@ -55,8 +66,17 @@ public:
     /** The move this FSM would make without throwing (used by hybrid modes). */
     core::Dir chooseMove(const core::World& world, int self);
 
-    /** The FSM's throwing rule for a tick in which self makes `move` (None = no throw). */
+    /**
+     * The FSM's throwing rule for a tick in which self makes `move` (None = no throw): the
+     * direction it faces after the move, if the opponent is in line that way and the chance has
+     * been in sight for more than `reaction` ticks (params().reactionTicks in the first form).
+     * Call it once per tick: it counts the ticks a chance has been in sight.
+     */
     core::Dir throwFor(const core::World& world, int self, core::Dir move);
+    core::Dir throwFor(const core::World& world, int self, core::Dir move, int reaction);
+
+    /** Consecutive ticks (up to the last throwFor) in which a throw chance was in sight. */
+    int chanceTicks() const { return chanceTicks_; }
 
     State state() const { return state_; }
     const char* reason() const { return reason_; }
@@ -74,6 +94,8 @@ private:
     const char* reason_ = "start";
     core::Dir wanderDir_ = core::Dir::None;
     std::optional<core::Vec2> goal_;
+    int chanceTicks_ = 0;   ///< see chanceTicks()
+    int lastReaction_ = -1; ///< the reaction throwFor last used (-1: params_.reactionTicks)
 };
 
 const char* stateName(FsmController::State s);

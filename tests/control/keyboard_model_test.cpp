@@ -1,0 +1,147 @@
+// The keyboard-model bot (a human's reaction and the space bar's facing rule), and fairness: it
+// wins about half of its first matches against the game's default NPC.
+#include "dodge/agent/learning_npc.hpp"
+#include "dodge/app/options.hpp"
+#include "dodge/control/demonstrators.hpp"
+#include "dodge/control/keyboard_model.hpp"
+#include "dodge/core/world.hpp"
+#include "support/board.hpp"
+
+#include <doctest/doctest.h>
+#include <memory>
+
+namespace {
+
+using dodge::control::KeyboardModel;
+using dodge::core::Command;
+using dodge::core::Dir;
+using dodge::core::kNpc;
+using dodge::core::kPlayer;
+using dodge::core::World;
+using dodge::test::worldFromAscii;
+
+KeyboardModel::Params steady() {
+    KeyboardModel::Params p;
+    p.slipRate = 0.0;
+    return p;
+}
+
+} // namespace
+
+TEST_CASE("keyboard model: throws only the way it faces, 3 ticks after the chance appears") {
+    for (std::uint64_t seed = 0; seed < 30; ++seed) {
+        CAPTURE(seed);
+        // The player 6 cells west of the NPC, facing E (its start facing): away from it.
+        World w = worldFromAscii({"...............", "..N.....@......", "..............."}, {});
+        REQUIRE(w.chars[kPlayer].facing == Dir::E);
+        w.chars[kPlayer].facing = Dir::W;
+        KeyboardModel bot(seed, steady());
+        for (int t = 0; t < 3; ++t) {
+            CHECK(bot.decide(w, kPlayer).throwDir == Dir::None); // still reacting
+        }
+        const Command c = bot.decide(w, kPlayer);
+        CHECK(c.throwDir == Dir::W);
+        CHECK(c.move == Dir::None); // already facing: it just presses space
+        // Facing away, it must turn first: the throw goes with a step that way.
+        World away = w;
+        away.chars[kPlayer].facing = Dir::E;
+        KeyboardModel turner(seed, steady());
+        for (int t = 0; t < 3; ++t) {
+            (void)turner.decide(away, kPlayer);
+        }
+        const Command turn = turner.decide(away, kPlayer);
+        CHECK(turn.move == Dir::W);
+        CHECK(turn.throwDir == Dir::W);
+    }
+}
+
+TEST_CASE("keyboard model: made by name; over many ticks every throw goes the way it faces") {
+    auto bot = dodge::control::makeDemonstrator("keyboard", 7);
+    REQUIRE(bot != nullptr);
+    CHECK(bot->name() == "keyboard");
+    dodge::app::GameOptions o;
+    World w = dodge::core::makeWorld(o.game);
+    dodge::agent::LearningNpc npc(o.agent, w.arena, 7);
+    int throws = 0;
+    for (int t = 0; t < 3000; ++t) {
+        if (w.matchOver) {
+            dodge::core::startNextMatch(w);
+            bot->reset();
+            npc.reset();
+        }
+        const Dir before = w.chars[kPlayer].facing;
+        const std::array<Command, 2> cmds{bot->decide(w, kPlayer), npc.decide(w, kNpc)};
+        for (int side = 0; side < 2; ++side) {
+            const Dir facing = side == kPlayer ? before : w.chars[kNpc].facing;
+            const Command& c = cmds[static_cast<std::size_t>(side)];
+            if (c.throwDir != Dir::None) {
+                // Both sides under one rule: the move's direction, or the facing when standing.
+                CHECK(c.throwDir == (c.move != Dir::None ? c.move : facing));
+                throws += 1;
+            }
+        }
+        (void)dodge::core::step(w, cmds);
+    }
+    CHECK(throws > 50);
+}
+
+TEST_CASE("keyboard model: wins 35-65% of first matches against the default NPC (fair throwing)") {
+    // One match per seed, as `dodgeball --headless --player keyboard --seed S` plays it: the
+    // default settings, FSM training for trainTicks, then the learned policy.
+    constexpr int kMatches = 100;
+    int won = 0;
+    int lost = 0;
+    for (int s = 1; s <= kMatches; ++s) {
+        dodge::app::GameOptions o;
+        o.game.seed = static_cast<std::uint64_t>(s);
+        World w = dodge::core::makeWorld(o.game);
+        auto player = dodge::control::makeDemonstrator("keyboard",
+                                                       dodge::core::deriveSeed(o.game.seed, 0xbe));
+        dodge::agent::LearningNpc npc(o.agent, w.arena, o.game.seed);
+        npc.setMode(o.mode);
+        while (!w.matchOver) {
+            const std::array<Command, 2> cmds{player->decide(w, kPlayer), npc.decide(w, kNpc)};
+            npc.beginTick(w);
+            const auto ev = dodge::core::step(w, cmds);
+            npc.endTick(w, cmds, ev);
+            if (!npc.hasPolicy() && npc.ticksObserved() >= o.trainTicks) {
+                npc.computePolicy(w.tick);
+            }
+        }
+        won += w.winner == kPlayer ? 1 : 0;
+        lost += w.winner == kNpc ? 1 : 0;
+    }
+    const double share = static_cast<double>(won) / kMatches;
+    MESSAGE("keyboard model won ", won, " lost ", lost, " of ", kMatches, " (", share, ")");
+    CHECK(share >= 0.35);
+    CHECK(share <= 0.65);
+}
+
+TEST_CASE("fair throwing: the learning NPC's reaction delay grows with its difficulty (mistakes)") {
+    for (const double mistakes : {0.0, 0.2, 0.5}) {
+        CAPTURE(mistakes);
+        dodge::agent::AgentConfig config;
+        config.mistakes = mistakes;
+        const int reaction = config.reactionTicks();
+        CHECK(reaction == 3 + static_cast<int>(mistakes * 10 + 0.5));
+        // A corridor, the world held still: the NPC (training, FSM) throws on the first tick after
+        // its reaction delay, towards the player it faces.
+        const World w = worldFromAscii({"...............",
+                                        "...............",
+                                        "@......N.......",
+                                        "...............",
+                                        "..............."},
+                                       {});
+        config.zones = 2;
+        dodge::agent::LearningNpc npc(config, w.arena, 3);
+        int first = 0;
+        for (int t = 1; t <= 20 && first == 0; ++t) {
+            const Command c = npc.decide(w, kNpc);
+            if (c.throwDir != Dir::None) {
+                CHECK(c.throwDir == Dir::W);
+                first = t;
+            }
+        }
+        CHECK(first == reaction + 1);
+    }
+}
