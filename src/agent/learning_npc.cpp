@@ -250,7 +250,8 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
     if (move != Dir::None) {
         lastMove_ = move;
     }
-    return {move, fsm_.throwFor(world, self, move)};
+    // Fair throwing: only the way it faces, after the difficulty's reaction delay (issue 12).
+    return {move, fsm_.throwFor(world, self, move, config_->reactionTicks())};
 }
 
 } // namespace dodge::agent

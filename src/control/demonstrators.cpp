@@ -1,6 +1,7 @@
 // Scripted demonstrator styles: sidestepper, kiter, charger, lefty, sniper, brawler, wallrunner.
 #include "dodge/control/demonstrators.hpp"
 
+#include "dodge/control/keyboard_model.hpp"
 #include "dodge/control/navigate.hpp"
 #include "dodge/control/simple_controllers.hpp"
 #include "dodge/core/query.hpp"
@@ -405,8 +406,15 @@ core::Command Wallrunner::decide(const core::World& w, int self) {
 }
 
 std::vector<std::string_view> demonstratorNames() {
-    return {
-        "sidestepper", "kiter", "charger", "random", "lefty", "sniper", "brawler", "wallrunner"};
+    return {"sidestepper",
+            "kiter",
+            "charger",
+            "random",
+            "lefty",
+            "sniper",
+            "brawler",
+            "wallrunner",
+            "keyboard"};
 }
 
 std::unique_ptr<Controller> makeDemonstrator(std::string_view name, std::uint64_t seed) {
@@ -433,6 +441,9 @@ std::unique_ptr<Controller> makeDemonstrator(std::string_view name, std::uint64_
     }
     if (name == "random") {
         return std::make_unique<RandomController>(seed);
+    }
+    if (name == "keyboard") { // the fair-throwing yardstick (issue 12)
+        return std::make_unique<KeyboardModel>(seed);
     }
     return nullptr;
 }

@@ -258,7 +258,8 @@ TEST_CASE("demonstrators: all are Controllers made by name, deterministic, and p
                                                  "lefty",
                                                  "sniper",
                                                  "brawler",
-                                                 "wallrunner"});
+                                                 "wallrunner",
+                                                 "keyboard"});
     CHECK(dodge::control::makeDemonstrator("nobody", 1) == nullptr);
     for (const std::string_view name : names) {
         CAPTURE(name);
