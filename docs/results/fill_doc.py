@@ -13,6 +13,9 @@ here = os.path.dirname(os.path.abspath(__file__))
 doc = os.path.join(here, "..", "EXPERIMENTS.md")
 out = subprocess.run([sys.executable, os.path.join(here, "make_tables.py")], check=True,
                      capture_output=True, text=True).stdout
+out = out.rstrip("\n") + "\n\n" + subprocess.run(
+    [sys.executable, os.path.join(here, "targets.py")], check=True, capture_output=True,
+    text=True).stdout
 tables = {}
 for block in out.strip().split("\n\n"):
     first, _, body = block.partition("\n")

@@ -15,6 +15,14 @@ ablation() { # name, flags...
     rm -f "$out/ablations/$name"/{results.csv,timings.csv,plot.svg}
     echo "ablation $name: $*"
 }
+# Like ablation, keeping the per-seed results.csv (targets.py pairs runs by seed).
+paired_run() { # name, flags...
+    local name=$1
+    shift
+    "$bin" experiment -q -o "$out/ablations/$name" "$@" >/dev/null
+    rm -f "$out/ablations/$name"/{timings.csv,plot.svg}
+    echo "paired run $name: $*"
+}
 learned=(--conditions mdp,mdp-fsm,hybrid)
 for l in 0 0.5 2; do
     ablation "imitation-$l" --demonstrator sidestepper --conditions mdp,hybrid --imitation "$l"
@@ -39,4 +47,18 @@ ablation paper-pure --state paper --conditions mdp,hybrid,mdp-fsm --no-fallback 
 ablation paper-pure-tick --state paper --conditions mdp,hybrid,mdp-fsm --no-fallback --alpha 1 \
     --record-rule tick
 ablation ego-tick-alpha1 --state ego "${learned[@]}" --record-rule tick --alpha 1
-ablation fsm-no-mistakes --conditions fsm,mdp,hybrid --fsm-mistakes 0
+paired_run fsm-no-mistakes --state ego --conditions fsm,mdp,hybrid --fsm-mistakes 0
+for t in 600 1800 6000 20000; do
+    paired_run "curve-$t" --state ego --conditions fsm,mdp --train-ticks "$t"
+done
+# The movement design's parts, one at a time (docs/EXPERIMENTS.md, "Learning movement").
+ablation moves-greedy --state ego --conditions mdp,hybrid --record-rule tick --policy greedy
+ablation options-greedy --state ego --conditions mdp,hybrid --policy greedy
+ablation moves-soft --state ego --conditions mdp,hybrid --record-rule tick
+for v in 0.02 0.5; do
+    ablation "value-loss-$v" --state ego --conditions mdp --value-loss "$v"
+done
+for b in 0 2; do
+    ablation "beta-$b" --state ego --conditions mdp --imitation "$b"
+done
+python3 "$out/targets.py" "$out" >"$out/targets.md"

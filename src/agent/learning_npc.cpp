@@ -212,7 +212,15 @@ Dir LearningNpc::learnedMove(const core::World& world, int self) {
         ++policyMoves_;
         return core::dirFromIndex(a);
     }
-    return config_->zoneOptions() ? optionMove(world, self) : zoneGoalMove(world, self);
+    if (config_->zoneOptions()) {
+        // Turn to throw as the player must (and as the FSM does): the throwing rule is shared,
+        // not learned, so the learned NPC keeps attacking instead of drifting past its chances.
+        if (const std::optional<Dir> turn = fsm_.aimMove(world, self)) {
+            return *turn;
+        }
+        return optionMove(world, self);
+    }
+    return zoneGoalMove(world, self);
 }
 
 core::Command LearningNpc::decide(const core::World& world, int self) {

@@ -311,7 +311,8 @@ learning::StateActionMatrix backedOff(const learning::StateActionMatrix& counts,
 learning::ActingSpec actingSpec(const learning::Experience& experience,
                                 const learning::StateActionMatrix& humanActions,
                                 const AgentConfig& config,
-                                const LevelShape& shape) {
+                                const LevelShape& shape,
+                                const learning::OptionStats* options) {
     const auto S = static_cast<Eigen::Index>(shape.states);
     const auto A = static_cast<Eigen::Index>(shape.actions);
     learning::StateActionMatrix own(S, A);
@@ -331,7 +332,25 @@ learning::ActingSpec actingSpec(const learning::Experience& experience,
     spec.prior = learning::StateActionMatrix::Zero(S, A);
     spec.follow = learning::StateActionMatrix::Zero(S, A);
     spec.decide.assign(static_cast<std::size_t>(S), 0);
-    spec.valueLoss = config.policyKind() == PolicyKind::Soft ? config.valueLoss : 0.0;
+    // The budget is per tick of play: a one-tick level spends it per decision, the option
+    // level per option, i.e. times the options' mean duration (ticks).
+    double ticksPerDecision = 1.0;
+    if (options != nullptr) {
+        double n = 0;
+        double k = 0;
+        for (std::size_t st = 0; st < options->stateCount(); ++st) {
+            for (std::size_t o = 0; o < options->optionCount(); ++o) {
+                for (std::size_t d = 1; d <= options->maxTicks(); ++d) {
+                    const double e = options->executions(st, o, d);
+                    n += e;
+                    k += e * static_cast<double>(d);
+                }
+            }
+        }
+        ticksPerDecision = n > 0 ? k / n : 0.5 * static_cast<double>(options->maxTicks());
+    }
+    spec.valueLoss =
+        config.policyKind() == PolicyKind::Soft ? config.valueLoss * ticksPerDecision : 0.0;
     for (Eigen::Index s = 0; s < S; ++s) {
         const auto su = static_cast<std::size_t>(s);
         const std::uint8_t* feasible = shape.feasible.data() + su * static_cast<std::size_t>(A);
@@ -436,7 +455,7 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
         if (lambda != 0.0) {
             RA += lambda * learning::imitationLogPolicy(humanActions);
         }
-        p.spec = actingSpec(experience, humanActions, config, *shape);
+        p.spec = actingSpec(experience, humanActions, config, *shape, options);
         learning::ActingSettings settings;
         settings.epsilon = config.epsilon;
         const learning::StateActionMatrix g =

@@ -101,11 +101,9 @@ Dir FsmController::chooseMove(const core::World& w, int self) {
         // A throw is due this tick (the chance in sight long enough): face the opponent, as the
         // player must: stand when already facing them, else step towards them (the only turn
         // that keeps the line).
-        const Dir aim = aimFrom(w, self, me.pos, params_.throwRange);
-        const int reaction = lastReaction_ >= 0 ? lastReaction_ : params_.reactionTicks;
-        if (aim != Dir::None && me.cooldown == 0 && chanceTicks_ + 1 > reaction) {
+        if (const std::optional<Dir> turn = aimMove(w, self)) {
             enter(State::Aim, "opponent in line: facing them to throw");
-            move = me.facing == aim ? Dir::None : aim;
+            move = *turn;
         }
     }
     if (params_.mistakeRate > 0 && rng_.chance(params_.mistakeRate)) {
@@ -131,6 +129,16 @@ core::Command FsmController::decide(const core::World& w, int self) {
     c.move = chooseMove(w, self);
     c.throwDir = throwFor(w, self, c.move);
     return c;
+}
+
+std::optional<Dir> FsmController::aimMove(const core::World& w, int self) const {
+    const auto& me = w.chars[static_cast<std::size_t>(self)];
+    const Dir aim = aimFrom(w, self, me.pos, params_.throwRange);
+    const int reaction = lastReaction_ >= 0 ? lastReaction_ : params_.reactionTicks;
+    if (aim != Dir::None && me.cooldown == 0 && chanceTicks_ + 1 > reaction) {
+        return me.facing == aim ? Dir::None : aim;
+    }
+    return std::nullopt;
 }
 
 Dir FsmController::throwFor(const core::World& w, int self, Dir move) {

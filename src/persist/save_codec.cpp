@@ -301,6 +301,7 @@ void writeLevel(Writer& w, const SavedLevel& l, std::uint16_t minor) {
     if (minor >= 2) {
         w.boolean(p.acting);
         if (p.acting) {
+            w.f64(p.valueLoss);
             writeEntries(w, p.allowed);
             writeEntries(w, p.prior);
             writeEntries(w, p.follow);
@@ -549,6 +550,7 @@ readLevel(Reader& r, LevelKind expected, const agent::AgentConfig& config, std::
     if (minor >= 2) {
         p.acting = r.boolean("acting spec stored");
         if (p.acting) {
+            p.valueLoss = r.inRange("value loss", 0.0, 1e12);
             p.allowed = readEntries(r, "allowed actions", rows);
             p.prior = readEntries(r, "policy prior", rows);
             p.follow = readEntries(r, "follow distribution", rows);

@@ -68,6 +68,7 @@ SavedLevel captureLevel(const agent::MdpLevel& level, LevelKind kind) {
         SavedPolicy p;
         if (solved->acting()) {
             p.acting = true;
+            p.valueLoss = solved->spec.valueLoss;
             const auto sparse = [A](const learning::StateActionMatrix& m) {
                 std::vector<SavedEntry> v;
                 for (Eigen::Index s = 0; s < m.rows(); ++s) {
@@ -180,7 +181,7 @@ void restoreLevel(const SavedLevel& in, agent::MdpLevel& level, const agent::Age
         for (Eigen::Index s = 0; s < S; ++s) {
             spec.decide[static_cast<std::size_t>(s)] = spec.allowed.row(s).sum() > 0 ? 1 : 0;
         }
-        spec.valueLoss = config.policyKind() == agent::PolicyKind::Soft ? config.valueLoss : 0.0;
+        spec.valueLoss = p.valueLoss;
     }
     level.setSolved(std::move(out));
 }

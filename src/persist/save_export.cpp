@@ -35,9 +35,18 @@ bool exportMdp(const SaveData& data, LevelKind kind, std::ostream& out) {
             << saved->solved->observationsAtSolve << " observations; " << saved->records
             << " observations now\n";
     }
+    if (c.actingSolver()) {
+        out << "# the game solves this level with its acting solver ("
+            << (level->recordRule() == agent::RecordRule::Option
+                    ? "a semi-MDP over options, rewards are per-tick means here, "
+                    : "")
+            << agent::policyKindName(c.policyKind())
+            << " policy, backups over the acting set): 'mdp solve' of this file solves the "
+               "plain MDP over the same counts, so its policy can differ\n";
+    }
     learning::writeMdp(out,
                        static_cast<std::size_t>(level->numStates()),
-                       static_cast<std::size_t>(agent::kActions),
+                       static_cast<std::size_t>(level->numActions()),
                        c.gamma,
                        level->alpha(),
                        c.epsilon,

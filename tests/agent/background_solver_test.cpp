@@ -69,7 +69,11 @@ TEST_CASE("background solver: the worker's copy follows the journal and its poli
     core::GameConfig gc;
     gc.seed = 12;
     core::World w = core::makeWorld(gc);
-    agent::LearningNpc npc(agent::AgentConfig{}, w.arena, 12);
+    // The paper's solver (greedy, one-tick zone moves): the fast solver is checked against it.
+    agent::AgentConfig legacy;
+    legacy.policy = agent::PolicyKind::Greedy;
+    legacy.zoneRecord = agent::RecordRule::Tick;
+    agent::LearningNpc npc(legacy, w.arena, 12);
     control::Sidestepper player(3);
     npc.setMode(agent::Mode::Fsm);
     agent::play(w, player, npc, &npc, 2000);
@@ -151,12 +155,17 @@ TEST_CASE(
             REQUIRE(npc.zoneLevel().solved()->tickAtSolve == w.tick);
             std::size_t i = 0;
             for (agent::MdpLevel* level : {&npc.zoneLevel(), npc.egoLevel()}) {
-                const agent::SolvedPolicy ref = agent::solveExperience(level->experience(),
-                                                                       level->humanActions(),
-                                                                       npc.config(),
-                                                                       true,
-                                                                       &warm[i++],
-                                                                       w.tick);
+                const agent::SolvedPolicy ref = agent::solveExperience(
+                    level->experience(),
+                    level->humanActions(),
+                    npc.config(),
+                    true,
+                    &warm[i++],
+                    w.tick,
+                    nullptr,
+                    &level->shape(),
+                    level->recordRule() == agent::RecordRule::Option ? &level->optionStats()
+                                                                     : nullptr);
                 const agent::SolvedPolicy& got = *level->solved();
                 CHECK(got.sweeps == ref.sweeps);
                 CHECK(got.values == ref.values);

@@ -24,8 +24,8 @@ std::optional<std::string> parseGame(std::vector<std::string> args, app::GameOpt
 }
 } // namespace
 
-TEST_CASE("the zone record rule defaults to the state's own: change for paper, tick for ego") {
-    CHECK(agent::AgentConfig{}.zoneRecordRule() == agent::RecordRule::Tick); // ego, the default
+TEST_CASE("the zone record rule defaults to the state's own: change for paper, option for ego") {
+    CHECK(agent::AgentConfig{}.zoneRecordRule() == agent::RecordRule::Option); // ego, the default
     agent::AgentConfig paper;
     paper.state = agent::StateKind::Paper;
     CHECK(paper.zoneRecordRule() == agent::RecordRule::Change); // as in the paper
@@ -34,7 +34,8 @@ TEST_CASE("the zone record rule defaults to the state's own: change for paper, t
 
     for (const auto& [args, state, rule] :
          std::vector<std::tuple<std::vector<std::string>, agent::StateKind, agent::RecordRule>>{
-             {{}, agent::StateKind::Ego, agent::RecordRule::Tick},
+             {{}, agent::StateKind::Ego, agent::RecordRule::Option},
+             {{"--record-rule", "tick"}, agent::StateKind::Ego, agent::RecordRule::Tick},
              {{"--state", "paper"}, agent::StateKind::Paper, agent::RecordRule::Change},
              {{"--record-rule", "auto", "--state", "paper"},
               agent::StateKind::Paper,

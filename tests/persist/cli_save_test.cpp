@@ -80,6 +80,10 @@ TEST_CASE("mdp export, then mdp solve, reproduces the game's policy exactly (fal
     const core::GameConfig game = test::smallGame();
     agent::AgentConfig ego;
     ego.imitation = 0.5; // the export must carry the imitation term in its rewards
+    // The paper's solver over one-tick moves: the configuration an mdp file describes fully
+    // (the option level's semi-MDP and the soft policy are not in the format; the export says so).
+    ego.policy = agent::PolicyKind::Greedy;
+    ego.zoneRecord = agent::RecordRule::Tick;
     agent::AgentConfig paper;
     paper.state = agent::StateKind::Paper;
     paper.zones = 4;
@@ -137,14 +141,14 @@ TEST_CASE("the binary: save info and mdp export of a good save") {
     const Run info = runBinary(dir, "save info " + q(save));
     CHECK(info.code == 0);
     CHECK(info.err.empty());
-    for (const char* key : {"format          1.1",
+    for (const char* key : {"format          1.2",
                             "written by      dodgeball ",
                             "created         2023-11-14 22:13:20 UTC",
                             "updated         2023-11-14 23:13:20 UTC",
                             "ticks observed  2500",
                             "arena           12x8, 2 obstacles, seed 3",
                             "state           ego, zones 5",
-                            "level zone      1250 states, 4 actions",
+                            "level zone      1250 states, 5 actions",
                             "level ego       800 states, 4 actions",
                             "  policy        solved at tick 2500"}) {
         CHECK_MESSAGE(info.out.find(key) != std::string::npos, key << "\n" << info.out);

@@ -19,6 +19,7 @@ std::unique_ptr<agent::LearningNpc> copyByHand(const agent::LearningNpc& a,
     auto copyLevel = [](const agent::MdpLevel& from, agent::MdpLevel& to) {
         to.experience() = from.experience();
         to.humanActions() = from.humanActions();
+        to.optionStats() = from.optionStats();
         if (from.solved()) {
             to.setSolved(*from.solved());
         }

@@ -58,9 +58,10 @@ struct AgentConfig {
     std::optional<double> imitation;
     /** nullopt = auto: greedy for the paper's state, soft for ego (policyKind()). */
     std::optional<PolicyKind> policy;
-    /** Soft policy: the most a decision may lose in expected Q against the best action, in
-     *  reward units (sets each state's temperature). */
-    double valueLoss = 0.1;
+    /** Soft policy: the most it may lose in expected Q against the best action, in reward
+     *  units per tick of play (a decision of the option level may lose this times the options'
+     *  mean duration); sets each state's temperature. */
+    double valueLoss = 0.02;
     int holdTicks = 8; ///< option zone level: a hold (and a takeover segment) lasts at most this
     double halfLife = 0.0; ///< ticks; 0 = never fade old observations
     bool fallback = true;  ///< use the FSM in states the policy has barely seen

@@ -115,7 +115,8 @@ void applyJournal(const JournalEntry& entry,
 learning::ActingSpec actingSpec(const learning::Experience& experience,
                                 const learning::StateActionMatrix& humanActions,
                                 const AgentConfig& config,
-                                const LevelShape& shape);
+                                const LevelShape& shape,
+                                const learning::OptionStats* options = nullptr);
 /** Folded discounts and option rewards of a level: gamma and the observed means for a
  *  one-tick level (options null); E[gamma^k] with a Laplace prior of the option's mean
  *  duration, and E[sum gamma^t r_t], for the option zone level. */

@@ -75,6 +75,11 @@ public:
     core::Dir throwFor(const core::World& world, int self, core::Dir move);
     core::Dir throwFor(const core::World& world, int self, core::Dir move, int reaction);
 
+    /** The move that turns self to throw when a throw is due this tick (the chance in sight
+     *  longer than the reaction, cooldown over): None to stand when already facing the
+     *  opponent, else the step towards them; nullopt when no throw is due. The FSM's Aim
+     *  state; the learning NPC uses it too, so both sides turn to throw as the player must. */
+    std::optional<core::Dir> aimMove(const core::World& world, int self) const;
     /** Consecutive ticks (up to the last throwFor) in which a throw chance was in sight. */
     int chanceTicks() const { return chanceTicks_; }
 

@@ -59,6 +59,7 @@ struct SavedPolicy {
      *  allowed mask, the prior and the follow distribution. A state decides when it has an
      *  allowed action. */
     bool acting = false;
+    double valueLoss = 0.0; ///< the spec's per-decision budget (finite, >= 0)
     std::vector<SavedEntry> allowed;
     std::vector<SavedEntry> prior;
     std::vector<SavedEntry> follow;

@@ -1,0 +1,218 @@
+#!/usr/bin/env python3
+"""Judge issue 11's movement targets from per-seed experiment results (results.csv).
+
+Usage: docs/results/targets.py [DIR]   (DIR defaults to this script's folder)
+Reads DIR/results.csv (the default run), DIR/ablations/fsm-no-mistakes/results.csv and
+DIR/ablations/curve-T/results.csv (T = 600, 1800, 6000, 20000), and prints Markdown tables, each
+after a '<!-- table: NAME -->' line (fill_doc.py puts them in docs/EXPERIMENTS.md).
+
+Every comparison is paired by seed (same arena, same demonstrator stream: see the protocol) and
+judged on the 95% t interval of the per-seed differences, all seeds kept.
+"""
+import csv
+import math
+import os
+import sys
+
+HERE = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
+STATE = "ego"
+SHIPPED = "mdp"  # the shipped default: ego state, mdp mode
+T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306,
+        9: 2.262, 10: 2.228, 11: 2.201, 12: 2.179, 14: 2.145, 19: 2.093, 29: 2.045}
+
+
+def tq(df):
+    if df in T975:
+        return T975[df]
+    keys = sorted(T975)
+    for k in keys:
+        if k >= df:
+            return T975[k]
+    return 1.96
+
+
+def load(path):
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def per_seed(rows, cond, demo, col):
+    out = {}
+    for r in rows:
+        if r["state"] == STATE and r["condition"] == cond and r["demonstrator"] == demo:
+            v = r.get(col, "")
+            out[int(r["seed"])] = float(v) if v not in ("", None) else math.nan
+    return out
+
+
+def ci(values):
+    v = [x for x in values if not math.isnan(x)]
+    n = len(v)
+    if n == 0:
+        return math.nan, math.nan, 0
+    m = sum(v) / n
+    if n < 2:
+        return m, math.nan, n
+    sd = math.sqrt(sum((x - m) ** 2 for x in v) / (n - 1))
+    return m, tq(n - 1) * sd / math.sqrt(n), n
+
+
+def paired(a, b):
+    """mean and CI half-width of a - b over the seeds both have."""
+    seeds = sorted(set(a) & set(b))
+    return ci([a[s] - b[s] for s in seeds])
+
+
+def fmt(m, h=None, d=3):
+    if math.isnan(m):
+        return "–"
+    if h is None or math.isnan(h):
+        return f"{m:.{d}f}"
+    return f"{m:.{d}f} ± {h:.{d}f}"
+
+
+def mark(ok):
+    return "yes" if ok else "**no**"
+
+
+def main():
+    rows = load(os.path.join(HERE, "results.csv"))
+    fsm0 = load(os.path.join(HERE, "ablations", "fsm-no-mistakes", "results.csv"))
+    demos = []
+    for r in rows:
+        if r["state"] == STATE and r["demonstrator"] not in demos:
+            demos.append(r["demonstrator"])
+    col = lambda cond, d, c, src=rows: per_seed(src, cond, d, c)
+
+    print("<!-- table: targets-dodging -->")
+    print("| demonstrator | hits per ball (mdp) | FSM, no mistakes | mdp − FSM₀ (paired) | "
+          "<= 0.02 | not worse than FSM₀ |")
+    print("|---|---|---|---|---|---|")
+    for d in demos:
+        mdp = col(SHIPPED, d, "npc_hit_rate")
+        ref = col("fsm", d, "npc_hit_rate", fsm0)
+        m, h, _ = ci(mdp.values())
+        fm, fh, _ = ci(ref.values())
+        dm, dh, _ = paired(mdp, ref)
+        exempt = d in ("charger", "random")
+        ok1 = "exempt" if exempt else mark(m <= 0.02)
+        ok2 = mark(dm - dh <= 0) if not math.isnan(dm) else "–"
+        print(f"| {d} | {fmt(m, h, 4)} | {fmt(fm, fh, 4)} | {fmt(dm, dh, 4)} | {ok1} | {ok2} |")
+    print()
+
+    print("<!-- table: targets-movement -->")
+    print("| demonstrator | metric | mdp | demonstrator | FSM | random walker | "
+          "within 0.1 of the demonstrator, or as good as the FSM | not worse than random |")
+    print("|---|---|---|---|---|---|---|---|")
+    for d in demos:
+        for metric, npc_col, demo_col, better in (
+                ("stuck index", "stuck_index", "demo_stuck_index", -1),
+                ("jitter", "npc_jitter", "demo_jitter", -1),
+                ("cell coverage", "cell_coverage", "demo_cell_coverage", +1)):
+            mdp = col(SHIPPED, d, npc_col)
+            own = col(SHIPPED, d, demo_col)
+            fsm = col("fsm", d, npc_col)
+            rnd = col("random", d, npc_col)
+            m, h, _ = ci(mdp.values())
+            om, oh, _ = ci(own.values())
+            fm, fh, _ = ci(fsm.values())
+            rm, rh, _ = ci(rnd.values())
+            dd, ddh, _ = paired(mdp, own)
+            df, dfh, _ = paired(mdp, fsm)
+            dr, drh, _ = paired(mdp, rnd)
+            near_demo = not math.isnan(dd) and abs(dd) <= 0.1
+            # "as good as the FSM": not significantly worse (the CI of the paired difference
+            # reaches the FSM's side of 0).
+            as_fsm = not math.isnan(df) and (df - dfh <= 0 if better < 0 else df + dfh >= 0)
+            not_rnd = not math.isnan(dr) and (dr - drh <= 0 if better < 0 else dr + drh >= 0)
+            print(f"| {d} | {metric} | {fmt(m, h)} | {fmt(om, oh)} | {fmt(fm, fh)} | "
+                  f"{fmt(rm, rh)} | {mark(near_demo or as_fsm)} | {mark(not_rnd)} |")
+    print()
+
+    print("<!-- table: targets-engagement -->")
+    print("| demonstrator | stalemates (all seeds) | balls faced / 1000 (mdp, FSM, demo) | "
+          "thrown / 1000 (mdp, FSM, demo) | no stalemate | engaged |")
+    print("|---|---|---|---|---|---|")
+    for d in demos:
+        st = sum(v for v in col(SHIPPED, d, "stalemates").values() if not math.isnan(v))
+        faced = [ci(col(c, d, k).values())[0] for c, k in
+                 ((SHIPPED, "npc_balls_at_per_1000"), ("fsm", "npc_balls_at_per_1000"),
+                  (SHIPPED, "demo_balls_at_per_1000"))]
+        thrown = [ci(col(c, d, k).values())[0] for c, k in
+                  ((SHIPPED, "npc_throws_per_1000"), ("fsm", "npc_throws_per_1000"),
+                   (SHIPPED, "demo_throws_per_1000"))]
+        ok = lambda v: v[0] >= 0.8 * v[1] or abs(v[0] - v[2]) <= 0.2 * v[2]
+        print(f"| {d} | {st:.0f} | {faced[0]:.1f}, {faced[1]:.1f}, {faced[2]:.1f} | "
+              f"{thrown[0]:.1f}, {thrown[1]:.1f}, {thrown[2]:.1f} | {mark(st == 0)} | "
+              f"{mark(ok(faced) and ok(thrown))} |")
+    print()
+
+    print("<!-- table: targets-imitation -->")
+    print("| demonstrator | imitation distance, standing included (mdp) | FSM | random walker | "
+          "mdp − FSM | mdp − random | upper bound below both |")
+    print("|---|---|---|---|---|---|---|")
+    for d in demos:
+        mdp = col(SHIPPED, d, "imitation_jsd")
+        fsm = col("fsm", d, "imitation_jsd")
+        rnd = col("random", d, "imitation_jsd")
+        m, h, _ = ci(mdp.values())
+        fm, fh, _ = ci(fsm.values())
+        rm, rh, _ = ci(rnd.values())
+        df, dfh, _ = paired(mdp, fsm)
+        dr, drh, _ = paired(mdp, rnd)
+        ok = "exempt" if d == "random" else mark(df + dfh < 0 and dr + drh < 0)
+        print(f"| {d} | {fmt(m, h)} | {fmt(fm, fh)} | {fmt(rm, rh)} | {fmt(df, dfh)} | "
+              f"{fmt(dr, drh)} | {ok} |")
+    print()
+
+    print("<!-- table: targets-style -->")
+    print("| demonstrator | frame | demonstrator's share | mdp's share | FSM's share | "
+          "mdp − demonstrator | within 0.1 |")
+    print("|---|---|---|---|---|---|---|")
+    for d in demos:
+        best = None
+        for frame in ("compass", "ball"):
+            dm, _, _ = ci(col(SHIPPED, d, f"demo_side_{frame}").values())
+            if not math.isnan(dm) and (best is None or abs(dm - 0.5) > best[1]):
+                best = (frame, abs(dm - 0.5))
+        if best is None:
+            continue
+        frame = best[0]
+        npc = col(SHIPPED, d, f"npc_side_{frame}")
+        own = col(SHIPPED, d, f"demo_side_{frame}")
+        fsm = col("fsm", d, f"npc_side_{frame}")
+        om, oh, _ = ci(own.values())
+        m, h, _ = ci(npc.values())
+        fm, fh, _ = ci(fsm.values())
+        dd, ddh, _ = paired(npc, own)
+        print(f"| {d} | {frame} | {fmt(om, oh)} | {fmt(m, h)} | {fmt(fm, fh)} | {fmt(dd, ddh)} | "
+              f"{mark(abs(dd) <= 0.1)} |")
+    print()
+
+    print("<!-- table: learning-curve -->")
+    print("| training ticks | demonstrator | hits per ball, mdp | FSM | mdp / FSM | "
+          "stuck index, mdp | imitation distance, mdp |")
+    print("|---|---|---|---|---|---|---|")
+    for t in (600, 1800, 6000, 20000):
+        cur = load(os.path.join(HERE, "ablations", f"curve-{t}", "results.csv"))
+        if not cur:
+            continue
+        cdemos = []
+        for r in cur:
+            if r["state"] == STATE and r["demonstrator"] not in cdemos:
+                cdemos.append(r["demonstrator"])
+        for d in cdemos:
+            m, h, _ = ci(per_seed(cur, SHIPPED, d, "npc_hit_rate").values())
+            fm, fh, _ = ci(per_seed(cur, "fsm", d, "npc_hit_rate").values())
+            sm, sh, _ = ci(per_seed(cur, SHIPPED, d, "stuck_index").values())
+            jm, jh, _ = ci(per_seed(cur, SHIPPED, d, "imitation_jsd").values())
+            ratio = m / fm if fm > 0 else math.nan
+            print(f"| {t} | {d} | {fmt(m, h, 4)} | {fmt(fm, fh, 4)} | {fmt(ratio, None, 2)} | "
+                  f"{fmt(sm, sh)} | {fmt(jm, jh)} |")
+    print()
+
+
+if __name__ == "__main__":
+    main()
