@@ -548,3 +548,37 @@ TEST_CASE("demonstrators: the new styles take their distance as a parameter") {
     CAPTURE(m);
     CHECK(c + 2 < m);
 }
+
+TEST_CASE("demonstrators: the wallrunner runs the perimeter and turns round before the opponent") {
+    // An idle opponent stands by the top wall of an open arena: the wallrunner goes round the
+    // walls until its way brings it close, then runs back the other way round.
+    for (std::uint64_t seed : {1ull, 2ull, 3ull}) {
+        CAPTURE(seed);
+        dodge::core::GameConfig c;
+        c.seed = seed;
+        c.obstacles = 0;
+        c.timeLimit = 0;
+        c.scoreLimit = 0;
+        World w = dodge::core::makeWorld(c);
+        w.chars[kNpc].pos = {12, 0};
+        dodge::control::Wallrunner runner(seed);
+        IdleController npc;
+        std::set<std::pair<int, int>> cells;
+        int wall = 0;
+        int minDistance = 1 << 20;
+        for (int t = 0; t < 1200; ++t) {
+            dodge::core::step(w, {runner.decide(w, kPlayer), npc.decide(w, kNpc)});
+            if (t >= 200) {
+                const Vec2 p = w.chars[kPlayer].pos;
+                cells.insert({p.x, p.y});
+                wall += dodge::control::besideWall(w.arena, p) ? 1 : 0;
+                minDistance = std::min(minDistance, dodge::core::manhattan(p, w.chars[kNpc].pos));
+            }
+        }
+        INFO("cells " << cells.size() << ", wall ticks " << wall << ", min distance " << minDistance
+                      << render(w));
+        CHECK(wall >= 950);        // of 1000 ticks: it stays by the walls
+        CHECK(cells.size() >= 40); // round most of the 72-cell perimeter
+        CHECK(minDistance >= 5);   // it turns round instead of running into the opponent
+    }
+}
