@@ -1,5 +1,6 @@
 // Experiment metrics on hand-made trajectories whose answers are known by hand.
 #include "dodge/agent/metrics.hpp"
+#include "dodge/control/fsm_controller.hpp"
 
 #include <cmath>
 #include <doctest/doctest.h>
@@ -227,6 +228,7 @@ TEST_CASE("metrics: stalemates, 200-tick windows without a throw while a line ex
 }
 
 TEST_CASE("metrics: a throwing line is a clear row or column within 12 cells") {
+    CHECK(m::kLineRange == control::FsmController::Params{}.throwRange); // the FSM's range
     core::World w = openWorld();
     w.chars[core::kPlayer].pos = {2, 5};
     w.chars[core::kNpc].pos = {14, 5};
