@@ -130,9 +130,10 @@ private:
 /**
  * Runs along the walls and obstacle edges (a wall follower, wall on its right hand at first),
  * keeping about `range` cells from the opponent: when the opponent blocks its way (its next step
- * along the wall brings it inside range - 3 cells, or onto the opponent) it turns round and
- * follows the wall the other way. Dodges to the side that keeps it by a wall when it can; throws
- * by the player's facing rule, sometimes stepping off the wall to face the opponent.
+ * along the wall brings it closer and inside range - 3 cells, or onto the opponent) it turns
+ * round, at most once per 7 ticks, and follows the wall the other way. Dodges to the side that
+ * keeps it by a wall when it can; throws by the player's facing rule, sometimes stepping off the
+ * wall to face the opponent.
  */
 class Wallrunner final : public Controller {
 public:
