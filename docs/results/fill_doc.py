@@ -20,20 +20,28 @@ tables = {}
 for block in out.strip().split("\n\n"):
     first, _, body = block.partition("\n")
     tables[first.strip()] = first + "\n" + body
-lines = open(doc).read().split("\n")
-result = []
-i = 0
-while i < len(lines):
-    line = lines[i]
-    key = line.strip()
-    if key.startswith("{{table:") and key.endswith("}}"):
-        key = "<!-- table: " + key[len("{{table:"):-2] + " -->"
-    if key in tables:
-        result.extend(tables[key].split("\n"))
-        i += 1
-        while i < len(lines) and lines[i].startswith("|"):
+
+
+def fill(path):
+    lines = open(path).read().split("\n")
+    result = []
+    i = 0
+    while i < len(lines):
+        line = lines[i]
+        key = line.strip()
+        if key.startswith("{{table:") and key.endswith("}}"):
+            key = "<!-- table: " + key[len("{{table:"):-2] + " -->"
+        if key in tables:
+            result.extend(tables[key].split("\n"))
             i += 1
-        continue
-    result.append(line)
-    i += 1
-open(doc, "w").write("\n".join(result))
+            while i < len(lines) and lines[i].startswith("|"):
+                i += 1
+            continue
+        result.append(line)
+        i += 1
+    open(path, "w").write("\n".join(result))
+
+
+fill(doc)
+# The README's headline table comes from the same run (one source for every number).
+fill(os.path.join(here, "..", "..", "README.md"))

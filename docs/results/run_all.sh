@@ -55,7 +55,7 @@ done
 ablation moves-greedy --state ego --conditions mdp,hybrid --record-rule tick --policy greedy
 ablation options-greedy --state ego --conditions mdp,hybrid --policy greedy
 ablation moves-soft --state ego --conditions mdp,hybrid --record-rule tick
-for v in 0.02 0.5; do
+for v in 0.005 0.1; do
     ablation "value-loss-$v" --state ego --conditions mdp --value-loss "$v"
 done
 for b in 0 2; do

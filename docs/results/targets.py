@@ -191,6 +191,48 @@ def main():
               f"{mark(abs(dd) <= 0.1)} |")
     print()
 
+    print("<!-- table: headline -->")
+    print("| demonstrator | hits per ball: mdp / FSM | stuck index: mdp / demo / FSM | "
+          "jitter: mdp / demo / FSM | imitation distance: mdp / FSM | balls faced per 1000: "
+          "mdp / FSM |")
+    print("|---|---|---|---|---|---|")
+    for d in demos:
+        g = lambda cond, c: ci(col(cond, d, c).values())[0]
+        print(f"| {d} | {g(SHIPPED, 'npc_hit_rate'):.4f} / {g('fsm', 'npc_hit_rate'):.4f} | "
+              f"{g(SHIPPED, 'stuck_index'):.2f} / {g(SHIPPED, 'demo_stuck_index'):.2f} / "
+              f"{g('fsm', 'stuck_index'):.2f} | {g(SHIPPED, 'npc_jitter'):.2f} / "
+              f"{g(SHIPPED, 'demo_jitter'):.2f} / {g('fsm', 'npc_jitter'):.2f} | "
+              f"{g(SHIPPED, 'imitation_jsd'):.3f} / {g('fsm', 'imitation_jsd'):.3f} | "
+              f"{g(SHIPPED, 'npc_balls_at_per_1000'):.1f} / "
+              f"{g('fsm', 'npc_balls_at_per_1000'):.1f} |")
+    print()
+
+    print("<!-- table: movement-ablations -->")
+    print("| variant | demonstrator | hits per ball | stuck index | jitter | cell coverage | "
+          "imitation distance | balls faced / 1000 | side share (compass, ball) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    variants = [("default", rows)] + [
+        (v, load(os.path.join(HERE, "ablations", v, "summary.csv")))
+        for v in ("moves-greedy", "options-greedy", "moves-soft", "value-loss-0.005",
+                  "value-loss-0.1", "beta-0", "beta-2")]
+    for name, src in variants:
+        if not src:
+            continue
+        for d in ("sidestepper", "kiter", "lefty", "brawler"):
+            if name == "default":
+                g = lambda c: ci(col(SHIPPED, d, c).values())[0]
+            else:
+                hit = [r for r in src if r["state"] == STATE and r["condition"] == SHIPPED
+                       and r["demonstrator"] == d]
+                if not hit:
+                    continue
+                g = lambda c, r=hit[0]: float(r[c + "_mean"]) if r.get(c + "_mean") else math.nan
+            print(f"| {name} | {d} | {g('npc_hit_rate'):.4f} | {g('stuck_index'):.3f} | "
+                  f"{g('npc_jitter'):.3f} | {g('cell_coverage'):.3f} | {g('imitation_jsd'):.3f} | "
+                  f"{g('npc_balls_at_per_1000'):.1f} | {g('npc_side_compass'):.2f}, "
+                  f"{g('npc_side_ball'):.2f} |")
+    print()
+
     print("<!-- table: learning-curve -->")
     print("| training ticks | demonstrator | hits per ball, mdp | FSM | mdp / FSM | "
           "stuck index, mdp | imitation distance, mdp |")

@@ -321,12 +321,16 @@ struct StyleStats {
     dodge::agent::metrics::MoveCounts moves;
 };
 
-StyleStats playAgainstFsm(Controller& demo, std::uint64_t seed, int ticks) {
+/** `demo` as the player against the FSM, or against `opponent` when given (the FSM throws by
+ *  the facing rule and after a reaction delay, so it throws too rarely to measure dodging). */
+StyleStats
+playAgainstFsm(Controller& demo, std::uint64_t seed, int ticks, Controller* opponent = nullptr) {
     namespace m = dodge::agent::metrics;
     dodge::core::GameConfig c;
     c.seed = seed;
     World w = dodge::core::makeWorld(c);
-    dodge::control::FsmController fsm(seed + 1000);
+    dodge::control::FsmController fsmController(seed + 1000);
+    Controller& fsm = opponent != nullptr ? *opponent : fsmController;
     StyleStats s;
     m::StyleCount style;
     std::int64_t distance = 0;
@@ -379,6 +383,18 @@ StyleStats styleOf(std::string_view name) {
     std::unique_ptr<Controller> d = dodge::control::makeDemonstrator(name, kStyleSeed);
     REQUIRE(d);
     return playAgainstFsm(*d, kStyleSeed, kStyleTicks);
+}
+
+/** The same against the charger, which throws at every chance: enough balls to measure dodges. */
+StyleStats dodgesOf(std::string_view name) {
+    dodge::control::Charger thrower(kStyleSeed + 7);
+    if (name == "fsm") {
+        dodge::control::FsmController fsm(kStyleSeed);
+        return playAgainstFsm(fsm, kStyleSeed, kStyleTicks, &thrower);
+    }
+    std::unique_ptr<Controller> d = dodge::control::makeDemonstrator(name, kStyleSeed);
+    REQUIRE(d);
+    return playAgainstFsm(*d, kStyleSeed, kStyleTicks, &thrower);
 }
 
 void report(std::string_view name, const StyleStats& s) {
@@ -456,9 +472,13 @@ TEST_CASE("demonstrators: each new style's defining property against the FSM") {
         CHECK(s->badThrows == 0); // only the way they face
         CHECK(s->intoPath == 0);  // never into an approaching ball's path
     }
-    CHECK(lefty.dodges > 100);
-    CHECK(lefty.leftOfBall >= 0.75);
-    CHECK(lefty.leftOfBall <= 0.95);
+    const StyleStats leftyDodging = dodgesOf("lefty");
+    const StyleStats fsmDodging = dodgesOf("fsm");
+    report("lefty against the charger", leftyDodging);
+    report("fsm against the charger", fsmDodging);
+    CHECK(leftyDodging.dodges > 100);
+    CHECK(leftyDodging.leftOfBall >= 0.75);
+    CHECK(leftyDodging.leftOfBall <= 0.95);
     CHECK(lefty.meanDistance > 5.0);
     CHECK(lefty.meanDistance < 10.0);
     // The FSM approaches whenever it is more than 9 cells away, as fast as anyone walks, so no
@@ -474,7 +494,8 @@ TEST_CASE("demonstrators: each new style's defining property against the FSM") {
     CHECK(brawler.meanDistance + 2 < fsm.meanDistance);
     CHECK(sniper.meanDistance > fsm.meanDistance + 1);
     // The FSM dodges either side: no ball-relative preference like the lefty's.
-    CHECK(std::abs(fsm.leftOfBall - 0.5) < 0.1);
+    REQUIRE(fsmDodging.dodges > 100);
+    CHECK(std::abs(fsmDodging.leftOfBall - 0.5) < 0.1);
 }
 
 TEST_CASE("demonstrators: the new styles move unlike each other and unlike the FSM") {
