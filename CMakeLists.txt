@@ -91,6 +91,27 @@ foreach(t ${e2e_tests})
     set_tests_properties(e2e.${tname} PROPERTIES TIMEOUT 120 LABELS e2e)
 endforeach()
 
+# Bounded inputs (issue 13): the bad-input corpus and the reduced save torture, against the real
+# binary, each case under 15 s; the corpus checks peak RSS <= 1 GiB except under the sanitizers
+# (their shadow memory counts; there allocator_may_return_null=1 turns a huge allocation into
+# bad_alloc, which the top-level guard reports).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+    set(bad_flags "")
+    if(DODGE_SANITIZE)
+        set(bad_flags "--no-rss")
+    endif()
+    add_test(NAME bad_inputs.corpus
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/bad_inputs/corpus.py
+                     $<TARGET_FILE:dodgeball> ${bad_flags})
+    add_test(NAME bad_inputs.save_torture
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/bad_inputs/save_torture.py
+                     $<TARGET_FILE:dodgeball>)
+    set_tests_properties(bad_inputs.corpus bad_inputs.save_torture PROPERTIES
+                         TIMEOUT 180 LABELS bad_inputs
+                         ENVIRONMENT "ASAN_OPTIONS=allocator_may_return_null=1:detect_leaks=0")
+endif()
+
 # libFuzzer targets (clang only): fuzz/CMakeLists.txt.
 if(DODGE_FUZZ)
     add_subdirectory(fuzz)

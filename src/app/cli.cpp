@@ -2,6 +2,7 @@
 #include "dodge/app/cli.hpp"
 
 #include "dodge/agent/learning_npc.hpp"
+#include "dodge/app/budget.hpp"
 #include "dodge/app/commands.hpp"
 #include "dodge/app/headless.hpp"
 #include "dodge/app/options.hpp"
@@ -12,8 +13,13 @@
 #include "dodge/ui/terminal.hpp"
 #include "dodge/version.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <fmt/format.h>
+#include <ios>
 #include <iostream>
+#include <new>
+#include <system_error>
 
 namespace dodge::app {
 
@@ -99,9 +105,7 @@ int play(GameOptions& o,
     return code;
 }
 
-} // namespace
-
-int runCli(int argc, char** argv) {
+int runCliUnguarded(int argc, char** argv) {
     CLI::App app{kDescription, "dodgeball"};
     app.set_version_flag("--version", std::string("dodgeball ") + kVersion);
     app.require_subcommand(0, 1);
@@ -138,8 +142,10 @@ int runCli(int argc, char** argv) {
                  saveFlags.fresh,
                  "Start the NPC fresh; the old save becomes PATH.bak when the new one is written");
     app.add_option("--autosave", saveFlags.autosave, "Seconds between autosaves (0 = on quit only)")
+        ->check(kFinite)
         ->check(CLI::Range(0.0, 1e9))
         ->capture_default_str();
+    addMemoryFlag(app);
 
     CommandContext ctx;
     addMdpCommands(app, ctx);
@@ -159,6 +165,7 @@ int runCli(int argc, char** argv) {
             }
             h.save = saveFlags.path;
             h.fresh = saveFlags.fresh;
+            h.autosave = saveFlags.autosave;
             return runHeadless(options, h, std::cout, std::cerr);
         }
         if (!h.script.empty() || ticksOpt->count() > 0 || !h.player.empty()) {
@@ -168,6 +175,40 @@ int runCli(int argc, char** argv) {
         return play(options, color, ascii, h.record, saveFlags);
     }
     return ctx.exitCode;
+}
+
+} // namespace
+
+int runCli(int argc, char** argv) {
+    // The one top-level guard: whatever escapes a command ends with "dodgeball: ..." and a
+    // documented exit code (README, "Exit codes"), never with an uncaught exception's SIGABRT.
+    int code = 0;
+    try {
+        code = runCliUnguarded(argc, argv);
+    } catch (const std::bad_alloc&) {
+        std::cerr << "dodgeball: out of memory: the input needs more memory than this machine "
+                     "gives; use a smaller configuration or file\n";
+        return 2;
+    } catch (const std::ios_base::failure& e) {
+        std::cerr << "dodgeball: I/O error: " << e.what() << "\n";
+        return 1;
+    } catch (const std::system_error& e) {
+        std::cerr << "dodgeball: " << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "dodgeball: " << e.what() << "\n";
+        return 1;
+    }
+    // Output that never reached its file (a full disk, /dev/full, a closed pipe) is a failure.
+    errno = 0;
+    std::cout.flush();
+    if (!std::cout) {
+        std::cerr << "dodgeball: cannot write the output"
+                  << (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string())
+                  << "\n";
+        return code == 0 ? 1 : code;
+    }
+    return code;
 }
 
 } // namespace dodge::app

@@ -1,8 +1,11 @@
 // `dodgeball experiment`: the command line of the experiment harness.
+#include "dodge/app/budget.hpp"
 #include "dodge/app/commands.hpp"
 #include "dodge/app/experiment.hpp"
 #include "dodge/app/options.hpp"
 #include "dodge/control/demonstrators.hpp"
+#include "dodge/core/budget.hpp"
+#include "dodge/core/limits.hpp"
 
 #include <algorithm>
 #include <fmt/format.h>
@@ -36,6 +39,7 @@ void addExperimentLearnerFlags(CLI::App& app, ExperimentFlags& f) {
         ->check(kFinite)
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
+    addMemoryFlag(app);
 }
 
 int run(ExperimentFlags& f, std::ostream& out, std::ostream& err) {
@@ -61,6 +65,17 @@ int run(ExperimentFlags& f, std::ostream& out, std::ostream& err) {
         }
         if (std::find(o.states.begin(), o.states.end(), *k) == o.states.end()) {
             o.states.push_back(*k);
+        }
+        // Each job holds one learner: all of them must fit the memory budget together.
+        agent::AgentConfig a = o.agent;
+        a.state = *k;
+        const std::uint64_t need = learnerBytes(a) * static_cast<std::uint64_t>(o.jobs);
+        if (need > core::budget().memoryBytes) {
+            err << "dodgeball: --zones " << a.zones << " with --state " << s << " and " << o.jobs
+                << " jobs: about " << formatBytes(need) << ", over the memory budget of "
+                << formatBytes(core::budget().memoryBytes)
+                << "; use fewer zones or --jobs, or raise the budget with --max-memory\n";
+            return 2;
         }
     }
     for (const std::string& s : f.conditions) {

@@ -1,4 +1,5 @@
 // `dodgeball mdp solve`: solve a model file with the paper's value iteration.
+#include "dodge/app/budget.hpp"
 #include "dodge/app/commands.hpp"
 #include "dodge/app/mdp_solve.hpp"
 
@@ -27,6 +28,8 @@ void addMdpCommands(CLI::App& root, CommandContext& ctx) {
         ->check(CLI::Range(1, 1000000000))
         ->capture_default_str();
     solve->add_flag("--trace", opts->trace, "Print one '# sweep t residual r' line per sweep");
+    addMemoryFlag(*solve);
+    addWorkFlag(*solve);
     solve->callback([=, &ctx] {
         MdpSolveOptions o = *opts;
         if (g->count() > 0) {

@@ -1,16 +1,24 @@
 // `dodgeball save info PATH` and `dodgeball mdp export --save PATH [-o FILE] [--level zone|ego]`.
+#include "dodge/app/budget.hpp"
 #include "dodge/app/commands.hpp"
 #include "dodge/app/save_session.hpp"
+#include "dodge/persist/atomic_file.hpp"
 #include "dodge/persist/save_codec.hpp"
 #include "dodge/persist/save_export.hpp"
 #include "dodge/persist/save_store.hpp"
 #include "dodge/version.hpp"
 
+#include <array>
+#include <cerrno>
+#include <cstring>
 #include <ctime>
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace dodge::app {
 
@@ -62,6 +70,38 @@ std::string policyLine(const persist::SavedLevel& l) {
         line += fmt::format(" ({} observations since)", l.records - p.observationsAtSolve);
     }
     return line;
+}
+
+/**
+ * Why writing to `output` would destroy a save, or nullopt: it is the save being exported, its
+ * backup, or any file that starts like a save (checked through the same inode, so a link or
+ * another spelling of the path counts too).
+ */
+std::optional<std::string> wouldDestroySave(const std::string& output, const std::string& save) {
+    struct stat out {};
+    if (::stat(output.c_str(), &out) != 0) {
+        return std::nullopt; // nothing there yet
+    }
+    for (const std::string& p : {save, persist::backupPath(save)}) {
+        struct stat st {};
+        if (::stat(p.c_str(), &st) == 0 && st.st_dev == out.st_dev && st.st_ino == out.st_ino) {
+            return p == save ? std::string("it is the save being exported")
+                             : std::string("it is the save's backup");
+        }
+    }
+    if (S_ISREG(out.st_mode)) {
+        // Only the magic: the first 8 bytes.
+        const int fd = ::open(output.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
+        if (fd >= 0) {
+            std::array<unsigned char, persist::kMagic.size()> head{};
+            const ssize_t n = ::read(fd, head.data(), head.size());
+            ::close(fd);
+            if (n == static_cast<ssize_t>(head.size()) && head == persist::kMagic) {
+                return std::string("it is a dodgeball save");
+            }
+        }
+    }
+    return std::nullopt;
 }
 
 /** Load for the read-only commands: the error is printed, the file never touched. */
@@ -170,7 +210,12 @@ int runSaveInfo(const std::string& path, std::ostream& out, std::ostream& err) {
         row("  policy", policyLine(l));
     }
     out << s;
-    return out ? 0 : 1;
+    out.flush();
+    if (!out) {
+        err << "dodgeball: save info: cannot write the output: " << std::strerror(errno) << "\n";
+        return 1;
+    }
+    return 0;
 }
 
 int runMdpExport(const MdpExportOptions& o, std::ostream& out, std::ostream& err) {
@@ -201,7 +246,19 @@ int runMdpExport(const MdpExportOptions& o, std::ostream& out, std::ostream& err
                "the game would compute now\n";
     }
     if (o.output == "-") {
-        return persist::exportMdp(d, kind, out) ? 0 : 1;
+        if (!persist::exportMdp(d, kind, out) || !out.flush()) {
+            err << "dodgeball mdp export: cannot write the output: " << std::strerror(errno)
+                << "\n";
+            return 1;
+        }
+        return 0;
+    }
+    if (!o.force) {
+        if (auto why = wouldDestroySave(o.output, o.save)) {
+            err << "dodgeball mdp export: -o " << o.output << ": " << *why
+                << "; refusing to overwrite it with text (give --force to replace it anyway)\n";
+            return 2;
+        }
     }
     std::ofstream file(o.output, std::ios::binary | std::ios::trunc);
     if (!file || !persist::exportMdp(d, kind, file) || !file.flush()) {
@@ -221,6 +278,8 @@ void addMdpExportCommand(CLI::App& mdp, CommandContext& ctx) {
     ex->add_option("--level", opts->level, "Which level: zone (always there) or ego")
         ->check(CLI::IsMember({"zone", "ego"}))
         ->capture_default_str();
+    ex->add_flag("--force", opts->force, "Let -o replace a file that is a save");
+    addMemoryFlag(*ex);
     ex->callback([opts, &ctx] { ctx.exitCode = runMdpExport(*opts, std::cout, std::cerr); });
 }
 
@@ -230,6 +289,7 @@ void addSaveCommands(CLI::App& root, CommandContext& ctx) {
     auto path = std::make_shared<std::string>();
     CLI::App* info = save->add_subcommand("info", "Print a save's metadata");
     info->add_option("PATH", *path, "The save file")->required();
+    addMemoryFlag(*info);
     info->callback([path, &ctx] { ctx.exitCode = runSaveInfo(*path, std::cout, std::cerr); });
 }
 

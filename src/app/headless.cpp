@@ -2,35 +2,98 @@
 #include "dodge/app/headless.hpp"
 
 #include "dodge/agent/learning_npc.hpp"
+#include "dodge/app/budget.hpp"
 #include "dodge/app/recorder.hpp"
 #include "dodge/app/save_session.hpp"
 #include "dodge/control/demonstrators.hpp"
 #include "dodge/control/script_controller.hpp"
 #include "dodge/control/simple_controllers.hpp"
+#include "dodge/core/budget.hpp"
+#include "dodge/core/limits.hpp"
+#include "dodge/persist/atomic_file.hpp"
 #include "dodge/version.hpp"
 
-#include <fstream>
+#include <array>
+#include <csignal>
+#include <cstring>
 #include <iostream>
-#include <iterator>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 namespace dodge::app {
 
 namespace {
 
-bool readAll(const std::string& path, std::string& text, std::string& error) {
-    if (path == "-") {
-        text.assign(std::istreambuf_iterator<char>(std::cin), {});
+/** A script file (a regular file, or "-" for stdin) read in bounded chunks: at most what the
+ *  memory budget allows for its text and parsed runs. */
+bool readScript(const std::string& path, std::string& text, std::string& error, bool& ioFailure) {
+    const std::uint64_t limit = inputByteLimit(core::kBytesPerScriptByte);
+    persist::ReadResult r = persist::readInput(path, limit);
+    const std::string shown = path == "-" ? "standard input" : "'" + path + "'";
+    switch (r.status) {
+    case persist::ReadResult::Status::Ok:
+        text = std::move(r.bytes);
         return true;
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        error = "cannot read script '" + path + "'";
+    case persist::ReadResult::Status::TooLarge:
+        error = "--script " + shown + ": larger than " + formatBytes(limit) +
+                ", the most a script may be under the memory budget of " +
+                formatBytes(core::budget().memoryBytes) + " (raise it with --max-memory)";
         return false;
+    case persist::ReadResult::Status::Missing:
+    case persist::ReadResult::Status::Error:
+        break;
     }
-    text.assign(std::istreambuf_iterator<char>(in), {});
-    return true;
+    error = "--script " + shown + ": cannot read: " + r.error;
+    ioFailure = r.ioFailure;
+    return false;
+}
+
+/**
+ * While alive, SIGTERM, SIGHUP and SIGINT only set a flag, which the headless loop polls once per
+ * tick: the run then stops, saves (with --save) and prints its summary, and exits 0, as the game
+ * does. A signal ignored on entry (nohup) stays ignored.
+ */
+volatile std::sig_atomic_t gHeadlessStop = 0;
+extern "C" void onHeadlessSignal(int sig) {
+    if (gHeadlessStop == 0) {
+        gHeadlessStop = sig;
+    }
+}
+
+class StopSignals {
+public:
+    StopSignals() {
+        gHeadlessStop = 0;
+        for (std::size_t i = 0; i < kSignals.size(); ++i) {
+            sigaction(kSignals[i], nullptr, &old_[i]);
+            if (old_[i].sa_handler == SIG_IGN) {
+                continue;
+            }
+            struct sigaction sa {};
+            sa.sa_handler = onHeadlessSignal;
+            sigemptyset(&sa.sa_mask);
+            sa.sa_flags = SA_RESTART;
+            sigaction(kSignals[i], &sa, nullptr);
+        }
+    }
+    ~StopSignals() {
+        for (std::size_t i = 0; i < kSignals.size(); ++i) {
+            sigaction(kSignals[i], &old_[i], nullptr);
+        }
+    }
+    StopSignals(const StopSignals&) = delete;
+    StopSignals& operator=(const StopSignals&) = delete;
+    int received() const { return static_cast<int>(gHeadlessStop); }
+
+private:
+    static constexpr std::array<int, 3> kSignals{SIGTERM, SIGHUP, SIGINT};
+    std::array<struct sigaction, 3> old_{};
+};
+
+const char* signalName(int sig) {
+    return sig == SIGTERM  ? "SIGTERM"
+           : sig == SIGHUP ? "SIGHUP"
+           : sig == SIGINT ? "SIGINT"
+                           : "signal";
 }
 
 /** Script directives fill in only what the command line did not set. */
@@ -89,9 +152,10 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
     if (!h.script.empty()) {
         std::string text;
         std::string error;
-        if (!readAll(h.script, text, error)) {
+        bool ioFailure = false;
+        if (!readScript(h.script, text, error, ioFailure)) {
             err << "dodgeball: " << error << "\n";
-            return 2;
+            return ioFailure ? 1 : 2; // a read that failed mid-file is an I/O error
         }
         auto parsed = control::parseScript(text, h.script == "-" ? "<stdin>" : h.script);
         if (!parsed) {
@@ -140,6 +204,7 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
         }
         saves = std::move(opened.session);
         owned = std::move(opened.npc);
+        saves->setAutosaveInterval(h.autosave);
     } else {
         owned = std::make_unique<agent::LearningNpc>(o.agent, world.arena, o.game.seed);
     }
@@ -167,7 +232,12 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
     std::int64_t matches = 0;
     std::int64_t t = 0;
     const std::int64_t limit = ticks.value_or(std::int64_t{1} << 62);
+    int stoppedBy = 0;
+    const StopSignals signals; // after the script is read: a read of stdin stays interruptible
     for (; t < limit; ++t) {
+        if ((stoppedBy = signals.received()) != 0) {
+            break;
+        }
         if (world.matchOver) {
             if (!ticks) {
                 break; // no --ticks: the run is one match
@@ -191,6 +261,9 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
         matches += ev.matchOver ? 1 : 0;
         if (!learner.hasPolicy() && o.trainTicks > 0 && learner.ticksObserved() >= o.trainTicks) {
             learner.computePolicy(world.tick);
+        }
+        if (saves) {
+            saves->autosaveIfDue(learner, world.tick); // --autosave, as in the game
         }
         if (!ticks && world.matchOver) {
             ++t;
@@ -236,7 +309,15 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
                   {"npc", {world.chars[1].pos.x, world.chars[1].pos.y}},
                   {"balls", world.balls.size()},
                   {"rng", world.rng.state()}};
+    if (stoppedBy != 0) {
+        j["stopped_by"] = signalName(stoppedBy); // only then: normal output is unchanged
+    }
     out << j.dump(2) << "\n";
+    out.flush();
+    if (!out) {
+        err << "dodgeball: cannot write the summary: " << std::strerror(errno) << "\n";
+        return 1;
+    }
     return 0;
 }
 

@@ -1,14 +1,18 @@
 /** @file `dodgeball mdp solve`: file in, values and policy out. */
 #include "dodge/app/mdp_solve.hpp"
 
+#include "dodge/app/budget.hpp"
+#include "dodge/core/budget.hpp"
+#include "dodge/core/limits.hpp"
 #include "dodge/learning/laplace_model.hpp"
 #include "dodge/learning/mdp_file.hpp"
 #include "dodge/learning/value_iteration.hpp"
+#include "dodge/persist/atomic_file.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <fmt/format.h>
 #include <ostream>
@@ -21,29 +25,23 @@ namespace {
 
 constexpr const char* kPrefix = "dodgeball mdp solve: ";
 
-/** Reads a whole file (or stdin for "-"); on failure returns false with the OS reason. */
-bool readAll(const std::string& path, std::string& text, std::string& reason) {
-    const bool isStdin = path == "-";
-    std::FILE* f = isStdin ? stdin : std::fopen(path.c_str(), "rb");
-    if (f == nullptr) {
-        reason = std::strerror(errno);
-        return false;
+/**
+ * Sweeps value iteration can take: V starts at 0 and every sweep shrinks the max change by gamma,
+ * so sweep t changes V by at most gamma^(t-1) * max|R|; it stops once that is <= epsilon (plus two
+ * for rounding), and never after maxSweeps. At gamma = 1 only maxSweeps bounds it.
+ */
+std::uint64_t sweepsBound(double gamma, double epsilon, double maxReward, std::uint64_t maxSweeps) {
+    if (!(maxReward > epsilon)) {
+        return std::min<std::uint64_t>(2, maxSweeps);
     }
-    char buf[1 << 16];
-    std::size_t n = 0;
-    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
-        text.append(buf, n);
+    if (gamma >= 1.0) {
+        return maxSweeps;
     }
-    const bool failed = std::ferror(f) != 0;
-    const int savedErrno = errno;
-    if (!isStdin) {
-        std::fclose(f);
+    const double t = 1.0 + std::log(epsilon / maxReward) / std::log(gamma) + 2.0;
+    if (!(t < static_cast<double>(maxSweeps))) {
+        return maxSweeps;
     }
-    if (failed) {
-        reason = std::strerror(savedErrno);
-        return false;
-    }
-    return true;
+    return static_cast<std::uint64_t>(std::ceil(t));
 }
 
 /** Checks one flag against the file format's range; empty string when fine. */
@@ -85,13 +83,22 @@ int runMdpSolve(const MdpSolveOptions& options, std::ostream& out, std::ostream&
         return 2;
     }
 
-    std::string text;
-    std::string reason;
-    if (!readAll(options.file, text, reason)) {
-        err << kPrefix << shown << ": " << reason << '\n';
+    // Bounded read: a regular file or stdin, at most what the memory budget allows.
+    const std::uint64_t limit = inputByteLimit(core::kBytesPerMdpFileByte);
+    persist::ReadResult read = persist::readInput(options.file, limit);
+    if (read.status == persist::ReadResult::Status::TooLarge) {
+        err << kPrefix << shown << ": larger than " << formatBytes(limit)
+            << ", the most a model file may be under the memory budget of "
+            << formatBytes(core::budget().memoryBytes) << " (raise it with --max-memory)\n";
         return 2;
     }
-    learning::MdpParseResult parsed = learning::parseMdp(std::string_view(text));
+    if (read.status != persist::ReadResult::Status::Ok) {
+        err << kPrefix << shown << ": " << read.error << '\n';
+        return read.ioFailure ? 1 : 2; // a read that failed mid-file is an I/O error
+    }
+    const std::string text = std::move(read.bytes);
+    learning::MdpParseResult parsed =
+        learning::parseMdp(std::string_view(text), core::budget().memoryBytes);
     if (!parsed.ok()) {
         err << kPrefix << shown << ": " << parsed.error << '\n';
         return 2;
@@ -104,6 +111,24 @@ int runMdpSolve(const MdpSolveOptions& options, std::ostream& out, std::ostream&
     settings.maxSweeps = static_cast<std::size_t>(options.maxSweeps);
     const double alpha =
         options.alpha.value_or(mdp.alpha.value_or(learning::MdpFile::kDefaultAlpha));
+
+    // The work budget, estimated before solving: sweeps x (pairs + counts).
+    const double maxReward = mdp.rewards.size() == 0 ? 0.0 : mdp.rewards.cwiseAbs().maxCoeff();
+    const std::uint64_t sweeps =
+        sweepsBound(settings.gamma, settings.epsilon, maxReward, settings.maxSweeps);
+    const std::uint64_t perSweep =
+        static_cast<std::uint64_t>(mdp.states) * mdp.actions + mdp.counts.size();
+    const std::uint64_t work =
+        perSweep > UINT64_MAX / std::max<std::uint64_t>(sweeps, 1) ? UINT64_MAX : sweeps * perSweep;
+    if (work > core::budget().work) {
+        err << kPrefix << shown << ": solving may take up to " << sweeps << " sweeps x " << perSweep
+            << " entries = " << fmt::format("{:.3g}", static_cast<double>(work))
+            << " updates (gamma " << settings.gamma << ", max |R| " << maxReward
+            << "), over the work budget of "
+            << fmt::format("{:.3g}", static_cast<double>(core::budget().work))
+            << "; lower --max-sweeps, or raise the budget with --max-work\n";
+        return 2;
+    }
 
     const auto start = std::chrono::steady_clock::now();
     learning::ValueIteration vi(learning::LaplaceModel(mdp.states, mdp.actions, mdp.counts, alpha),
@@ -139,6 +164,11 @@ int runMdpSolve(const MdpSolveOptions& options, std::ostream& out, std::ostream&
                     ms,
                     converged ? "yes" : "no");
     out << text_out;
+    out.flush();
+    if (!out) {
+        err << kPrefix << "cannot write the output: " << std::strerror(errno) << '\n';
+        return 1;
+    }
     return 0;
 }
 

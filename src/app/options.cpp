@@ -2,6 +2,7 @@
 #include "dodge/app/options.hpp"
 
 #include "dodge/agent/zones.hpp"
+#include "dodge/app/budget.hpp"
 #include "dodge/core/limits.hpp"
 
 #include <charconv>
@@ -40,40 +41,60 @@ const CLI::Validator kFinite(
     },
     "FINITE");
 
+/** A seed is 0 .. 2^64-1 in plain digits: CLI11 alone wraps "-1" and saturates overflow. */
+const CLI::Validator kSeed(
+    [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const char* e = text.data() + text.size();
+        const auto r = std::from_chars(text.data(), e, v);
+        if (text.empty() || text[0] < '0' || text[0] > '9' || r.ec != std::errc{} || r.ptr != e) {
+            return "expected an integer 0..18446744073709551615, got '" + text + "'";
+        }
+        return {};
+    },
+    "SEED");
+
 void addGameFlags(CLI::App& app, GameOptions& o) {
     auto& g = o.game;
-    o.arenaOpt = app.add_option("--arena", o.arena, "Arena size in cells, WxH (8..200 x 6..200)")
+    o.arenaOpt = app.add_option("--arena",
+                                o.arena,
+                                fmt::format("Arena size in cells, WxH ({}..{} x {}..{})",
+                                            core::kMinArenaWidth,
+                                            core::kMaxArenaSide,
+                                            core::kMinArenaHeight,
+                                            core::kMaxArenaSide))
                      ->capture_default_str();
     o.seedOpt = app.add_option("--seed", g.seed, "Random seed (layout, FSM, learner)")
+                    ->check(kSeed)
                     ->capture_default_str();
     o.obstaclesOpt = app.add_option("--obstacles",
                                     g.obstacles,
                                     "Obstacle blocks placed from the seed (0 = none)")
-                         ->check(CLI::Range(0, 200))
+                         ->check(CLI::Range(0, core::kMaxObstacles))
                          ->capture_default_str();
     o.cooldownOpt = app.add_option("--cooldown", g.throwCooldown, "Ticks between two throws")
-                        ->check(CLI::Range(1, 1000))
+                        ->check(CLI::Range(core::kMinCooldown, core::kMaxCooldown))
                         ->capture_default_str();
     o.ballSpeedOpt = app.add_option("--ball-speed", g.ballSpeed, "Ball speed, cells per tick")
-                         ->check(CLI::Range(1, 10))
+                         ->check(CLI::Range(core::kMinBallSpeed, core::kMaxBallSpeed))
                          ->capture_default_str();
     o.scoreLimitOpt =
         app.add_option("--score-limit", g.scoreLimit, "Hits that win a match (0 = no limit)")
-            ->check(CLI::Range(0, 1000000))
+            ->check(CLI::Range(0, core::kMaxScoreLimit))
             ->capture_default_str();
     o.timeLimitOpt = app.add_option("--time-limit", g.timeLimit, "Ticks per match (0 = no limit)")
-                         ->check(CLI::Range(0, 1000000000))
+                         ->check(CLI::Range(0, core::kMaxTimeLimit))
                          ->capture_default_str();
     o.tpsOpt = app.add_option("--tps", o.tps, "Ticks per second")
                    ->check(kFinite)
-                   ->check(CLI::Range(1.0, 1000.0))
+                   ->check(CLI::Range(core::kMinTps, core::kMaxTps))
                    ->capture_default_str();
 }
 
 void addLearnerFlags(CLI::App& app, GameOptions& o) {
     auto& a = o.agent;
     app.add_option("--zones", a.zones, "Zones per side, G (paper state has 2*G^4 states)")
-        ->check(CLI::Range(2, 100))
+        ->check(CLI::Range(core::kMinZones, core::kMaxZones))
         ->capture_default_str();
     app.add_option(
            "--alpha", o.alpha, "Laplace prior per successor: a number >= 0, or auto = 1/|S|")
@@ -219,6 +240,10 @@ std::optional<std::string> finalize(GameOptions& o) {
                            o.game.width,
                            o.game.height,
                            maxG);
+    }
+    // Estimated before anything is allocated: --zones 100 would be 2e8 states.
+    if (auto over = checkLearnerBudget(o.agent)) {
+        return over;
     }
     return std::nullopt;
 }

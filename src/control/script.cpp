@@ -237,21 +237,72 @@ enum class DirectiveId : std::uint8_t {
 
 struct DirectiveInfo {
     std::string_view name;
-    std::string_view expects; ///< "an integer 0..N"-style description for errors
 };
 
 constexpr std::array<DirectiveInfo, static_cast<std::size_t>(DirectiveId::Count)> kDirectives{{
-    {"seed", "an integer 0..18446744073709551615"},
-    {"arena", "WxH with W in 8..200 and H in 6..200"},
-    {"obstacles", "an integer 0..10000"},
-    {"ticks", "an integer 1..2147483647"},
-    {"cooldown", "an integer 0..1000000 (ticks)"},
-    {"ball-speed", "an integer 1..200 (cells per tick)"},
-    {"max-balls", "an integer 1..7"},
-    {"score-limit", "an integer 0..1000000 (0 = none)"},
-    {"time-limit", "an integer 0..2147483647 (ticks, 0 = none)"},
-    {"tps", "a number greater than 0 and at most 1000"},
+    {"seed"},
+    {"arena"},
+    {"obstacles"},
+    {"ticks"},
+    {"cooldown"},
+    {"ball-speed"},
+    {"max-balls"},
+    {"score-limit"},
+    {"time-limit"},
+    {"tps"},
 }};
+
+/** What a directive's value must be, for errors: the ranges are those of core/limits.hpp. */
+std::string expectsText(DirectiveId id) {
+    using std::to_string;
+    auto range = [](int lo, int hi) {
+        return "an integer " + to_string(lo) + ".." + to_string(hi);
+    };
+    switch (id) {
+    case DirectiveId::Seed:
+        return "an integer 0..18446744073709551615";
+    case DirectiveId::Arena:
+        return "WxH with W in " + to_string(core::kMinArenaWidth) + ".." +
+               to_string(core::kMaxArenaSide) + " and H in " + to_string(core::kMinArenaHeight) +
+               ".." + to_string(core::kMaxArenaSide);
+    case DirectiveId::Obstacles:
+        return range(0, core::kMaxObstacles);
+    case DirectiveId::Ticks:
+        return range(1, kIntMax);
+    case DirectiveId::Cooldown:
+        return range(core::kMinCooldown, core::kMaxCooldown) + " (ticks)";
+    case DirectiveId::BallSpeed:
+        return range(core::kMinBallSpeed, core::kMaxBallSpeed) + " (cells per tick)";
+    case DirectiveId::MaxBalls:
+        return range(1, core::kMaxBallsPerSide);
+    case DirectiveId::ScoreLimit:
+        return range(0, core::kMaxScoreLimit) + " (0 = none)";
+    case DirectiveId::TimeLimit:
+        return range(0, core::kMaxTimeLimit) + " (ticks, 0 = none)";
+    case DirectiveId::Tps:
+        return "a decimal number " + to_string(static_cast<int>(core::kMinTps)) + ".." +
+               to_string(static_cast<int>(core::kMaxTps)) + " (digits and at most one '.')";
+    case DirectiveId::Count:
+        break;
+    }
+    return {};
+}
+
+/** `12`, `12.5`, `.5`: digits with at most one '.', at least one digit; no sign or exponent. */
+bool plainDecimal(std::string_view v) {
+    bool digit = false;
+    bool dot = false;
+    for (const char c : v) {
+        if (c >= '0' && c <= '9') {
+            digit = true;
+        } else if (c == '.' && !dot) {
+            dot = true;
+        } else {
+            return false;
+        }
+    }
+    return digit;
+}
 
 std::string knownDirectives() {
     std::string s;
@@ -406,7 +457,7 @@ private:
                             std::to_string(directiveLine_[id]) + ")");
         }
         if (tokens_.size() < 2) {
-            return fail(line, at + " expects " + std::string(info.expects));
+            return fail(line, at + " expects " + expectsText(static_cast<DirectiveId>(id)));
         }
         if (tokens_.size() > 2) {
             return fail(line,
@@ -431,8 +482,8 @@ private:
             int w = 0;
             int h = 0;
             good = x != std::string_view::npos &&
-                   parseIntIn(v.substr(0, x), kMinArenaWidth, kMaxArenaSide, w) &&
-                   parseIntIn(v.substr(x + 1), kMinArenaHeight, kMaxArenaSide, h);
+                   parseIntIn(v.substr(0, x), core::kMinArenaWidth, core::kMaxArenaSide, w) &&
+                   parseIntIn(v.substr(x + 1), core::kMinArenaHeight, core::kMaxArenaSide, h);
             if (good) {
                 directives_.width = w;
                 directives_.height = h;
@@ -440,7 +491,7 @@ private:
             break;
         }
         case DirectiveId::Obstacles:
-            good = parseIntIn(v, 0, kMaxObstacles, n);
+            good = parseIntIn(v, 0, core::kMaxObstacles, n);
             directives_.obstacles = n;
             break;
         case DirectiveId::Ticks:
@@ -448,30 +499,30 @@ private:
             directives_.ticks = n;
             break;
         case DirectiveId::Cooldown:
-            good = parseIntIn(v, 0, kMaxCooldown, n);
+            good = parseIntIn(v, core::kMinCooldown, core::kMaxCooldown, n);
             directives_.cooldown = n;
             break;
         case DirectiveId::BallSpeed:
-            good = parseIntIn(v, 1, kMaxBallSpeed, n);
+            good = parseIntIn(v, core::kMinBallSpeed, core::kMaxBallSpeed, n);
             directives_.ballSpeed = n;
             break;
         case DirectiveId::MaxBalls:
-            good = parseIntIn(v, 1, kMaxBallsLimit, n);
+            good = parseIntIn(v, 1, core::kMaxBallsPerSide, n);
             directives_.maxBalls = n;
             break;
         case DirectiveId::ScoreLimit:
-            good = parseIntIn(v, 0, kMaxScoreLimit, n);
+            good = parseIntIn(v, 0, core::kMaxScoreLimit, n);
             directives_.scoreLimit = n;
             break;
         case DirectiveId::TimeLimit:
-            good = parseIntIn(v, 0, kIntMax, n);
+            good = parseIntIn(v, 0, core::kMaxTimeLimit, n);
             directives_.timeLimit = n;
             break;
         case DirectiveId::Tps: {
             double tps = 0.0;
             const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), tps);
-            good = ec == std::errc{} && ptr == v.data() + v.size() && std::isfinite(tps) &&
-                   tps > 0.0 && tps <= kMaxTps;
+            good = plainDecimal(v) && ec == std::errc{} && ptr == v.data() + v.size() &&
+                   std::isfinite(tps) && tps >= core::kMinTps && tps <= core::kMaxTps;
             directives_.tps = tps;
             break;
         }
@@ -479,7 +530,9 @@ private:
             break;
         }
         if (!good) {
-            return fail(line, at + " expects " + std::string(info.expects) + ", got " + quote(v));
+            return fail(line,
+                        at + " expects " + expectsText(static_cast<DirectiveId>(id)) + ", got " +
+                            quote(v));
         }
         return true;
     }

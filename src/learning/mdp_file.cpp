@@ -1,6 +1,8 @@
 /** @file The `dodgeball-mdp 1` parser and writer (std::from_chars / std::to_chars, no locale). */
 #include "dodge/learning/mdp_file.hpp"
 
+#include "dodge/core/budget.hpp"
+#include "dodge/core/limits.hpp"
 #include "dodge/learning/experience.hpp"
 
 #include <algorithm>
@@ -68,6 +70,7 @@ std::string quoted(std::string_view s) {
 /** Parser state for one file; each check returns false after setting the error. */
 class Parser {
 public:
+    explicit Parser(std::uint64_t maxBytes) : maxBytes_(maxBytes) {}
     MdpParseResult run(std::string_view text);
 
 private:
@@ -89,6 +92,20 @@ private:
     bool parseSetting(const Fields& f, std::optional<double>& slot, std::size_t& seenLine);
     bool needDimensions(std::string_view key);
 
+    /** Estimated bytes of the parsed file and the model built from it, with `counts` counts. */
+    std::uint64_t estimate(std::uint64_t counts) const {
+        return static_cast<std::uint64_t>(mdp_.states) * mdp_.actions * core::kBytesPerMdpPair +
+               counts * core::kBytesPerMdpCount;
+    }
+    bool overBudget(std::string_view key, std::uint64_t need) {
+        return fail(std::string(key) + ": the model needs about " + std::to_string(need >> 20) +
+                    " MiB (" + std::to_string(mdp_.states) + " states x " +
+                    std::to_string(mdp_.actions) + " actions, " +
+                    std::to_string(mdp_.counts.size()) + " counts), over the memory budget of " +
+                    std::to_string(maxBytes_ >> 20) + " MiB (raise it with --max-memory)");
+    }
+
+    std::uint64_t maxBytes_;
     MdpParseResult result_;
     MdpFile& mdp_ = result_.mdp;
     std::size_t line_ = 0;
@@ -173,6 +190,10 @@ bool Parser::parseLine(const Fields& f) {
                         " x " + std::to_string(mdp_.actions) + " exceeds the limit of " +
                         std::to_string(MdpFile::kMaxStateActions));
         }
+        // Checked before the S x A reward table (first count or reward line) is allocated.
+        if (statesLine_ != 0 && actionsLine_ != 0 && estimate(0) > maxBytes_) {
+            return overBudget(key, estimate(0));
+        }
         return true;
     }
     if (key == "gamma") {
@@ -197,6 +218,9 @@ bool Parser::parseLine(const Fields& f) {
         }
         if (c.n < 0.0) {
             return fail("count: negative count " + std::string(f[4]) + ", expected n >= 0");
+        }
+        if (estimate(mdp_.counts.size() + 1) > maxBytes_) {
+            return overBudget(key, estimate(mdp_.counts.size() + 1));
         }
         mdp_.counts.push_back(c);
         return true;
@@ -391,8 +415,8 @@ void writeImpl(std::ostream& out,
 
 } // namespace
 
-MdpParseResult parseMdp(std::string_view text) {
-    return Parser().run(text);
+MdpParseResult parseMdp(std::string_view text, std::uint64_t maxBytes) {
+    return Parser(maxBytes).run(text);
 }
 
 MdpParseResult parseMdp(std::istream& in) {
@@ -403,7 +427,7 @@ MdpParseResult parseMdp(std::istream& in) {
         r.line = 1;
         return r;
     }
-    return parseMdp(std::string_view(text));
+    return parseMdp(std::string_view(text), UINT64_MAX);
 }
 
 void writeMdp(std::ostream& out,

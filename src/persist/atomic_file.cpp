@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <vector>
 
 namespace dodge::persist {
 
@@ -74,50 +75,116 @@ std::string tempPrefix(const std::string& path) {
     return path + ".tmp.";
 }
 
-ReadResult readWholeFile(const std::string& path, std::uint64_t limit) {
-    ReadResult r;
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) {
-        r.status = errno == ENOENT ? ReadResult::Status::Missing : ReadResult::Status::Error;
-        r.error = std::strerror(errno);
-        return r;
+namespace {
+
+/** What kind of file `st` is, for "is a folder" / "is a named pipe (FIFO)" messages. */
+std::string notRegular(const struct stat& st) {
+    if (S_ISDIR(st.st_mode)) {
+        return "is a folder";
     }
-    struct stat st {};
-    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        r.status = ReadResult::Status::Error;
-        r.error = S_ISDIR(st.st_mode) ? "is a folder" : "not a regular file";
-        ::close(fd);
-        return r;
+    if (S_ISFIFO(st.st_mode)) {
+        return "is a named pipe (FIFO), not a regular file";
     }
-    if (static_cast<std::uint64_t>(st.st_size) > limit) {
-        r.status = ReadResult::Status::Error;
-        r.error = "file too large (" + std::to_string(st.st_size) + " bytes)";
-        ::close(fd);
-        return r;
+    if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode)) {
+        return "is a device, not a regular file";
     }
-    r.bytes.reserve(static_cast<std::size_t>(st.st_size));
-    char buf[1 << 16];
+    if (S_ISSOCK(st.st_mode)) {
+        return "is a socket, not a regular file";
+    }
+    return "is not a regular file";
+}
+
+/** Read `fd` to its end in chunks of up to 1 MiB, stopping (TooLarge) past `limit` bytes. */
+void readChunks(int fd, std::uint64_t limit, ReadResult& r) {
+    std::vector<char> chunk(std::size_t{1} << 20);
+    char* buf = chunk.data();
     for (;;) {
-        const ssize_t n = ::read(fd, buf, sizeof buf);
+        const ssize_t n = ::read(fd, buf, chunk.size());
         if (n < 0) {
             if (errno == EINTR) {
                 continue;
             }
             r.status = ReadResult::Status::Error;
             r.error = std::strerror(errno);
-            break;
+            r.ioFailure = true;
+            return;
         }
         if (n == 0) {
-            break;
+            return;
         }
         if (r.bytes.size() + static_cast<std::size_t>(n) > limit) {
-            r.status = ReadResult::Status::Error;
-            r.error = "file too large";
-            break;
+            r.status = ReadResult::Status::TooLarge;
+            r.error = "larger than the limit of " + std::to_string(limit) + " bytes";
+            r.bytes.clear();
+            r.bytes.shrink_to_fit();
+            return;
         }
         r.bytes.append(buf, static_cast<std::size_t>(n));
     }
+}
+
+} // namespace
+
+ReadResult readWholeFile(const std::string& path, std::uint64_t limit) {
+    ReadResult r;
+    // O_NONBLOCK: opening a FIFO must not wait for a writer; fstat then refuses it.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
+    if (fd < 0) {
+        r.status = errno == ENOENT ? ReadResult::Status::Missing : ReadResult::Status::Error;
+        r.error = std::strerror(errno);
+        return r;
+    }
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) {
+        r.status = ReadResult::Status::Error;
+        r.error = std::strerror(errno);
+        ::close(fd);
+        return r;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        r.status = ReadResult::Status::Error;
+        r.error = notRegular(st);
+        ::close(fd);
+        return r;
+    }
+    if (static_cast<std::uint64_t>(st.st_size) > limit) {
+        r.status = ReadResult::Status::TooLarge;
+        r.error = "file too large (" + std::to_string(st.st_size) + " bytes; the limit is " +
+                  std::to_string(limit) + ")";
+        ::close(fd);
+        return r;
+    }
+    const int flags = ::fcntl(fd, F_GETFL);
+    if (flags >= 0) {
+        ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+    }
+    r.bytes.reserve(static_cast<std::size_t>(st.st_size));
+    readChunks(fd, limit, r);
+    if (r.status == ReadResult::Status::TooLarge) {
+        r.error = "file too large (it grew past the limit of " + std::to_string(limit) +
+                  " bytes while being read)";
+    }
     ::close(fd);
+    return r;
+}
+
+ReadResult readInput(const std::string& path, std::uint64_t limit) {
+    if (path != "-") {
+        return readWholeFile(path, limit);
+    }
+    ReadResult r;
+    struct stat st {};
+    if (::fstat(STDIN_FILENO, &st) == 0 && S_ISDIR(st.st_mode)) {
+        r.status = ReadResult::Status::Error;
+        r.error = "standard input is a folder";
+        return r;
+    }
+#ifdef F_SETPIPE_SZ
+    if (S_ISFIFO(st.st_mode)) {
+        ::fcntl(STDIN_FILENO, F_SETPIPE_SZ, 1 << 20); // fewer, larger reads; best effort
+    }
+#endif
+    readChunks(STDIN_FILENO, limit, r);
     return r;
 }
 

@@ -2,7 +2,8 @@
 #include "dodge/persist/save_codec.hpp"
 
 #include "dodge/agent/mdp_level.hpp"
-#include "dodge/control/script.hpp"
+#include "dodge/core/budget.hpp"
+#include "dodge/core/limits.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -17,7 +18,7 @@ namespace dodge::persist {
 namespace {
 
 constexpr std::size_t kMaxProgramBytes = 64;
-constexpr int kMaxZones = 100;
+constexpr int kMaxZones = core::kMaxZones;
 /** deflate never expands more than about 1032:1, so a larger raw length is a lie. */
 constexpr std::uint64_t kMaxInflateRatio = 1032;
 
@@ -287,15 +288,17 @@ void writeLevel(Writer& w, const SavedLevel& l, std::uint16_t minor) {
 
 core::GameConfig readGame(Reader& r) {
     core::GameConfig g;
-    g.width = r.intIn("arena width", 2, control::kMaxArenaSide);
-    g.height = r.intIn("arena height", 2, control::kMaxArenaSide);
-    g.obstacles = r.intIn("obstacles", 0, control::kMaxObstacles);
+    // The same limits as the command line and the scripts (core/limits.hpp), so a save that
+    // loads can also be named on the command line.
+    g.width = r.intIn("arena width", core::kMinArenaWidth, core::kMaxArenaSide);
+    g.height = r.intIn("arena height", core::kMinArenaHeight, core::kMaxArenaSide);
+    g.obstacles = r.intIn("obstacles", 0, core::kMaxObstacles);
     g.seed = r.u64("seed");
-    g.ballSpeed = r.intIn("ball speed", 1, control::kMaxBallSpeed);
-    g.throwCooldown = r.intIn("throw cooldown", 0, control::kMaxCooldown);
-    g.maxBallsPerSide = r.intIn("balls per side", 0, control::kMaxBallsLimit);
-    g.scoreLimit = r.intIn("score limit", 0, control::kMaxScoreLimit);
-    g.timeLimit = r.intIn("time limit", 0, INT32_MAX);
+    g.ballSpeed = r.intIn("ball speed", core::kMinBallSpeed, core::kMaxBallSpeed);
+    g.throwCooldown = r.intIn("throw cooldown", core::kMinCooldown, core::kMaxCooldown);
+    g.maxBallsPerSide = r.intIn("balls per side", 1, core::kMaxBallsPerSide);
+    g.scoreLimit = r.intIn("score limit", 0, core::kMaxScoreLimit);
+    g.timeLimit = r.intIn("time limit", 0, core::kMaxTimeLimit);
     return g;
 }
 
@@ -306,7 +309,7 @@ agent::AgentConfig readAgent(Reader& r, const core::GameConfig& g, std::uint16_t
         r.fail("state kind: unknown code " + std::to_string(state));
     }
     a.state = state == 0 ? agent::StateKind::Paper : agent::StateKind::Ego;
-    a.zones = r.intIn("zones", 2, std::min({kMaxZones, g.width, g.height}));
+    a.zones = r.intIn("zones", core::kMinZones, std::min({kMaxZones, g.width, g.height}));
     a.egoOpponent = r.boolean("ego opponent");
     auto rule = [&r](const char* what) {
         const std::uint8_t v = r.u8(what);
@@ -672,6 +675,17 @@ DecodeResult decodeFile(std::string_view bytes) {
         (deflated &&
          (f.rawBytes > kMaxFileBytes || f.rawBytes > f.storedBytes * kMaxInflateRatio + 1024))) {
         return failure(SaveProblem::Corrupt, "bad content length (the file is corrupt)", f);
+    }
+    // Loading costs about kBytesPerSaveByte per raw byte (the payload, then the decoded counts
+    // and the model built from them): refuse before inflating anything when that is over budget.
+    const std::uint64_t need = f.fileBytes + f.rawBytes * core::kBytesPerSaveByte;
+    if (need > core::budget().memoryBytes) {
+        return failure(SaveProblem::TooLarge,
+                       "its content is " + std::to_string(f.rawBytes) +
+                           " bytes (from its header), about " + std::to_string(need >> 20) +
+                           " MiB to load, over the memory budget of " +
+                           std::to_string(core::budget().memoryBytes >> 20) + " MiB",
+                       f);
     }
     const std::string_view stored = bytes.substr(kHeaderBytes);
     if (get(bytes, 32, 4) != crc(stored)) {

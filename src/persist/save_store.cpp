@@ -19,6 +19,13 @@ SaveError fromDecode(const std::string& path, const DecodeResult& r) {
                          "Run the newer dodgeball that wrote it, or pick another file with --save "
                          "PATH."};
     }
+    if (r.kind == SaveProblem::TooLarge) {
+        return SaveError{r.kind,
+                         path,
+                         r.problem,
+                         "If the save is genuine, raise the budget with --max-memory SIZE (e.g. "
+                         "--max-memory 8G)."};
+    }
     return SaveError{r.kind, path, r.problem, defaultHint()};
 }
 
@@ -70,7 +77,8 @@ std::variant<LoadedSave, SaveError> loadSave(const std::string& path) {
         from = bak;
         fromBackup = true;
     }
-    if (file.status == ReadResult::Status::Error) {
+    if (file.status != ReadResult::Status::Ok) {
+        // A folder, a FIFO, a device or an oversized file: refused without reading (or waiting).
         return SaveError{SaveProblem::Io, from, "cannot read: " + file.error, defaultHint()};
     }
     DecodeResult decoded = decodeFile(file.bytes);

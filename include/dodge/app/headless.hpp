@@ -14,14 +14,18 @@ struct HeadlessOptions {
     std::optional<std::int64_t> ticks; ///< run length; default: until the first match ends
     std::string player = "";           ///< a demonstrator driving the player instead of a script
     std::string record;                ///< --record FILE
-    std::string save;   ///< --save PATH: load it (or start fresh), write it at the end
-    bool fresh = false; ///< --new
+    std::string save;     ///< --save PATH: load it (or start fresh), write it at the end
+    bool fresh = false;   ///< --new
+    double autosave = 60; ///< --autosave seconds (0 = only at the end), with --save
 };
 
 /**
  * Runs a headless game and prints the summary (JSON, one object, keys in README) on `out`.
- * Script directives fill in what the command line did not set explicitly. Returns the exit code:
- * 0, or 2 for a bad script / bad value (the message goes to `err`).
+ * Script directives fill in what the command line did not set explicitly. With --save it
+ * autosaves every `autosave` seconds and saves at the end. SIGTERM, SIGHUP and SIGINT end the run
+ * early: it saves, prints the summary with "stopped_by" and returns 0. Returns the exit code: 0;
+ * 2 for a bad script, a bad value or an input over the memory budget; 1 when writing the save,
+ * the recording or the summary fails (the message goes to `err`).
  */
 int runHeadless(GameOptions options,
                 const HeadlessOptions& headless,

@@ -23,8 +23,12 @@ struct MdpSolveOptions {
  *   with trace, first one `# sweep t residual r` line per sweep;
  *   one `s value action` line per state (values %.9g);
  *   `# sweeps N residual R bound B time_ms T converged yes|no` (time excludes parsing).
- * Returns 0 after a solve (converged or not), 2 on an unreadable or malformed file or a bad
- * option, with one line `dodgeball mdp solve: FILE: ...` on `err`.
+ * The file is read in bounded chunks (a regular file or stdin, at most the memory budget / 8
+ * bytes), its header and counts are checked against the memory budget and the solve's estimated
+ * work (sweeps x (S x A + counts)) against the work budget (core/budget.hpp) before anything
+ * large is allocated or solved. Returns 0 after a solve (converged or not); 2 on an unreadable,
+ * malformed or over-budget file or a bad option; 1 when the output cannot be written or the read
+ * failed mid-file; with one line `dodgeball mdp solve: ...` on `err`.
  */
 int runMdpSolve(const MdpSolveOptions& options, std::ostream& out, std::ostream& err);
 

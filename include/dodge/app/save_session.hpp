@@ -50,11 +50,13 @@ struct MdpExportOptions {
     std::string save;           ///< --save PATH (required)
     std::string output = "-";   ///< -o FILE; "-" = stdout
     std::string level = "zone"; ///< --level zone|ego
+    bool force = false;         ///< --force: -o may replace a save
 };
 
 /**
  * `dodgeball mdp export`: persist::exportMdp() of one level to `output` (or `out`). Returns 0;
- * 2 on a bad save or a level the save does not have; 1 when writing the output fails.
+ * 2 on a bad save, a level the save does not have, or an `output` that is a save (the one
+ * exported, its backup, or any file with a save's magic) without `force`; 1 when writing fails.
  */
 int runMdpExport(const MdpExportOptions& options, std::ostream& out, std::ostream& err);
 

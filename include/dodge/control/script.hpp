@@ -23,16 +23,7 @@ inline constexpr int kScriptVersion = 1;
 inline constexpr std::int64_t kMaxRepeat = 10'000'000;
 /** Longest line in bytes, line terminator excluded. */
 inline constexpr std::size_t kMaxLineBytes = 4096;
-/** Directive limits (`@arena WxH`, ...), shared with the command line so both refuse alike. */
-inline constexpr int kMinArenaWidth = core::kMinArenaWidth;
-inline constexpr int kMinArenaHeight = core::kMinArenaHeight;
-inline constexpr int kMaxArenaSide = 200;
-inline constexpr int kMaxObstacles = 10'000;
-inline constexpr int kMaxCooldown = 1'000'000;
-inline constexpr int kMaxBallSpeed = 200;
-inline constexpr int kMaxBallsLimit = core::kMaxBallsPerSide;
-inline constexpr int kMaxScoreLimit = 1'000'000;
-inline constexpr double kMaxTps = 1000.0;
+// Directive limits (`@arena WxH`, ...) are core/limits.hpp's, the command line's too.
 
 /**
  * One side's command as written in a script. Unlike core::Command it can say "throw where I

@@ -5,6 +5,7 @@
 #include "dodge/learning/transition_count.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <iosfwd>
 #include <optional>
 #include <span>
@@ -63,8 +64,13 @@ struct MdpParseResult {
     bool ok() const { return error.empty(); }
 };
 
-/** Parse a whole file held in memory. O(length); no iostream per token. */
-MdpParseResult parseMdp(std::string_view text);
+/**
+ * Parse a whole file held in memory. O(length); no iostream per token. `maxBytes` is the memory
+ * budget: once states and actions are known, and at each count, the estimated cost of the file
+ * and of the model built from it (core::kBytesPerMdpPair per (s, a), core::kBytesPerMdpCount per
+ * count) is checked against it before anything is allocated, and an error names both.
+ */
+MdpParseResult parseMdp(std::string_view text, std::uint64_t maxBytes = UINT64_MAX);
 /** Read the stream to its end, then parse it. */
 MdpParseResult parseMdp(std::istream& in);
 

@@ -17,14 +17,24 @@ std::string tempPrefix(const std::string& path);
 
 /** The outcome of reading a whole file. */
 struct ReadResult {
-    enum class Status { Ok, Missing, Error };
+    enum class Status { Ok, Missing, Error, TooLarge };
     Status status = Status::Ok;
     std::string bytes;
-    std::string error; ///< strerror text when Status::Error
+    std::string error; ///< what went wrong ("is a folder", strerror text, ...)
+    bool ioFailure =
+        false; ///< read(2) itself failed mid-file (EIO...): an I/O error, not bad input
 };
 
-/** Read all of `path` (at most `limit` bytes; a larger file is an Error "file too large"). */
+/**
+ * Read all of `path`, a regular file, in bounded chunks: at most `limit` bytes (a larger file is
+ * TooLarge "file too large ..."). Opened with O_NONBLOCK and checked with fstat before reading, so
+ * a folder, a named pipe, a device or a socket is an Error ("is a named pipe (FIFO), not a
+ * regular file") at once, never a wait.
+ */
 ReadResult readWholeFile(const std::string& path, std::uint64_t limit);
+/** readWholeFile(), or for "-" standard input (a pipe is fine there), read to its end in chunks
+ *  and stopped past `limit` bytes (TooLarge). */
+ReadResult readInput(const std::string& path, std::uint64_t limit);
 
 /** How writeFileAtomic() keeps the previous file. */
 enum class BackupMode {

@@ -17,6 +17,7 @@ enum class SaveProblem {
     Unsupported, ///< an older major this program cannot read
     Mismatch,    ///< a good save, made for another arena or state design than requested
     InUse,       ///< another dodgeball holds the lock
+    TooLarge,    ///< loading it would exceed the memory budget (core::budget(), --max-memory)
 };
 
 /**
