@@ -76,7 +76,7 @@ def run(args, stdin_cmd=None, stdout=None, signal_after=None):
         _, status, rusage = os.wait4(p.pid, 0)
         secs = time.monotonic() - start
         p.returncode = -9
-        return None, b"", b"", secs, rusage.ru_maxrss / 1024.0
+        return None, "", b"", secs, rusage.ru_maxrss / 1024.0
     p.returncode = 0  # reaped by wait4; keep Popen from waiting again
     secs = time.monotonic() - start
     if feeder:
@@ -187,7 +187,10 @@ def main():
          ["mdp", "solve", write("slow.mdp", "dodgeball-mdp 1\nstates 1000000\nactions 1\n"
                                             "gamma 1\nreward 0 0 1\n")], {2},
          message="work budget")
-    case("mdp: 1 GiB pipe of valid count lines", ["mdp", "solve", "-"], {2},
+    # At --max-memory 512M the pipe is cut at 64 MiB (at the default, 256 MiB: ~4 s more of
+    # reading on a loaded 2-core machine, for the same code path).
+    case("mdp: 1 GiB pipe of valid count lines", ["mdp", "solve", "--max-memory", "512M", "-"],
+         {2},
          stdin_cmd="printf 'dodgeball-mdp 1\\nstates 10\\nactions 1\\n'; "
          "yes 'count 0 0 1 1' | head -c 1G", message="memory budget")
     bomb = inflate_bomb()

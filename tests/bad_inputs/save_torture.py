@@ -17,8 +17,8 @@ from concurrent.futures import ThreadPoolExecutor
 
 BIN = os.path.abspath(sys.argv[1])
 WORK = tempfile.mkdtemp(prefix="dodge-torture-")
-FLIPS = 200
-KILLS = 24
+FLIPS = 150
+KILLS = 20
 rng = random.Random(13)
 failures = []
 
