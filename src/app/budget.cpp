@@ -78,7 +78,7 @@ void addWorkFlag(CLI::App& app) {
            "--max-work",
            [](std::uint64_t v) { core::budget().work = v; },
            "Work budget of a solve: sweeps x (state-action pairs + counts) it may take (default "
-           "1e10, about a minute)")
+           "3e9, about a minute)")
         ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 60));
 }
 

@@ -13,9 +13,10 @@ namespace dodge::core {
 inline constexpr std::uint64_t kDefaultMemoryBudget = std::uint64_t{2} << 30;
 /**
  * Default work budget of `mdp solve` (--max-work): estimated sweeps x (state-action pairs +
- * stored counts), i.e. the entries value iteration touches. About a minute on one core.
+ * stored counts), i.e. the entries value iteration touches. About a minute on one core: 100
+ * sweeps of a 1M-state, 1-action model (1e8 updates) took 1.9 s on the Release build.
  */
-inline constexpr std::uint64_t kDefaultWorkBudget = 10'000'000'000;
+inline constexpr std::uint64_t kDefaultWorkBudget = 3'000'000'000;
 
 /**
  * The process's budget, set once from the command line before any input is read. The estimates
