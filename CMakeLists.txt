@@ -98,15 +98,17 @@ endforeach()
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
     set(bad_flags "")
+    set(torture_flags "")
     if(DODGE_SANITIZE)
         set(bad_flags "--no-rss")
+        set(torture_flags "--sanitizer")
     endif()
     add_test(NAME bad_inputs.corpus
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/bad_inputs/corpus.py
                      $<TARGET_FILE:dodgeball> ${bad_flags})
     add_test(NAME bad_inputs.save_torture
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/bad_inputs/save_torture.py
-                     $<TARGET_FILE:dodgeball>)
+                     $<TARGET_FILE:dodgeball> ${torture_flags})
     set_tests_properties(bad_inputs.corpus bad_inputs.save_torture PROPERTIES
                          TIMEOUT 180 LABELS bad_inputs
                          ENVIRONMENT "ASAN_OPTIONS=allocator_may_return_null=1:detect_leaks=0")

@@ -4,7 +4,9 @@ bit flips of a small golden save must make `save info` exit 2 with a message and
 byte-identical; kill -9 during autosaving headless runs, a few dozen times, must always leave a
 save that loads (PATH, or PATH.bak in the rename window). Under 30 s.
 
-usage: save_torture.py PATH_TO_dodgeball
+usage: save_torture.py PATH_TO_dodgeball [--sanitizer]
+--sanitizer (the ASan build, whose every process start costs ~0.3 s): every 10th truncation and
+30 flips, so it stays under a minute there too.
 """
 import os
 import random
@@ -17,8 +19,10 @@ from concurrent.futures import ThreadPoolExecutor
 
 BIN = os.path.abspath(sys.argv[1])
 WORK = tempfile.mkdtemp(prefix="dodge-torture-")
-FLIPS = 150
-KILLS = 20
+SANITIZER = "--sanitizer" in sys.argv[2:]
+STRIDE = 10 if SANITIZER else 1
+FLIPS = 30 if SANITIZER else 150
+KILLS = 10 if SANITIZER else 20
 rng = random.Random(13)
 failures = []
 
@@ -50,7 +54,7 @@ def main():
     code, err = info(golden)
     assert code == 0, err
     with ThreadPoolExecutor(4) as pool:  # one process per case; they only read
-        list(pool.map(lambda n: refused(data[:n], f"truncated to {n} bytes"), range(len(data))))
+        list(pool.map(lambda n: refused(data[:n], f"truncated to {n} bytes"), range(0, len(data), STRIDE)))
     truncs = time.monotonic() - start
     bits = rng.sample(range(len(data) * 8), FLIPS)
 
@@ -76,7 +80,8 @@ def main():
         if code != 0:
             failures.append(f"kill -9 #{i}: the save does not load: {err.strip()}")
     kills = time.monotonic() - start - truncs - flips
-    print(f"golden save {len(data)} bytes: {len(data)} truncations {truncs:.1f} s, {FLIPS} bit flips {flips:.1f} s, "
+    print(f"golden save {len(data)} bytes: {len(range(0, len(data), STRIDE))} truncations "
+          f"{truncs:.1f} s, {FLIPS} bit flips {flips:.1f} s, "
           f"{KILLS} kill -9 {kills:.1f} s")
     for f in failures[:20]:
         print("FAIL: " + f)
