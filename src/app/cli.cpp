@@ -54,19 +54,7 @@ int play(GameOptions& o,
         std::cerr << "dodgeball: " << note << "\n";
     }
     saves.session->setAutosaveInterval(saveFlags.autosave);
-    Session::Options so;
-    so.game = o.game;
-    so.agent = o.agent;
-    so.mode = o.mode;
-    so.trainTicks = o.trainTicks;
-    so.tps = o.tps;
-    so.background = true;
-    so.klThreshold = o.klThreshold;
-    so.minSolveInterval = o.minSolveInterval;
-    if (saves.loaded) {
-        so.trainTicks = 0; // it already learned: play by the saved policy (or press c)
-    }
-    Session session(so, std::move(saves.npc));
+    Session session(playSessionOptions(o), std::move(saves.npc));
     session.setSaves(saves.session.get());
     if (saves.loaded) {
         session.flash(fmt::format(

@@ -4,14 +4,42 @@
 #include "dodge/persist/atomic_file.hpp"
 #include "dodge/persist/save_codec.hpp"
 
+#include <array>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <system_error>
 
 namespace dodge::app {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+/**
+ * An existing, readable, non-empty regular file that does not start with the save magic: not a
+ * save, so it must not get a lock file beside it (e.g. `--save /etc/passwd` would leave
+ * passwd.lock, a name the system's account tools use) nor be replaced by --new. Anything else
+ * (missing, unreadable, a save, an empty or short file) is left to the loader's own checks.
+ */
+bool existingNonSave(const std::string& path) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) {
+        return false;
+    }
+    std::ifstream in(path, std::ios::binary);
+    std::array<char, persist::kMagic.size()> head{};
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    const auto n = static_cast<std::size_t>(in.gcount());
+    if (n == 0) {
+        return false;
+    }
+    return std::memcmp(head.data(), persist::kMagic.data(), n) != 0;
+}
+
+} // namespace
 
 std::int64_t systemUtcSeconds() {
     return static_cast<std::int64_t>(std::time(nullptr));
@@ -91,6 +119,11 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
                                               "Pick another file with --save PATH."};
             return result;
         }
+    }
+    if (existingNonSave(path)) {
+        result.error = persist::SaveError{
+            persist::SaveProblem::NotASave, path, "not a dodgeball save", persist::notASaveHint()};
+        return result;
     }
     auto locked = persist::SaveLock::acquire(path);
     if (auto* e = std::get_if<persist::SaveError>(&locked)) {

@@ -10,6 +10,21 @@
 
 namespace dodge::app {
 
+Session::Options playSessionOptions(const GameOptions& o) {
+    Session::Options so;
+    so.game = o.game;
+    so.agent = o.agent;
+    so.mode = o.mode;
+    // Kept with a save too: a save made during training trains on until its ticksObserved
+    // reaches trainTicks (a save with a policy plays it at once: hasPolicy() is true).
+    so.trainTicks = o.trainTicks;
+    so.tps = o.tps;
+    so.background = true;
+    so.klThreshold = o.klThreshold;
+    so.minSolveInterval = o.minSolveInterval;
+    return so;
+}
+
 Session::Session(Options options) : Session(options, nullptr) {}
 
 Session::Session(Options options, std::unique_ptr<agent::LearningNpc> npc)

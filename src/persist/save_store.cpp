@@ -19,6 +19,10 @@ SaveError fromDecode(const std::string& path, const DecodeResult& r) {
                          "Run the newer dodgeball that wrote it, or pick another file with --save "
                          "PATH."};
     }
+    if (r.kind == SaveProblem::NotASave) {
+        // Not ours: --new must not replace it (SaveSession::open refuses), so do not suggest it.
+        return SaveError{r.kind, path, r.problem, notASaveHint()};
+    }
     return SaveError{r.kind, path, r.problem, defaultHint()};
 }
 
@@ -45,6 +49,11 @@ std::string shapeFlags(const SaveData& s) {
 }
 
 } // namespace
+
+std::string notASaveHint() {
+    return "The file is left alone (not even --new replaces it): pick another file with --save "
+           "PATH.";
+}
 
 std::string formatNumber(double v) {
     std::array<char, 32> buf{};

@@ -189,8 +189,11 @@ TEST_CASE("the binary: a bad save exits 2 with the message and is left byte-iden
             const Run r = runBinary(dir, args);
             CHECK(r.code == 2);
             CHECK(r.err.find("dodgeball: " + save + ": " + problem) == 0);
-            CHECK(r.err.find("Start fresh with --new, or pick another file with --save PATH.\n") !=
-                  std::string::npos);
+            const std::string hint = problem == "not a dodgeball save"
+                                         ? persist::notASaveHint()
+                                         : "Start fresh with --new, or pick another file with "
+                                           "--save PATH.";
+            CHECK(r.err.find(hint + "\n") != std::string::npos);
             CHECK(r.out.empty());
             CHECK(test::readBytes(save) == bytes);
         }

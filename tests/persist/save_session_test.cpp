@@ -239,8 +239,13 @@ TEST_CASE("bad files through SaveSession::open: the typed error, and the file by
         CHECK(r.error->kind == bad.kind);
         CHECK(r.error->path == path);
         CHECK(r.error->message().find(path + ": ") == 0);
-        CHECK(r.error->message().find("Start fresh with --new, or pick another file with --save "
-                                      "PATH.") != std::string::npos);
+        if (bad.kind == SaveProblem::NotASave) {
+            // Not ours: --new is not offered (it refuses such a file).
+            CHECK(r.error->hint == persist::notASaveHint());
+        } else {
+            CHECK(r.error->message().find("Start fresh with --new, or pick another file with "
+                                          "--save PATH.") != std::string::npos);
+        }
         CHECK(r.session == nullptr);
         CHECK(test::readBytes(path) == bad.bytes);
         CHECK(dir.list() == files);

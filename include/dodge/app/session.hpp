@@ -2,6 +2,7 @@
 #pragma once
 
 #include "dodge/agent/agent_config.hpp"
+#include "dodge/app/options.hpp"
 #include "dodge/control/simple_controllers.hpp"
 #include "dodge/core/world.hpp"
 
@@ -132,5 +133,8 @@ private:
     std::vector<int> curve_{0};
     int curveFill_ = 0;
 };
+
+/** The interactive game's session options from the command line (with or without a save). */
+Session::Options playSessionOptions(const GameOptions& options);
 
 } // namespace dodge::app

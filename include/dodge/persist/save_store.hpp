@@ -50,6 +50,8 @@ std::vector<std::string> keptSettings(const agent::AgentConfig& saved,
 
 /** "25x15, 6 obstacles, seed 1". */
 std::string describeArena(const core::GameConfig& game);
+/** The hint for a file that is not a save: it is left alone, and --new does not replace it. */
+std::string notASaveHint();
 /** Shortest round-trip text of a double. */
 std::string formatNumber(double v);
 
