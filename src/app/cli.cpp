@@ -9,11 +9,15 @@
 #include "dodge/app/recorder.hpp"
 #include "dodge/app/save_session.hpp"
 #include "dodge/app/session.hpp"
+#include "dodge/persist/atomic_file.hpp"
+#include "dodge/persist/save_store.hpp"
 #include "dodge/ui/terminal.hpp"
 #include "dodge/version.hpp"
 
+#include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
+#include <system_error>
 
 namespace dodge::app {
 
@@ -44,8 +48,17 @@ int play(GameOptions& o,
         std::cerr << "dodgeball: " << why << "\n";
         return 1;
     }
-    auto saves = SaveSession::open(
-        saveFlags.path.empty() ? defaultSavePath() : saveFlags.path, o, saveFlags.fresh);
+    const std::string savePath = saveFlags.path.empty() ? defaultSavePath() : saveFlags.path;
+    if (saveFlags.fresh) {
+        std::error_code ec;
+        if ((std::filesystem::exists(savePath, ec) ||
+             std::filesystem::exists(persist::backupPath(savePath), ec)) &&
+            !confirmFresh(savePath, std::cin, std::cerr)) {
+            std::cerr << "dodgeball: not starting fresh: " << savePath << " is unchanged\n";
+            return 0;
+        }
+    }
+    auto saves = SaveSession::open(savePath, o, saveFlags.fresh);
     if (!saves) {
         std::cerr << "dodgeball: " << saves.error->message() << "\n";
         return 2;
@@ -89,6 +102,18 @@ int play(GameOptions& o,
 
 } // namespace
 
+bool confirmFresh(const std::string& savePath, std::istream& in, std::ostream& out) {
+    out << "dodgeball: --new forgets what the NPC learned in " << savePath
+        << " (it is kept as a backup, " << persist::resetBackupPath(savePath, "<date>", false)
+        << "). Start fresh? [y/N] " << std::flush;
+    std::string line;
+    if (!std::getline(in, line)) {
+        out << "\n";
+        return false;
+    }
+    return !line.empty() && (line[0] == 'y' || line[0] == 'Y');
+}
+
 int runCli(int argc, char** argv) {
     CLI::App app{kDescription, "dodgeball"};
     app.set_version_flag("--version", std::string("dodgeball ") + kVersion);
@@ -125,7 +150,8 @@ int runCli(int argc, char** argv) {
                    "Save file (play default: saves/default.dbsave; headless: none unless given)");
     app.add_flag("--new",
                  saveFlags.fresh,
-                 "Start the NPC fresh; the old save becomes PATH.bak when the new one is written");
+                 "Start the NPC fresh (the game asks first); the old save is kept as "
+                 "NAME.before-reset-DATE.dbsave (the last 3 kept)");
     app.add_option("--autosave", saveFlags.autosave, "Seconds between autosaves (0 = on quit only)")
         ->check(CLI::Range(0.0, 1e9))
         ->capture_default_str();

@@ -63,7 +63,7 @@ private:
     enum class KeyResult { Continue, Quit };
 
     bool blocked() const {
-        return paused_ || help_ || confirmQuit_ || tooSmall_ || view_.stepping();
+        return paused_ || help_ || confirmQuit_ || confirmReset_ || tooSmall_ || view_.stepping();
     }
     KeyResult handleKey(int key, Clock::time_point now);
     /** The debug pane's keys; false when `key` is not one of them (now). */
@@ -91,6 +91,8 @@ private:
     bool paused_ = false;
     bool help_ = false;
     bool confirmQuit_ = false;
+    std::string quitReason_; ///< why quitting would lose learning (the failed save's error)
+    bool confirmReset_ = false;
     bool tooSmall_ = false;
     std::string flash_;
     Clock::time_point flashUntil_{};
@@ -110,6 +112,14 @@ void Loop::startNextMatch() {
 
 Loop::KeyResult Loop::requestQuit() {
     if (session_.unsavedLearning()) {
+        // A failed save may work now (the folder is writable again): retry first, ask only if
+        // the retry fails, saying why.
+        quitReason_.clear();
+        if (auto why = session_.retrySave()) {
+            quitReason_ = *why;
+        } else {
+            return KeyResult::Quit;
+        }
         confirmQuit_ = true;
         session_.keyboard().clear();
         return KeyResult::Continue;
@@ -128,6 +138,14 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
             return KeyResult::Quit;
         }
         confirmQuit_ = false; // any other key cancels
+        return KeyResult::Continue;
+    }
+    if (confirmReset_) {
+        // X asks first: only y resets (a stray capital X in typed text must not wipe anything).
+        confirmReset_ = false;
+        flash(key == 'y' || key == 'Y' ? session_.resetLearning()
+                                       : std::string("nothing was reset"),
+              now);
         return KeyResult::Continue;
     }
     if (tooSmall_) {
@@ -176,6 +194,11 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
         }
         break;
     case Action::Other:
+        if (key == 'X') {
+            confirmReset_ = true;
+            session_.keyboard().clear();
+            break;
+        }
         if (std::optional<std::string> msg = session_.handleKey(key)) {
             flash(std::move(*msg), now);
         }
@@ -345,6 +368,11 @@ void Loop::draw(Clock::time_point now) {
     hud.paused = paused_;
     hud.help = help_;
     hud.confirmQuit = confirmQuit_;
+    if (confirmQuit_) {
+        hud.prompt = "Quit? Unsaved learning will be lost (" + quitReason_ + "). y/n";
+    } else if (confirmReset_) {
+        hud.prompt = "Forget everything learned? A backup is kept. y/n";
+    }
     if (nextMatchAt_ && !blocked()) {
         hud.nextMatchIn = static_cast<int>(std::chrono::ceil<std::chrono::seconds>(
                                                std::max(Clock::duration{}, *nextMatchAt_ - now))

@@ -141,9 +141,28 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
     std::int64_t created = clock();
     if (fresh) {
         std::error_code ec;
-        if (fs::exists(path, ec)) {
-            result.notes.push_back("starting fresh (--new): the old save is kept as " +
-                                   persist::backupPath(path) + " when the new one is written");
+        if (fs::exists(path, ec) || fs::exists(persist::backupPath(path), ec)) {
+            // The one backup scheme (docs/SAVES.md): a named copy autosave never rotates away.
+            // When PATH does not load (corrupt, or missing), PATH.bak may be the only good copy:
+            // keep it too.
+            const persist::ReadResult r = persist::readWholeFile(path, persist::kMaxFileBytes);
+            const bool good =
+                r.status == persist::ReadResult::Status::Ok && persist::decodeFile(r.bytes).ok();
+            auto kept = persist::keepBeforeReset(path, clock(), !good);
+            if (auto* e = std::get_if<std::string>(&kept)) {
+                result.error = persist::SaveError{
+                    persist::SaveProblem::Io,
+                    path,
+                    "cannot keep the old save before starting fresh: " + *e,
+                    "Nothing was changed. Free some space, or pick another file with --save PATH."};
+                return result;
+            }
+            std::string line = "starting fresh (--new): the old save is kept as";
+            const auto& files = std::get<std::vector<std::string>>(kept);
+            for (std::size_t i = 0; i < files.size(); ++i) {
+                line += (i == 0 ? " " : " and ") + files[i];
+            }
+            result.notes.push_back(std::move(line));
         }
         result.npc = std::make_unique<agent::LearningNpc>(config.agent, arena, config.game.seed);
     } else {
@@ -306,6 +325,11 @@ void SaveSession::writerLoop() {
     }
 }
 
+void SaveSession::clearWriteFailed() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    lastWriteFailed_ = false;
+}
+
 bool SaveSession::lastWriteFailed() const {
     const std::lock_guard<std::mutex> lock(mutex_);
     return lastWriteFailed_;
@@ -328,6 +352,20 @@ std::optional<std::string> SaveSession::finish() {
         writer_.join();
     }
     return takeError();
+}
+
+SaveSession::ResetBackup SaveSession::backupBeforeReset(const agent::LearningNpc& npc,
+                                                        std::int64_t tick) {
+    Snapshot s = snapshot(npc, tick);
+    const std::string bytes = persist::framePayload(s.payload);
+    const std::lock_guard<std::mutex> file(fileMutex_);
+    const std::string to =
+        persist::resetBackupPath(path_, persist::resetStamp(path_, clock_()), false);
+    if (auto e = persist::writeFileAtomic(to, bytes, persist::BackupMode::None)) {
+        return {to, *e};
+    }
+    persist::pruneResetBackups(path_, persist::kKeptResets);
+    return {to, std::nullopt};
 }
 
 std::uint64_t SaveSession::writes() const {

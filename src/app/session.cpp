@@ -192,10 +192,6 @@ std::optional<std::string> Session::handleKey(int key) {
     case 'c':
         solve();
         return fmt::format("policy computed from {} observations", npc_->observations());
-    case 'X':
-        npc_->clearLearning();
-        unsavedTicks_ = 1;
-        return std::string("learning cleared: the FSM trains again");
     case '+':
     case '-': {
         double& m = npc_->mutableConfig().mistakes;
@@ -207,11 +203,37 @@ std::optional<std::string> Session::handleKey(int key) {
     }
 }
 
+std::string Session::resetLearning() {
+    std::string kept;
+    if (saves_ != nullptr) {
+        const SaveSession::ResetBackup b = saves_->backupBeforeReset(*npc_, world_.tick);
+        if (b.error) {
+            return "not reset: could not keep a backup (" + *b.error + ")";
+        }
+        kept = "; the old learning is kept in " + b.file;
+    }
+    npc_->clearLearning();
+    unsavedTicks_ = 1;
+    return "learning cleared: the FSM trains again" + kept;
+}
+
+std::optional<std::string> Session::retrySave() {
+    if (saves_ == nullptr) {
+        return std::string("there is no save file");
+    }
+    if (auto e = saves_->saveNow(*npc_, world_.tick)) {
+        return e;
+    }
+    saves_->clearWriteFailed();
+    markSaved();
+    return std::nullopt;
+}
+
 std::vector<KeyHelp> Session::keyHelp() const {
     return {{"1 2 3 4", "NPC mode: fsm (train), mdp, mdp-fsm, hybrid"},
             {"m", "cycle the NPC mode"},
             {"c", "compute the policy from what was observed"},
-            {"X", "forget everything learned"},
+            {"X", "forget everything learned (asks; a backup is kept)"},
             {"+ / -", "easier / harder: NPC mistakes +-5%"}};
 }
 

@@ -3,10 +3,17 @@
 
 #include "dodge/persist/atomic_file.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
+#include <ctime>
+#include <filesystem>
+#include <set>
+#include <system_error>
 
 namespace dodge::persist {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -183,6 +190,127 @@ std::vector<std::string> keptSettings(const agent::AgentConfig& s, const agent::
     num("fsm throw probability", s.fsm.throwProbability, r.fsm.throwProbability);
     num("fsm wander persistence", s.fsm.wanderPersistence, r.fsm.wanderPersistence);
     return out;
+}
+
+namespace {
+
+/** NAME of NAME.dbsave (the path without a trailing ".dbsave"). */
+std::string saveStem(const std::string& path) {
+    constexpr std::string_view kExt = ".dbsave";
+    if (path.size() > kExt.size() &&
+        path.compare(path.size() - kExt.size(), kExt.size(), kExt) == 0) {
+        return path.substr(0, path.size() - kExt.size());
+    }
+    return path;
+}
+
+std::string utcStamp(std::int64_t utcSeconds) {
+    const std::time_t t = static_cast<std::time_t>(utcSeconds);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    std::array<char, 32> buf{};
+    const std::size_t n = std::strftime(buf.data(), buf.size(), "%Y%m%d-%H%M%S", &tm);
+    return {buf.data(), n};
+}
+
+constexpr std::string_view kResetTag = ".before-reset-";
+
+} // namespace
+
+std::string resetBackupPath(const std::string& path, const std::string& stamp, bool ofBackup) {
+    return saveStem(path) + std::string(kResetTag) + stamp + (ofBackup ? ".bak" : "") + ".dbsave";
+}
+
+std::string resetStamp(const std::string& path, std::int64_t utcSeconds) {
+    // A second reset within the same second gets -2, -3, ...: never overwrite a kept backup.
+    const std::string base = utcStamp(utcSeconds);
+    std::string stamp = base;
+    std::error_code ec;
+    for (int k = 2; fs::exists(resetBackupPath(path, stamp, false), ec) ||
+                    fs::exists(resetBackupPath(path, stamp, true), ec);
+         ++k) {
+        stamp = base + "-" + std::to_string(k);
+    }
+    return stamp;
+}
+
+std::vector<std::string> resetBackups(const std::string& path) {
+    const fs::path stem(saveStem(path));
+    const fs::path folder = stem.parent_path().empty() ? fs::path(".") : stem.parent_path();
+    const std::string prefix = stem.filename().string() + std::string(kResetTag);
+    std::vector<std::string> out;
+    std::error_code ec;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.rfind(prefix, 0) == 0 && name.size() > prefix.size() + 7 &&
+            name.compare(name.size() - 7, 7, ".dbsave") == 0) {
+            out.push_back((stem.parent_path() / name).string());
+        }
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+void pruneResetBackups(const std::string& path, std::size_t keep) {
+    // Group by reset (the stamp): NAME.before-reset-STAMP.dbsave and its .bak.dbsave go together.
+    const std::string prefix =
+        fs::path(saveStem(path)).filename().string() + std::string(kResetTag);
+    std::set<std::string> stamps;
+    const std::vector<std::string> files = resetBackups(path);
+    auto stampOf = [&](const std::string& file) {
+        std::string name = fs::path(file).filename().string().substr(prefix.size());
+        name = name.substr(0, name.size() - 7); // ".dbsave"
+        if (name.size() > 4 && name.compare(name.size() - 4, 4, ".bak") == 0) {
+            name.resize(name.size() - 4);
+        }
+        return name;
+    };
+    for (const std::string& f : files) {
+        stamps.insert(stampOf(f));
+    }
+    // Stamps sort by time ("YYYYMMDD-HHMMSS", then "-2".. within a second, below 10 per second).
+    while (stamps.size() > keep) {
+        const std::string oldest = *stamps.begin();
+        stamps.erase(stamps.begin());
+        for (const std::string& f : files) {
+            if (stampOf(f) == oldest) {
+                std::error_code ec;
+                fs::remove(f, ec);
+            }
+        }
+    }
+}
+
+std::variant<std::vector<std::string>, std::string>
+keepBeforeReset(const std::string& path, std::int64_t utcSeconds, bool withBackup) {
+    std::vector<std::string> kept;
+    const std::string stamp = resetStamp(path, utcSeconds);
+    auto copy = [&](const std::string& from, bool ofBackup) -> std::optional<std::string> {
+        std::error_code ec;
+        if (!fs::is_regular_file(from, ec)) {
+            return std::nullopt; // nothing there, or no file to keep (a folder is refused later)
+        }
+        const std::string to = resetBackupPath(path, stamp, ofBackup);
+        const ReadResult r = readWholeFile(from, kMaxFileBytes);
+        if (r.status != ReadResult::Status::Ok) {
+            return "cannot read " + from + ": " + r.error;
+        }
+        if (auto e = writeFileAtomic(to, r.bytes, BackupMode::None)) {
+            return "cannot keep " + from + " as " + to + ": " + *e;
+        }
+        kept.push_back(to);
+        return std::nullopt;
+    };
+    if (auto e = copy(path, false)) {
+        return *e;
+    }
+    if (withBackup) {
+        if (auto e = copy(backupPath(path), true)) {
+            return *e;
+        }
+    }
+    pruneResetBackups(path, kKeptResets);
+    return kept;
 }
 
 } // namespace dodge::persist

@@ -286,9 +286,10 @@ void Renderer::drawStatus(FrameBuffer& buf,
         std::string hint =
             hud.paused || hud.help ? "p resume  ? help  q quit" : "p pause  ? help  q quit";
         int x = r.x + 1;
-        if (hud.confirmQuit) {
-            x +=
-                buf.text(x, y, " Quit? Unsaved learning will be lost. y/n ", kPromptStyle, r.w - 1);
+        if (!hud.prompt.empty() || hud.confirmQuit) {
+            const std::string q =
+                hud.prompt.empty() ? "Quit? Unsaved learning will be lost. y/n" : hud.prompt;
+            x += buf.text(x, y, " " + q + " ", kPromptStyle, r.w - 1);
         } else {
             if (!hud.flash.empty()) {
                 x += buf.text(x, y, hud.flash, kFlashStyle, r.right() - x);

@@ -1,4 +1,5 @@
 // Issue 12: a fair game for a first-time player, and learning never lost by accident.
+#include "dodge/app/cli.hpp"
 #include "dodge/app/save_session.hpp"
 #include "dodge/app/session.hpp"
 #include "dodge/persist/atomic_file.hpp"
@@ -7,6 +8,7 @@
 
 #include <doctest/doctest.h>
 #include <filesystem>
+#include <sstream>
 
 using namespace dodge;
 using app::SaveSession;
@@ -76,7 +78,7 @@ TEST_CASE("issue 12.5: no lock file beside a file that is not a save, with or wi
         auto r = SaveSession::open(path, smallOptions(), fresh, fixedClock);
         REQUIRE_FALSE(r.ok());
         CHECK(r.error->kind == persist::SaveProblem::NotASave);
-        CHECK(r.error->hint == persist::notASaveHint()); // does not offer --new
+        CHECK(r.error->hint == persist::notASaveHint());         // does not offer --new
         CHECK(dir.list() == std::vector<std::string>{"passwd"}); // no passwd.lock, no .bak
         CHECK(test::readBytes(path) == text);
     }
@@ -85,4 +87,136 @@ TEST_CASE("issue 12.5: no lock file beside a file that is not a save, with or wi
     auto ok = SaveSession::open(save, smallOptions(), false, fixedClock);
     REQUIRE(ok.ok());
     CHECK(std::filesystem::exists(persist::lockPath(save)));
+}
+
+namespace {
+
+/** A save at `path` with some learning in it; returns its bytes. */
+std::string trainedSave(const std::string& path, std::int64_t ticks) {
+    const app::GameOptions o = smallOptions();
+    auto opened = SaveSession::open(path, o, false, fixedClock);
+    REQUIRE(opened.ok());
+    app::Session s(app::playSessionOptions(o), std::move(opened.npc));
+    tickSome(s, static_cast<int>(ticks));
+    REQUIRE(s.npc()->observations() > 0);
+    REQUIRE_FALSE(opened.session->saveNow(*s.npc(), s.world().tick).has_value());
+    return test::readBytes(path);
+}
+
+std::uint64_t observationsIn(const std::string& file) {
+    const auto d = persist::decodeFile(test::readBytes(file));
+    REQUIRE(d.ok());
+    return d.data->observations();
+}
+
+} // namespace
+
+TEST_CASE("issue 12.3: --new keeps the old save under a name autosave never rotates away") {
+    test::ScratchDir dir("first_new_named");
+    const std::string path = dir.file("t.dbsave");
+    const std::string before = trainedSave(path, 150);
+    const app::GameOptions o = smallOptions();
+    auto fresh = SaveSession::open(path, o, true, fixedClock);
+    REQUIRE(fresh.ok());
+    const std::string named = dir.file("t.before-reset-20231114-221320.dbsave"); // fixedClock
+    CHECK(test::readBytes(named) == before);
+    REQUIRE(fresh.notes.size() == 1);
+    CHECK(fresh.notes[0] == "starting fresh (--new): the old save is kept as " + named);
+    // The reported case: --autosave rotates .bak twice; the named copy stays.
+    for (int i = 0; i < 3; ++i) {
+        REQUIRE_FALSE(fresh.session->saveNow(*fresh.npc, i).has_value());
+    }
+    CHECK(observationsIn(path) == 0);
+    CHECK(observationsIn(persist::backupPath(path)) == 0); // the original is gone from .bak...
+    CHECK(test::readBytes(named) == before);               // ...but not lost
+}
+
+TEST_CASE("issue 12.3 / 13: --new over a save that fails to load keeps the failed file and the "
+          "good .bak, both named; only the last 3 resets are kept") {
+    test::ScratchDir dir("first_new_corrupt");
+    const std::string path = dir.file("c.dbsave");
+    trainedSave(path, 150);
+    trainedSave(path, 60); // now PATH.bak is a good older save
+    const std::string bak = test::readBytes(persist::backupPath(path));
+    const std::string corrupt = test::readBytes(path).substr(0, 100);
+    test::writeBytes(path, corrupt);
+    const app::GameOptions o = smallOptions();
+    REQUIRE_FALSE(SaveSession::open(path, o, false, fixedClock).ok());
+    std::int64_t t = 1700000000;
+    {
+        auto fresh = SaveSession::open(path, o, true, [&] { return t; });
+        REQUIRE(fresh.ok());
+        CHECK(test::readBytes(dir.file("c.before-reset-20231114-221320.dbsave")) == corrupt);
+        CHECK(test::readBytes(dir.file("c.before-reset-20231114-221320.bak.dbsave")) == bak);
+        REQUIRE_FALSE(fresh.session->saveNow(*fresh.npc, 0).has_value());
+        REQUIRE_FALSE(fresh.session->saveNow(*fresh.npc, 1).has_value());
+    }
+    // Three more resets, one a second apart (and one twice in the same second): 3 kept.
+    for (const std::int64_t dt : {1, 2, 2}) {
+        t = 1700000000 + dt;
+        auto again = SaveSession::open(path, o, true, [&] { return t; });
+        REQUIRE(again.ok());
+    }
+    const auto kept = persist::resetBackups(path);
+    CHECK(kept == std::vector<std::string>{dir.file("c.before-reset-20231114-221321.dbsave"),
+                                           dir.file("c.before-reset-20231114-221322-2.dbsave"),
+                                           dir.file("c.before-reset-20231114-221322.dbsave")});
+}
+
+TEST_CASE("issue 12.3: X (once confirmed) keeps the learning in a named backup, then clears it") {
+    test::ScratchDir dir("first_x_backup");
+    const std::string path = dir.file("x.dbsave");
+    const app::GameOptions o = smallOptions();
+    auto opened = SaveSession::open(path, o, false, fixedClock);
+    REQUIRE(opened.ok());
+    app::Session s(app::playSessionOptions(o), std::move(opened.npc));
+    s.setSaves(opened.session.get());
+    tickSome(s, 80);
+    const std::uint64_t learned = s.npc()->observations();
+    REQUIRE(learned > 0);
+    CHECK_FALSE(s.handleKey('X').has_value()); // X alone does nothing: the loop asks first
+    CHECK(s.npc()->observations() == learned);
+    const std::string msg = s.resetLearning();
+    const std::string named = dir.file("x.before-reset-20231114-221320.dbsave");
+    CHECK(msg == "learning cleared: the FSM trains again; the old learning is kept in " + named);
+    CHECK(s.npc()->observations() == 0);
+    CHECK(observationsIn(named) == learned);
+}
+
+TEST_CASE("issue 12.3: --new in the game asks for a confirming key") {
+    for (const auto& [answer, yes] : std::vector<std::pair<std::string, bool>>{{"y\n", true},
+                                                                               {"Y\n", true},
+                                                                               {"yes\n", true},
+                                                                               {"\n", false},
+                                                                               {"n\n", false},
+                                                                               {"X\n", false},
+                                                                               {"", false}}) {
+        CAPTURE(answer);
+        std::istringstream in(answer);
+        std::ostringstream out;
+        CHECK(app::confirmFresh("s/t.dbsave", in, out) == yes);
+        CHECK(out.str().find("s/t.before-reset-<date>.dbsave") != std::string::npos);
+    }
+}
+
+TEST_CASE("issue 12.6: q retries a failed save first; the learning is safe once it works") {
+    test::ScratchDir dir("first_q_retry");
+    const std::string folder = dir.file("sub");
+    const std::string path = folder + "/q.dbsave";
+    const app::GameOptions o = smallOptions();
+    auto opened = SaveSession::open(path, o, false, fixedClock);
+    REQUIRE(opened.ok());
+    app::Session s(app::playSessionOptions(o), std::move(opened.npc));
+    s.setSaves(opened.session.get());
+    tickSome(s, 30);
+    std::filesystem::rename(folder, dir.file("moved"));
+    test::writeBytes(folder, "not a folder");
+    const auto failed = s.retrySave();
+    REQUIRE(failed.has_value());
+    CHECK(failed->find("saving failed") != std::string::npos); // the reason, for the prompt
+    std::filesystem::remove(folder);
+    std::filesystem::rename(dir.file("moved"), folder); // writable again
+    CHECK_FALSE(s.retrySave().has_value());
+    CHECK_FALSE(s.unsavedLearning());
+    CHECK(observationsIn(path) == s.npc()->observations());
 }

@@ -116,6 +116,16 @@ public:
      * PATH.tmp.x1y2z3: No space left on device; the previous save is untouched").
      */
     std::optional<std::string> saveNow(const agent::LearningNpc& npc, std::int64_t tick);
+    /**
+     * Before X resets the learning: write the NPC's state as it is now to the named pre-reset
+     * backup (persist::keepBeforeReset's scheme: NAME.before-reset-STAMP.dbsave, the last 3
+     * kept, never rotated by autosave). On error (then do not reset) nothing is left behind.
+     */
+    struct ResetBackup {
+        std::string file;                 ///< the backup's name
+        std::optional<std::string> error; ///< why it could not be written
+    };
+    ResetBackup backupBeforeReset(const agent::LearningNpc& npc, std::int64_t tick);
     /** Queue a background write of the NPC's state as it is now. */
     void autosave(const agent::LearningNpc& npc, std::int64_t tick);
     /**
@@ -129,6 +139,8 @@ public:
     /** The message of a failed background write, once; nullopt when none failed since. */
     /** The last background write failed (until one succeeds): quitting may lose learning. */
     bool lastWriteFailed() const;
+    /** After a successful saveNow() (q retrying a failed save): quitting loses nothing now. */
+    void clearWriteFailed();
     std::optional<std::string> takeError();
     /** Wait for the background writer to finish its queue and stop it; then takeError(). */
     std::optional<std::string> finish();

@@ -83,7 +83,12 @@ public:
      * consumed, std::nullopt when it is not the session's key.
      */
     std::optional<std::string> handleKey(int key);
-    /** Help overlay lines for the keys handleKey() takes. */
+    /** X, once confirmed: keep the learning in a named pre-reset backup (with a save), then
+     *  clear it; refuses (and says why) when the backup cannot be written. The message. */
+    std::string resetLearning();
+    /** Write the save now (q after a failed save): nullopt on success, else the reason. */
+    std::optional<std::string> retrySave();
+    /** Help overlay lines for the keys handleKey() takes (and X, which the loop confirms). */
     std::vector<KeyHelp> keyHelp() const;
     /** True when quitting now would lose learning: there is no save to write on the way out, or
      *  the last save attempt failed; and something was learned since the last save. */

@@ -5,6 +5,7 @@
 #include "dodge/persist/save_data.hpp"
 #include "dodge/persist/save_error.hpp"
 
+#include <cstdint>
 #include <string>
 #include <variant>
 #include <vector>
@@ -47,6 +48,26 @@ checkShape(const std::string& path, const SaveData& saved, const SaveConfig& req
  */
 std::vector<std::string> keptSettings(const agent::AgentConfig& saved,
                                       const agent::AgentConfig& requested);
+
+/**
+ * The pre-reset backups (one scheme for X, --new and --new over a save that failed to load; see
+ * docs/SAVES.md): before learning is reset, the save as it was is copied to
+ * NAME.before-reset-STAMP.dbsave (NAME = the path without ".dbsave", STAMP = UTC
+ * "YYYYMMDD-HHMMSS", "-2"... for a second reset within a second), and with `withBackup` PATH.bak
+ * to NAME.before-reset-STAMP.bak.dbsave. Autosave never touches these names (it rotates only
+ * PATH.bak); the last kKeptResets resets are kept, older ones removed. Returns the files written,
+ * or the error (then the caller must not reset).
+ */
+inline constexpr std::size_t kKeptResets = 3;
+std::variant<std::vector<std::string>, std::string>
+keepBeforeReset(const std::string& path, std::int64_t utcSeconds, bool withBackup);
+std::string resetBackupPath(const std::string& path, const std::string& stamp, bool ofBackup);
+/** A stamp for a reset at utcSeconds not yet used by a backup of `path`. */
+std::string resetStamp(const std::string& path, std::int64_t utcSeconds);
+/** The existing pre-reset backups of `path`, sorted (oldest first). */
+std::vector<std::string> resetBackups(const std::string& path);
+/** Keep the `keep` newest resets' backups of `path`, remove the others. */
+void pruneResetBackups(const std::string& path, std::size_t keep);
 
 /** "25x15, 6 obstacles, seed 1". */
 std::string describeArena(const core::GameConfig& game);

@@ -52,6 +52,7 @@ struct Hud {
     bool paused = false;
     bool help = false;
     bool confirmQuit = false; ///< asking "Quit? y/n"
+    std::string prompt;       ///< a question waiting for y/n (quit, X); replaces the flash
     int nextMatchIn = -1;     ///< seconds until the next match starts by itself
 };
 
