@@ -37,6 +37,7 @@ struct SaveFlags {
 int play(GameOptions& o,
          const std::string& color,
          bool ascii,
+         bool noIntro,
          const std::string& record,
          const SaveFlags& saveFlags) {
     if (const auto e = finalize(o)) {
@@ -86,6 +87,8 @@ int play(GameOptions& o,
     PlayOptions po;
     po.tps = o.tps;
     po.ascii = ascii;
+    // A first start (no save loaded: a new learner) opens on the "how to play" card.
+    po.intro = !noIntro && !saves.loaded;
     po.color = color == "always"  ? ColorMode::Always
                : color == "never" ? ColorMode::Never
                                   : ColorMode::Auto;
@@ -144,6 +147,9 @@ int runCli(int argc, char** argv) {
         ->check(CLI::IsMember({"auto", "always", "never"}))
         ->capture_default_str();
     app.add_flag("--ascii", ascii, "ASCII glyphs even under a UTF-8 locale");
+    bool noIntro = false;
+    app.add_flag(
+        "--no-intro", noIntro, "Skip the 'how to play' card a first start (no save yet) opens on");
     SaveFlags saveFlags;
     app.add_option("--save",
                    saveFlags.path,
@@ -180,7 +186,7 @@ int runCli(int argc, char** argv) {
             std::cerr << "dodgeball: --script, --ticks and --player need --headless\n";
             return 2;
         }
-        return play(options, color, ascii, h.record, saveFlags);
+        return play(options, color, ascii, noIntro, h.record, saveFlags);
     }
     return ctx.exitCode;
 }

@@ -55,6 +55,7 @@ public:
         tick_ = seconds(1.0 / tps);
         nextMatchDelay_ = seconds(std::max(0.0, options.nextMatchDelay));
         flashFor_ = seconds(std::max(0.0, options.flashSeconds));
+        intro_ = options.intro;
     }
 
     PlayResult run();
@@ -63,7 +64,8 @@ private:
     enum class KeyResult { Continue, Quit };
 
     bool blocked() const {
-        return paused_ || help_ || confirmQuit_ || confirmReset_ || tooSmall_ || view_.stepping();
+        return paused_ || help_ || intro_ || confirmQuit_ || confirmReset_ || tooSmall_ ||
+               view_.stepping();
     }
     KeyResult handleKey(int key, Clock::time_point now);
     /** The debug pane's keys; false when `key` is not one of them (now). */
@@ -93,6 +95,7 @@ private:
     bool confirmQuit_ = false;
     std::string quitReason_; ///< why quitting would lose learning (the failed save's error)
     bool confirmReset_ = false;
+    bool intro_ = false; ///< the "how to play" card, until a key is pressed
     bool tooSmall_ = false;
     std::string flash_;
     Clock::time_point flashUntil_{};
@@ -132,6 +135,11 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
     const ui::KeyAction a = ui::mapKey(key);
     if (a.action == Action::Resize) {
         return KeyResult::Continue; // the terminal repaints; the next frame uses the new size
+    }
+    if (intro_ && !tooSmall_) {
+        intro_ = false; // any key starts the game (and is not also a move or a throw)
+        session_.keyboard().clear();
+        return KeyResult::Continue;
     }
     if (confirmQuit_) {
         if (key == 'y' || key == 'Y') {
@@ -355,7 +363,11 @@ void Loop::draw(Clock::time_point now) {
     ui::Hud hud;
     hud.mode = session_.modeName();
     hud.items = session_.statusItems();
+    hud.intro = intro_;
     if (help_) {
+        for (const ui::HelpLine& k : renderer_.legend()) {
+            hud.sessionKeys.push_back(k);
+        }
         for (const KeyHelp& k : session_.keyHelp()) {
             hud.sessionKeys.push_back({k.keys, k.what});
         }
@@ -421,9 +433,17 @@ PlayResult Loop::run() {
         }
         wasRunning = running;
         if (running && now >= next) {
+            const bool trained = session_.npc()->hasPolicy();
             session_.tick();
             if (std::optional<std::string> msg = session_.takeFlash()) {
                 flash(std::move(*msg), now);
+            }
+            if (!trained && session_.npc()->hasPolicy()) {
+                // The moment training ends must be seen: a banner that stays three times as long.
+                flash("TRAINING OVER: the NPC now plays what it learned (" + session_.modeName() +
+                          ")",
+                      now);
+                flashUntil_ = now + 3 * flashFor_;
             }
             next += tick_;
             if (next <= now) {

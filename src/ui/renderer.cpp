@@ -347,6 +347,45 @@ void Renderer::drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const {
     drawBanner(buf, around, usable, g_.border, "Keys", lines);
 }
 
+std::vector<HelpLine> Renderer::legend() const {
+    auto glyph = [](char32_t c) { return encodeUtf8(c); };
+    return {
+        {glyph(g_.player) + " " + glyph(g_.npc),
+         "you, the NPC; the arrow beside one is its facing"},
+        {glyph(g_.playerBall) + " " + glyph(g_.npcBall), "your ball, the NPC's ball"},
+        g_.unicode
+            ? HelpLine{encodeUtf8(g_.obstacle), "obstacle (the frame is the wall)"}
+            : HelpLine{encodeUtf8(g_.obstacle) + " " + encodeUtf8(g_.wall), "obstacle, wall"},
+    };
+}
+
+void Renderer::drawIntro(FrameBuffer& buf, Rect around) const {
+    const Rect area =
+        intersect(buf.clip(), {0, kStatusRows, buf.width(), buf.height() - kStatusRows});
+    std::vector<BannerLine> lines{
+        {{"Move: arrows, WASD or hjkl.  Throw: space.", "Move: arrows/WASD/hjkl", "Move: arrows"},
+         kTextStyle},
+        {{"A throw goes the way you face; so do the NPC's,",
+          "Throws go the way one faces,",
+          "Throw: the way you face"},
+         kTextStyle},
+        {{"and it waits ~0.3 s to react, like you.", "for you and the NPC alike."}, kTextStyle},
+    };
+    for (const HelpLine& l : legend()) {
+        lines.push_back({{l.keys + "  " + l.what, l.keys}, kTextStyle});
+    }
+    lines.push_back({{"The NPC trains for a minute (FSM) while it watches",
+                      "The NPC trains a minute,",
+                      "NPC: trains, then"},
+                     kTextStyle});
+    lines.push_back({{"you, then plays what it learned.", "then plays what it learned.", "learns"},
+                     kTextStyle});
+    lines.push_back(
+        {{"p pause  ? help (keys, legend)  q quit", "p pause ? help q quit"}, kHintStyle});
+    lines.push_back({{"Press any key to start", "any key starts"}, kBannerStyle});
+    drawBanner(buf, around, area.empty() ? buf.clip() : area, g_.border, "How to play", lines);
+}
+
 void Renderer::drawPaused(FrameBuffer& buf, Rect around) const {
     const Rect area =
         intersect(buf.clip(), {0, kStatusRows, buf.width(), buf.height() - kStatusRows});
@@ -426,7 +465,9 @@ Layout Renderer::render(FrameBuffer& buf,
     if (pane) {
         pane(buf, layout);
     }
-    if (hud.help) {
+    if (hud.intro) {
+        drawIntro(buf, layout.arena);
+    } else if (hud.help) {
         drawHelp(buf, layout.arena, hud);
     } else if (world.matchOver) {
         drawMatchOver(buf, layout.arena, world, hud);

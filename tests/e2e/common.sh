@@ -83,6 +83,9 @@ wait_file() {
 # inside a wrapper that records `stty -g` before and after and the exit status.
 start_game() {
     local w=${E2E_W:-80} h=${E2E_H:-24} args="" a own_save=0
+    # A fresh save is a first start, which opens on the "how to play" card; the tests skip it
+    # (E2E_INTRO=1 keeps it, see intro.sh).
+    [[ "${E2E_INTRO:-0}" == 1 ]] || args+=" --no-intro"
     for a in "$@"; do
         args+=" $(printf '%q' "$a")"
         [[ "$a" == --save* ]] && own_save=1

@@ -23,7 +23,7 @@ new_session 80 24 \
     "env LANG=C.UTF-8 TERM=xterm-256color PS1='e2e\$ ' bash --norc --noprofile -i"
 wait_for 'e2e$' 5 || fail "no interactive shell"
 rm -f "$E2E_WORK/exit" "$E2E_WORK/stty.after"
-tm send-keys -t e2e "cd $E2E_WORK && stty -g > stty.before && clear && '$E2E_BIN' --save '$E2E_WORK/game.dbsave'" Enter
+tm send-keys -t e2e "cd $E2E_WORK && stty -g > stty.before && clear && '$E2E_BIN' --no-intro --save '$E2E_WORK/game.dbsave'" Enter
 wait_arena || fail "no arena in the job-control shell"
 tm send-keys -t e2e C-z
 wait_for "Stopped" 5 || fail "^Z did not stop the game"

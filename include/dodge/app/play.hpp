@@ -17,6 +17,7 @@ struct PlayOptions {
     ColorMode color = ColorMode::Auto;
     double nextMatchDelay = 5.0; ///< seconds after a match ends before the next starts by itself
     double flashSeconds = 2.0;   ///< how long a session message stays on the status line
+    bool intro = false;          ///< start on the "how to play" card (first start; --no-intro)
 };
 
 /** How the interactive game ended. */

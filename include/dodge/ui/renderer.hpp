@@ -53,6 +53,7 @@ struct Hud {
     bool help = false;
     bool confirmQuit = false; ///< asking "Quit? y/n"
     std::string prompt;       ///< a question waiting for y/n (quit, X); replaces the flash
+    bool intro = false;       ///< the first start's "how to play" card, until a key
     int nextMatchIn = -1;     ///< seconds until the next match starts by itself
 };
 
@@ -83,6 +84,10 @@ public:
     /** A boxed list of every key, centred on `around`. */
     void drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const;
     void drawPaused(FrameBuffer& buf, Rect around) const;
+    /** The first start's card: keys, the glyph legend, the throwing rule, what the NPC does. */
+    void drawIntro(FrameBuffer& buf, Rect around) const;
+    /** The glyph legend (the help overlay and the intro card show it), in this glyph set. */
+    std::vector<HelpLine> legend() const;
     void
     drawMatchOver(FrameBuffer& buf, Rect around, const core::World& world, const Hud& hud) const;
     /** "terminal too small: need WxH, have wxh" centred on the whole buffer. */
