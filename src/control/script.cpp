@@ -393,7 +393,8 @@ private:
                         "unknown directive " + quote(word) + " (known: " + knownDirectives() + ")");
         }
         const DirectiveInfo& info = kDirectives[id];
-        const std::string at = "@" + std::string(info.name);
+        std::string at = "@"; // (not "@" + string: GCC's -O3 -Wrestrict false positive)
+        at += info.name;
         if (firstCommandLine_ != 0) {
             return fail(line,
                         "directive " + at + " after the first command (line " +

@@ -553,7 +553,8 @@ void DebugPane::draw(FrameBuffer& buf,
         std::vector<std::string> parts;
         int used = 3;
         for (auto it = st.recentResiduals.rbegin(); it != st.recentResiduals.rend(); ++it) {
-            const std::string p = " " + sig2(*it);
+            std::string p = " "; // (not " " + string: GCC's -O3 -Wrestrict false positive)
+            p += sig2(*it);
             if (used + columns(p) > colW - 1) {
                 break;
             }

@@ -72,15 +72,21 @@ std::string keyName(int k) {
         break;
     }
     if (k >= key::kF1 && k < key::kF1 + 64) {
-        return "F" + std::to_string(k - key::kF1 + 1);
+        std::string f = "F"; // (not "F" + string: GCC's -O3 -Wrestrict false positive)
+        f += std::to_string(k - key::kF1 + 1);
+        return f;
     }
     if (k > ' ' && k < key::kSpecial && k != 127) {
         return encodeUtf8(static_cast<char32_t>(k));
     }
     if (k >= 0 && k < ' ') {
-        return "^" + std::string(1, static_cast<char>('@' + k));
+        std::string caret = "^";
+        caret += static_cast<char>('@' + k);
+        return caret;
     }
-    return "key " + std::to_string(k);
+    std::string other = "key ";
+    other += std::to_string(k);
+    return other;
 }
 
 } // namespace dodge::ui
