@@ -64,15 +64,21 @@ int play(GameOptions& o,
         std::cerr << "dodgeball: " << saves.error->message() << "\n";
         return 2;
     }
-    for (const auto& note : saves.notes) {
-        std::cerr << "dodgeball: " << note << "\n";
-    }
     saves.session->setAutosaveInterval(saveFlags.autosave);
     Session session(playSessionOptions(o), std::move(saves.npc));
     session.setSaves(saves.session.get());
+    // What opening the save said is shown in the game (the screen would hide stderr), and
+    // repeated on stderr after it.
+    std::string notice;
     if (saves.loaded) {
-        session.flash(fmt::format(
-            "loaded {} ({} observations)", saves.session->path(), session.npc()->observations()));
+        notice = fmt::format(
+            "loaded {} ({} observations)", saves.session->path(), session.npc()->observations());
+    }
+    for (const auto& note : saves.notes) {
+        notice += (notice.empty() ? "" : "; ") + note;
+    }
+    if (!notice.empty()) {
+        session.flash(notice);
     }
     std::unique_ptr<Recorder> recorder;
     if (!record.empty()) {
@@ -95,6 +101,9 @@ int play(GameOptions& o,
     const int code = runInteractive(session, po); // quit, SIGTERM, SIGHUP: all return here
     if (recorder) {
         recorder->finish();
+    }
+    for (const auto& note : saves.notes) {
+        std::cerr << "dodgeball: " << note << "\n";
     }
     if (auto error = saves.session->saveNow(*session.npc(), session.world().tick)) {
         std::cerr << "dodgeball: " << *error << "\n";

@@ -75,23 +75,25 @@ void addLearnerFlags(CLI::App& app, GameOptions& o) {
     app.add_option("--zones", a.zones, "Zones per side, G (paper state has 2*G^4 states)")
         ->check(CLI::Range(2, 100))
         ->capture_default_str();
-    app.add_option(
-           "--alpha", o.alpha, "Laplace prior per successor: a number >= 0, or auto = 1/|S|")
-        ->capture_default_str();
-    app.add_option("--gamma", a.gamma, "Discount factor in (0, 1]")
-        ->check(kFinite)
-        ->check(CLI::Range(1e-9, 1.0))
-        ->capture_default_str();
+    o.alphaOpt = app.add_option("--alpha",
+                                o.alpha,
+                                "Laplace prior per successor: a number >= 0, or auto = 1/|S|")
+                     ->capture_default_str();
+    o.gammaOpt = app.add_option("--gamma", a.gamma, "Discount factor in (0, 1]")
+                     ->check(kFinite)
+                     ->check(CLI::Range(1e-9, 1.0))
+                     ->capture_default_str();
     app.add_option("--epsilon", a.epsilon, "Value iteration stops when the max change <= epsilon")
         ->check(kFinite)
         ->check(CLI::Range(1e-15, 1.0))
         ->capture_default_str();
-    app.add_option("--imitation",
-                   a.imitation,
-                   "lambda: R'(s,a) = R(s,a) + lambda * log pi_human(a|s) (0 = the paper)")
-        ->check(kFinite)
-        ->check(CLI::Range(0.0, 100.0))
-        ->capture_default_str();
+    o.imitationOpt =
+        app.add_option("--imitation",
+                       a.imitation,
+                       "lambda: R'(s,a) = R(s,a) + lambda * log pi_human(a|s) (0 = the paper)")
+            ->check(kFinite)
+            ->check(CLI::Range(0.0, 100.0))
+            ->capture_default_str();
     app.add_option("--half-life",
                    a.halfLife,
                    "Fade old observations, half-life in ticks (0 = off; else at least 1)")
@@ -125,12 +127,13 @@ void addLearnerFlags(CLI::App& app, GameOptions& o) {
         ->check(kFinite)
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
-    app.add_option("--mistakes",
-                   a.mistakes,
-                   "Difficulty: share of the learned NPC's moves replaced by random ones")
-        ->check(kFinite)
-        ->check(CLI::Range(0.0, 1.0))
-        ->capture_default_str();
+    o.mistakesOpt =
+        app.add_option("--mistakes",
+                       a.mistakes,
+                       "Difficulty: share of the learned NPC's moves replaced by random ones")
+            ->check(kFinite)
+            ->check(CLI::Range(0.0, 1.0))
+            ->capture_default_str();
     app.add_flag("--ego-opponent",
                  a.egoOpponent,
                  "Add the opponent's direction and distance band to the ego state (9600 states)");

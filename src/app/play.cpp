@@ -400,6 +400,11 @@ void Loop::draw(Clock::time_point now) {
 
 PlayResult Loop::run() {
     Clock::time_point next = Clock::now() + tick_;
+    if (std::optional<std::string> msg = session_.takeFlash()) {
+        // What opening the save said: long enough to read (it may scroll if cut at the width).
+        flash(std::move(*msg), Clock::now());
+        flashUntil_ = Clock::now() + 4 * flashFor_;
+    }
     bool wasRunning = false;
     for (;;) {
         if (const int sig = signals_.terminateSignal(); sig != 0) {

@@ -85,13 +85,36 @@ SaveSession::Result SaveSession::open(const std::string& path,
                                       const GameOptions& options,
                                       bool fresh,
                                       SaveClock clock) {
-    return open(path, persist::SaveConfig{options.game, options.agent}, fresh, std::move(clock));
+    return open(path,
+                persist::SaveConfig{options.game, options.agent},
+                fresh,
+                std::move(clock),
+                FreeSettings::given(options));
+}
+
+FreeSettings FreeSettings::given(const GameOptions& o) {
+    auto set = [](const CLI::Option* opt) { return opt != nullptr && opt->count() > 0; };
+    FreeSettings f;
+    if (set(o.gammaOpt)) {
+        f.gamma = o.agent.gamma;
+    }
+    if (set(o.alphaOpt)) {
+        f.alpha = o.agent.alpha;
+    }
+    if (set(o.imitationOpt)) {
+        f.imitation = o.agent.imitation;
+    }
+    if (set(o.mistakesOpt)) {
+        f.mistakes = o.agent.mistakes;
+    }
+    return f;
 }
 
 SaveSession::Result SaveSession::open(const std::string& requestedPath,
                                       const persist::SaveConfig& config,
                                       bool fresh,
-                                      SaveClock clock) {
+                                      SaveClock clock,
+                                      const FreeSettings& free) {
     Result result;
     // A symlinked save is written where it points (replacing the link by a file would leave
     // the real save behind).
@@ -186,7 +209,24 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
                                        "backup " +
                                        save.from);
             }
-            const auto kept = persist::keptSettings(save.data.agent, config.agent);
+            // The free settings: the command line's when given, else the save's (no note).
+            agent::AgentConfig asked = config.agent;
+            agent::AgentConfig& use = save.data.agent;
+            std::vector<std::string> changed;
+            auto take = [&](const char* name, auto& saved, const auto& value, auto& askedField) {
+                if (value) {
+                    if (saved != *value) {
+                        changed.push_back(std::string(name));
+                    }
+                    saved = *value;
+                }
+                askedField = saved;
+            };
+            take("gamma", use.gamma, free.gamma, asked.gamma);
+            take("prior (alpha)", use.alpha, free.alpha, asked.alpha);
+            take("imitation", use.imitation, free.imitation, asked.imitation);
+            take("mistakes", use.mistakes, free.mistakes, asked.mistakes);
+            const auto kept = persist::keptSettings(save.data.agent, asked);
             if (!kept.empty()) {
                 std::string line = "keeping the save's learner settings:";
                 for (std::size_t i = 0; i < kept.size(); ++i) {
@@ -197,6 +237,19 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
             }
             created = save.data.meta.created;
             result.npc = persist::restore(save.data, arena, config.game.seed);
+            if (!changed.empty()) {
+                std::string line = "with this save: ";
+                for (std::size_t i = 0; i < changed.size(); ++i) {
+                    line += (i == 0 ? "" : ", ") + changed[i];
+                }
+                line += " as asked";
+                if (result.npc->hasPolicy()) {
+                    // Re-solve from the saved counts (they do not depend on these settings).
+                    result.npc->computePolicy(save.data.meta.sessionTick);
+                    line += "; policy re-solved from the saved counts";
+                }
+                result.notes.push_back(std::move(line));
+            }
             result.loaded = true;
         }
     }

@@ -1,5 +1,6 @@
 // Issue 12: a fair game for a first-time player, and learning never lost by accident.
 #include "dodge/app/cli.hpp"
+#include "dodge/app/options.hpp"
 #include "dodge/app/save_session.hpp"
 #include "dodge/app/session.hpp"
 #include "dodge/persist/atomic_file.hpp"
@@ -219,4 +220,54 @@ TEST_CASE("issue 12.6: q retries a failed save first; the learning is safe once 
     CHECK_FALSE(s.retrySave().has_value());
     CHECK_FALSE(s.unsavedLearning());
     CHECK(observationsIn(path) == s.npc()->observations());
+}
+
+TEST_CASE("issue 12.4: gamma, the prior, imitation and difficulty change freely with a save") {
+    test::ScratchDir dir("first_free_settings");
+    const std::string path = dir.file("g.dbsave");
+    {
+        auto a = SaveSession::open(path, smallOptions(), false, fixedClock);
+        REQUIRE(a.ok());
+        a.npc->mutableConfig().mistakes = 0.05; // one '+' in the last game
+        app::Session s(app::playSessionOptions(smallOptions()), std::move(a.npc));
+        tickSome(s, 120); // trains (100 ticks) and solves
+        REQUIRE(s.npc()->hasPolicy());
+        REQUIRE_FALSE(a.session->saveNow(*s.npc(), s.world().tick).has_value());
+    }
+    auto parse = [](std::vector<std::string> args) {
+        app::GameOptions o = smallOptions();
+        CLI::App cli;
+        app::addGameFlags(cli, o);
+        app::addAgentFlags(cli, o);
+        args.insert(args.begin(), "dodgeball");
+        std::vector<const char*> argv;
+        for (const auto& x : args) {
+            argv.push_back(x.c_str());
+        }
+        cli.parse(static_cast<int>(argv.size()), argv.data());
+        REQUIRE_FALSE(app::finalize(o).has_value()); // turns --alpha's text into the prior
+        o.game = test::smallGame();
+        o.agent.state = agent::StateKind::Paper;
+        o.agent.zones = 3;
+        return o;
+    };
+    {
+        // No flags: the save's values, and no "mistakes 0.05 (asked 0)" note.
+        auto r = SaveSession::open(path, parse({}), false, fixedClock);
+        REQUIRE(r.ok());
+        CHECK(r.notes.empty());
+        CHECK(r.npc->config().mistakes == 0.05);
+        CHECK(r.npc->config().gamma == 0.95);
+    }
+    auto r = SaveSession::open(
+        path, parse({"--mistakes", "0.3", "--gamma", "0.9", "--alpha", "0.5"}), false, fixedClock);
+    REQUIRE(r.ok());
+    CHECK(r.npc->config().mistakes == 0.3);
+    CHECK(r.npc->config().gamma == 0.9);
+    CHECK(r.npc->config().alpha == std::optional<double>(0.5));
+    REQUIRE(r.npc->hasPolicy());
+    REQUIRE(r.notes.size() == 1);
+    CHECK(r.notes[0] == "with this save: gamma, prior (alpha), mistakes as asked; policy re-solved "
+                        "from the saved counts");
+    CHECK(r.npc->config().reactionTicks() == 6); // the difficulty's reaction follows
 }

@@ -178,12 +178,14 @@ TEST_CASE("a save made for other zones, state or arena: Mismatch naming both, fi
     // The rules and the learner settings may differ: the save's settings are kept, with a note.
     persist::SaveConfig knobs = config;
     knobs.game.ballSpeed = 3;
-    knobs.agent.gamma = 0.9;
+    knobs.agent.replan = 7;
+    knobs.agent.gamma = 0.9; // a free setting, not given explicitly: the save's, silently
     auto ok = SaveSession::open(path, knobs, false, fixedClock);
     REQUIRE_MESSAGE(ok.ok(), ok.error->message());
+    CHECK(ok.npc->config().replan == 20);
     CHECK(ok.npc->config().gamma == 0.95);
     REQUIRE(ok.notes.size() == 1);
-    CHECK(ok.notes[0] == "keeping the save's learner settings: gamma 0.95 (asked 0.9) (start with "
+    CHECK(ok.notes[0] == "keeping the save's learner settings: replan 20 (asked 7) (start with "
                          "--new to learn with the new ones)");
 }
 

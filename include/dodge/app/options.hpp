@@ -40,6 +40,11 @@ struct GameOptions {
     CLI::Option* scoreLimitOpt = nullptr;
     CLI::Option* timeLimitOpt = nullptr;
     CLI::Option* tpsOpt = nullptr;
+    /** Learner settings that change freely with a save (the counts do not depend on them). */
+    CLI::Option* gammaOpt = nullptr;
+    CLI::Option* alphaOpt = nullptr;
+    CLI::Option* imitationOpt = nullptr;
+    CLI::Option* mistakesOpt = nullptr;
 };
 
 /** Register the rules flags (--arena, --seed, --obstacles, ...) on `app`. */

@@ -67,9 +67,25 @@ int runMdpExport(const MdpExportOptions& options, std::ostream& out, std::ostrea
  * previous save in place and is reported (play goes on).
  *
  * Settings: the arena and the state design must match the save (else a Mismatch error); the
- * learner settings are taken from the save, since its counts and policy were made with them, and
- * the ones that differ from the request are listed in the notes.
+ * free settings (FreeSettings: gamma, prior, imitation, mistakes) given explicitly replace the
+ * save's (a saved policy is re-solved); the other learner settings are taken from the save,
+ * since its counts were made with them, and the ones that differ from the request are listed in
+ * the notes.
  */
+/**
+ * The learner settings a save does not pin (issue 12): its counts do not depend on them, so a
+ * value given on the command line replaces the save's, and a saved policy is re-solved from the
+ * saved counts. Unset: the save's value, silently.
+ */
+struct FreeSettings {
+    std::optional<double> gamma;
+    std::optional<std::optional<double>> alpha; ///< the prior; nullopt inside = auto (1/|S|)
+    std::optional<double> imitation;
+    std::optional<double> mistakes; ///< the difficulty
+    /** The settings given explicitly in `options` (their CLI::Option counts). */
+    static FreeSettings given(const GameOptions& options);
+};
+
 class SaveSession {
 public:
     struct Result {
@@ -95,7 +111,8 @@ public:
     static Result open(const std::string& path,
                        const persist::SaveConfig& config,
                        bool fresh,
-                       SaveClock clock = systemUtcSeconds);
+                       SaveClock clock = systemUtcSeconds,
+                       const FreeSettings& free = {});
     /** The same, from finalized command-line options. */
     static Result open(const std::string& path,
                        const GameOptions& options,
