@@ -164,7 +164,9 @@ inline std::string render(const core::World& w) {
         }
     }
     std::ostringstream out;
-    const std::string edge = "+" + std::string(static_cast<std::size_t>(width), '-') + "+\n";
+    std::string edge = "+"; // (not "+" + string: GCC's -O3 -Wrestrict false positive)
+    edge.append(static_cast<std::size_t>(width), '-');
+    edge += "+\n";
     out << "\n" << edge;
     for (const std::string& row : grid) {
         out << "|" << row << "|\n";
