@@ -11,11 +11,14 @@
 #include "dodge/app/save_session.hpp"
 #include "dodge/app/session.hpp"
 #include "dodge/control/demonstrators.hpp"
+#include "dodge/persist/atomic_file.hpp"
+#include "dodge/persist/save_store.hpp"
 #include "dodge/ui/terminal.hpp"
 #include "dodge/version.hpp"
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <ios>
@@ -41,6 +44,7 @@ struct SaveFlags {
 int play(GameOptions& o,
          const std::string& color,
          bool ascii,
+         bool noIntro,
          const std::string& record,
          const SaveFlags& saveFlags) {
     if (const auto e = finalize(o)) {
@@ -52,33 +56,36 @@ int play(GameOptions& o,
         std::cerr << "dodgeball: " << why << "\n";
         return 1;
     }
-    auto saves = SaveSession::open(
-        saveFlags.path.empty() ? defaultSavePath() : saveFlags.path, o, saveFlags.fresh);
+    const std::string savePath = saveFlags.path.empty() ? defaultSavePath() : saveFlags.path;
+    if (saveFlags.fresh) {
+        std::error_code ec;
+        if ((std::filesystem::exists(savePath, ec) ||
+             std::filesystem::exists(persist::backupPath(savePath), ec)) &&
+            !confirmFresh(savePath, std::cin, std::cerr)) {
+            std::cerr << "dodgeball: not starting fresh: " << savePath << " is unchanged\n";
+            return 0;
+        }
+    }
+    auto saves = SaveSession::open(savePath, o, saveFlags.fresh);
     if (!saves) {
         std::cerr << "dodgeball: " << saves.error->message() << "\n";
         return 2;
     }
-    for (const auto& note : saves.notes) {
-        std::cerr << "dodgeball: " << note << "\n";
-    }
     saves.session->setAutosaveInterval(saveFlags.autosave);
-    Session::Options so;
-    so.game = o.game;
-    so.agent = o.agent;
-    so.mode = o.mode;
-    so.trainTicks = o.trainTicks;
-    so.tps = o.tps;
-    so.background = true;
-    so.klThreshold = o.klThreshold;
-    so.minSolveInterval = o.minSolveInterval;
-    if (saves.loaded) {
-        so.trainTicks = 0; // it already learned: play by the saved policy (or press c)
-    }
-    Session session(so, std::move(saves.npc));
+    Session session(playSessionOptions(o), std::move(saves.npc));
     session.setSaves(saves.session.get());
+    // What opening the save said is shown in the game (the screen would hide stderr), and
+    // repeated on stderr after it.
+    std::string notice;
     if (saves.loaded) {
-        session.flash(fmt::format(
-            "loaded {} ({} observations)", saves.session->path(), session.npc()->observations()));
+        notice = fmt::format(
+            "loaded {} ({} observations)", saves.session->path(), session.npc()->observations());
+    }
+    for (const auto& note : saves.notes) {
+        notice += (notice.empty() ? "" : "; ") + note;
+    }
+    if (!notice.empty()) {
+        session.flash(notice);
     }
     std::unique_ptr<Recorder> recorder;
     if (!record.empty()) {
@@ -93,6 +100,8 @@ int play(GameOptions& o,
     PlayOptions po;
     po.tps = o.tps;
     po.ascii = ascii;
+    // A first start (no save loaded: a new learner) opens on the "how to play" card.
+    po.intro = !noIntro && !saves.loaded;
     po.color = color == "always"  ? ColorMode::Always
                : color == "never" ? ColorMode::Never
                                   : ColorMode::Auto;
@@ -100,12 +109,31 @@ int play(GameOptions& o,
     if (recorder) {
         recorder->finish();
     }
+    for (const auto& note : saves.notes) {
+        std::cerr << "dodgeball: " << note << "\n";
+    }
     if (auto error = saves.session->saveNow(*session.npc(), session.world().tick)) {
         std::cerr << "dodgeball: " << *error << "\n";
         return code == 0 ? 1 : code;
     }
     return code;
 }
+
+} // namespace
+
+bool confirmFresh(const std::string& savePath, std::istream& in, std::ostream& out) {
+    out << "dodgeball: --new forgets what the NPC learned in " << savePath
+        << " (it is kept as a backup, " << persist::resetBackupPath(savePath, "<date>", false)
+        << "). Start fresh? [y/N] " << std::flush;
+    std::string line;
+    if (!std::getline(in, line)) {
+        out << "\n";
+        return false;
+    }
+    return !line.empty() && (line[0] == 'y' || line[0] == 'Y');
+}
+
+namespace {
 
 int runCliUnguarded(int argc, char** argv) {
     CLI::App app{kDescription, "dodgeball"};
@@ -137,13 +165,17 @@ int runCliUnguarded(int argc, char** argv) {
         ->check(CLI::IsMember({"auto", "always", "never"}))
         ->capture_default_str();
     app.add_flag("--ascii", ascii, "ASCII glyphs even under a UTF-8 locale");
+    bool noIntro = false;
+    app.add_flag(
+        "--no-intro", noIntro, "Skip the 'how to play' card a first start (no save yet) opens on");
     SaveFlags saveFlags;
     app.add_option("--save",
                    saveFlags.path,
                    "Save file (play default: saves/default.dbsave; headless: none unless given)");
     app.add_flag("--new",
                  saveFlags.fresh,
-                 "Start the NPC fresh; the old save becomes PATH.bak when the new one is written");
+                 "Start the NPC fresh (the game asks first); the old save is kept as "
+                 "NAME.before-reset-DATE.dbsave (the last 3 kept)");
     app.add_option("--autosave", saveFlags.autosave, "Seconds between autosaves (0 = on quit only)")
         ->check(kFinite)
         ->check(CLI::Range(0.0, 1e9))
@@ -175,7 +207,7 @@ int runCliUnguarded(int argc, char** argv) {
             std::cerr << "dodgeball: --script, --ticks and --player need --headless\n";
             return 2;
         }
-        return play(options, color, ascii, h.record, saveFlags);
+        return play(options, color, ascii, noIntro, h.record, saveFlags);
     }
     return ctx.exitCode;
 }

@@ -97,18 +97,19 @@ void addLearnerFlags(CLI::App& app, GameOptions& o) {
     app.add_option("--zones", a.zones, "Zones per side, G (paper state has 2*G^4 states)")
         ->check(CLI::Range(core::kMinZones, core::kMaxZones))
         ->capture_default_str();
-    app.add_option(
-           "--alpha", o.alpha, "Laplace prior per successor: a number >= 0, or auto = 1/|S|")
-        ->capture_default_str();
-    app.add_option("--gamma", a.gamma, "Discount factor in (0, 1]")
-        ->check(kFinite)
-        ->check(CLI::Range(1e-9, 1.0))
-        ->capture_default_str();
+    o.alphaOpt = app.add_option("--alpha",
+                                o.alpha,
+                                "Laplace prior per successor: a number >= 0, or auto = 1/|S|")
+                     ->capture_default_str();
+    o.gammaOpt = app.add_option("--gamma", a.gamma, "Discount factor in (0, 1]")
+                     ->check(kFinite)
+                     ->check(CLI::Range(1e-9, 1.0))
+                     ->capture_default_str();
     app.add_option("--epsilon", a.epsilon, "Value iteration stops when the max change <= epsilon")
         ->check(kFinite)
         ->check(CLI::Range(1e-15, 1.0))
         ->capture_default_str();
-    app.add_option("--imitation",
+    o.imitationOpt = app.add_option("--imitation",
                    o.imitation,
                    "beta, the weight of log pi_player: soft policy pi ~ pi_player^beta "
                    "exp(Q/tau); greedy: the reward term beta * log pi_player(a|s); auto = 1 for "
@@ -166,12 +167,13 @@ void addLearnerFlags(CLI::App& app, GameOptions& o) {
         ->check(kFinite)
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
-    app.add_option("--mistakes",
-                   a.mistakes,
-                   "Difficulty: share of the learned NPC's moves replaced by random ones")
-        ->check(kFinite)
-        ->check(CLI::Range(0.0, 1.0))
-        ->capture_default_str();
+    o.mistakesOpt =
+        app.add_option("--mistakes",
+                       a.mistakes,
+                       "Difficulty: share of the learned NPC's moves replaced by random ones")
+            ->check(kFinite)
+            ->check(CLI::Range(0.0, 1.0))
+            ->capture_default_str();
     app.add_flag("--ego-opponent",
                  a.egoOpponent,
                  "Add the opponent's direction and distance band to the ego state (9600 states)");

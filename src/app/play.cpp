@@ -55,6 +55,7 @@ public:
         tick_ = seconds(1.0 / tps);
         nextMatchDelay_ = seconds(std::max(0.0, options.nextMatchDelay));
         flashFor_ = seconds(std::max(0.0, options.flashSeconds));
+        intro_ = options.intro;
     }
 
     PlayResult run();
@@ -63,7 +64,8 @@ private:
     enum class KeyResult { Continue, Quit };
 
     bool blocked() const {
-        return paused_ || help_ || confirmQuit_ || tooSmall_ || view_.stepping();
+        return paused_ || help_ || intro_ || confirmQuit_ || confirmReset_ || tooSmall_ ||
+               view_.stepping();
     }
     KeyResult handleKey(int key, Clock::time_point now);
     /** The debug pane's keys; false when `key` is not one of them (now). */
@@ -91,6 +93,9 @@ private:
     bool paused_ = false;
     bool help_ = false;
     bool confirmQuit_ = false;
+    std::string quitReason_; ///< why quitting would lose learning (the failed save's error)
+    bool confirmReset_ = false;
+    bool intro_ = false; ///< the "how to play" card, until a key is pressed
     bool tooSmall_ = false;
     std::string flash_;
     Clock::time_point flashUntil_{};
@@ -110,6 +115,14 @@ void Loop::startNextMatch() {
 
 Loop::KeyResult Loop::requestQuit() {
     if (session_.unsavedLearning()) {
+        // A failed save may work now (the folder is writable again): retry first, ask only if
+        // the retry fails, saying why.
+        quitReason_.clear();
+        if (auto why = session_.retrySave()) {
+            quitReason_ = *why;
+        } else {
+            return KeyResult::Quit;
+        }
         confirmQuit_ = true;
         session_.keyboard().clear();
         return KeyResult::Continue;
@@ -123,11 +136,24 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
     if (a.action == Action::Resize) {
         return KeyResult::Continue; // the terminal repaints; the next frame uses the new size
     }
+    if (intro_ && !tooSmall_) {
+        intro_ = false; // any key starts the game (and is not also a move or a throw)
+        session_.keyboard().clear();
+        return KeyResult::Continue;
+    }
     if (confirmQuit_) {
         if (key == 'y' || key == 'Y') {
             return KeyResult::Quit;
         }
         confirmQuit_ = false; // any other key cancels
+        return KeyResult::Continue;
+    }
+    if (confirmReset_) {
+        // X asks first: only y resets (a stray capital X in typed text must not wipe anything).
+        confirmReset_ = false;
+        flash(key == 'y' || key == 'Y' ? session_.resetLearning()
+                                       : std::string("nothing was reset"),
+              now);
         return KeyResult::Continue;
     }
     if (tooSmall_) {
@@ -176,6 +202,11 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
         }
         break;
     case Action::Other:
+        if (key == 'X') {
+            confirmReset_ = true;
+            session_.keyboard().clear();
+            break;
+        }
         if (std::optional<std::string> msg = session_.handleKey(key)) {
             flash(std::move(*msg), now);
         }
@@ -332,7 +363,11 @@ void Loop::draw(Clock::time_point now) {
     ui::Hud hud;
     hud.mode = session_.modeName();
     hud.items = session_.statusItems();
+    hud.intro = intro_;
     if (help_) {
+        for (const ui::HelpLine& k : renderer_.legend()) {
+            hud.sessionKeys.push_back(k);
+        }
         for (const KeyHelp& k : session_.keyHelp()) {
             hud.sessionKeys.push_back({k.keys, k.what});
         }
@@ -345,6 +380,11 @@ void Loop::draw(Clock::time_point now) {
     hud.paused = paused_;
     hud.help = help_;
     hud.confirmQuit = confirmQuit_;
+    if (confirmQuit_) {
+        hud.prompt = "Quit? Unsaved learning will be lost (" + quitReason_ + "). y/n";
+    } else if (confirmReset_) {
+        hud.prompt = "Forget everything learned? A backup is kept. y/n";
+    }
     if (nextMatchAt_ && !blocked()) {
         hud.nextMatchIn = static_cast<int>(std::chrono::ceil<std::chrono::seconds>(
                                                std::max(Clock::duration{}, *nextMatchAt_ - now))
@@ -360,6 +400,11 @@ void Loop::draw(Clock::time_point now) {
 
 PlayResult Loop::run() {
     Clock::time_point next = Clock::now() + tick_;
+    if (std::optional<std::string> msg = session_.takeFlash()) {
+        // What opening the save said: long enough to read (it may scroll if cut at the width).
+        flash(std::move(*msg), Clock::now());
+        flashUntil_ = Clock::now() + 4 * flashFor_;
+    }
     bool wasRunning = false;
     for (;;) {
         if (const int sig = signals_.terminateSignal(); sig != 0) {
@@ -393,9 +438,17 @@ PlayResult Loop::run() {
         }
         wasRunning = running;
         if (running && now >= next) {
+            const bool trained = session_.npc()->hasPolicy();
             session_.tick();
             if (std::optional<std::string> msg = session_.takeFlash()) {
                 flash(std::move(*msg), now);
+            }
+            if (!trained && session_.npc()->hasPolicy()) {
+                // The moment training ends must be seen: a banner that stays three times as long.
+                flash("TRAINING OVER: the NPC now plays what it learned (" + session_.modeName() +
+                          ")",
+                      now);
+                flashUntil_ = now + 3 * flashFor_;
             }
             next += tick_;
             if (next <= now) {

@@ -4,14 +4,42 @@
 #include "dodge/persist/atomic_file.hpp"
 #include "dodge/persist/save_codec.hpp"
 
+#include <array>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <system_error>
 
 namespace dodge::app {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+/**
+ * An existing, readable, non-empty regular file that does not start with the save magic: not a
+ * save, so it must not get a lock file beside it (e.g. `--save /etc/passwd` would leave
+ * passwd.lock, a name the system's account tools use) nor be replaced by --new. Anything else
+ * (missing, unreadable, a save, an empty or short file) is left to the loader's own checks.
+ */
+bool existingNonSave(const std::string& path) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) {
+        return false;
+    }
+    std::ifstream in(path, std::ios::binary);
+    std::array<char, persist::kMagic.size()> head{};
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    const auto n = static_cast<std::size_t>(in.gcount());
+    if (n == 0) {
+        return false;
+    }
+    return std::memcmp(head.data(), persist::kMagic.data(), n) != 0;
+}
+
+} // namespace
 
 std::int64_t systemUtcSeconds() {
     return static_cast<std::int64_t>(std::time(nullptr));
@@ -57,13 +85,36 @@ SaveSession::Result SaveSession::open(const std::string& path,
                                       const GameOptions& options,
                                       bool fresh,
                                       SaveClock clock) {
-    return open(path, persist::SaveConfig{options.game, options.agent}, fresh, std::move(clock));
+    return open(path,
+                persist::SaveConfig{options.game, options.agent},
+                fresh,
+                std::move(clock),
+                FreeSettings::given(options));
+}
+
+FreeSettings FreeSettings::given(const GameOptions& o) {
+    auto set = [](const CLI::Option* opt) { return opt != nullptr && opt->count() > 0; };
+    FreeSettings f;
+    if (set(o.gammaOpt)) {
+        f.gamma = o.agent.gamma;
+    }
+    if (set(o.alphaOpt)) {
+        f.alpha = o.agent.alpha;
+    }
+    if (set(o.imitationOpt)) {
+        f.imitation = o.agent.imitation;
+    }
+    if (set(o.mistakesOpt)) {
+        f.mistakes = o.agent.mistakes;
+    }
+    return f;
 }
 
 SaveSession::Result SaveSession::open(const std::string& requestedPath,
                                       const persist::SaveConfig& config,
                                       bool fresh,
-                                      SaveClock clock) {
+                                      SaveClock clock,
+                                      const FreeSettings& free) {
     Result result;
     // A symlinked save is written where it points (replacing the link by a file would leave
     // the real save behind).
@@ -92,6 +143,11 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
             return result;
         }
     }
+    if (existingNonSave(path)) {
+        result.error = persist::SaveError{
+            persist::SaveProblem::NotASave, path, "not a dodgeball save", persist::notASaveHint()};
+        return result;
+    }
     auto locked = persist::SaveLock::acquire(path);
     if (auto* e = std::get_if<persist::SaveError>(&locked)) {
         result.error = std::move(*e);
@@ -108,9 +164,28 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
     std::int64_t created = clock();
     if (fresh) {
         std::error_code ec;
-        if (fs::exists(path, ec)) {
-            result.notes.push_back("starting fresh (--new): the old save is kept as " +
-                                   persist::backupPath(path) + " when the new one is written");
+        if (fs::exists(path, ec) || fs::exists(persist::backupPath(path), ec)) {
+            // The one backup scheme (docs/SAVES.md): a named copy autosave never rotates away.
+            // When PATH does not load (corrupt, or missing), PATH.bak may be the only good copy:
+            // keep it too.
+            const persist::ReadResult r = persist::readWholeFile(path, persist::kMaxFileBytes);
+            const bool good =
+                r.status == persist::ReadResult::Status::Ok && persist::decodeFile(r.bytes).ok();
+            auto kept = persist::keepBeforeReset(path, clock(), !good);
+            if (auto* e = std::get_if<std::string>(&kept)) {
+                result.error = persist::SaveError{
+                    persist::SaveProblem::Io,
+                    path,
+                    "cannot keep the old save before starting fresh: " + *e,
+                    "Nothing was changed. Free some space, or pick another file with --save PATH."};
+                return result;
+            }
+            std::string line = "starting fresh (--new): the old save is kept as";
+            const auto& files = std::get<std::vector<std::string>>(kept);
+            for (std::size_t i = 0; i < files.size(); ++i) {
+                line += (i == 0 ? " " : " and ") + files[i];
+            }
+            result.notes.push_back(std::move(line));
         }
         result.npc = std::make_unique<agent::LearningNpc>(config.agent, arena, config.game.seed);
     } else {
@@ -134,7 +209,24 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
                                        "backup " +
                                        save.from);
             }
-            const auto kept = persist::keptSettings(save.data.agent, config.agent);
+            // The free settings: the command line's when given, else the save's (no note).
+            agent::AgentConfig asked = config.agent;
+            agent::AgentConfig& use = save.data.agent;
+            std::vector<std::string> changed;
+            auto take = [&](const char* name, auto& saved, const auto& value, auto& askedField) {
+                if (value) {
+                    if (saved != *value) {
+                        changed.push_back(std::string(name));
+                    }
+                    saved = *value;
+                }
+                askedField = saved;
+            };
+            take("gamma", use.gamma, free.gamma, asked.gamma);
+            take("prior (alpha)", use.alpha, free.alpha, asked.alpha);
+            take("imitation", use.imitation, free.imitation, asked.imitation);
+            take("mistakes", use.mistakes, free.mistakes, asked.mistakes);
+            const auto kept = persist::keptSettings(save.data.agent, asked);
             if (!kept.empty()) {
                 std::string line = "keeping the save's learner settings:";
                 for (std::size_t i = 0; i < kept.size(); ++i) {
@@ -145,6 +237,19 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
             }
             created = save.data.meta.created;
             result.npc = persist::restore(save.data, arena, config.game.seed);
+            if (!changed.empty()) {
+                std::string line = "with this save: ";
+                for (std::size_t i = 0; i < changed.size(); ++i) {
+                    line += (i == 0 ? "" : ", ") + changed[i];
+                }
+                line += " as asked";
+                if (result.npc->hasPolicy()) {
+                    // Re-solve from the saved counts (they do not depend on these settings).
+                    result.npc->computePolicy(save.data.meta.sessionTick);
+                    line += "; policy re-solved from the saved counts";
+                }
+                result.notes.push_back(std::move(line));
+            }
             result.loaded = true;
             if (!save.data.meta.upgraded.empty()) {
                 result.notes.push_back(path + " was " + save.data.meta.upgraded);
@@ -279,6 +384,11 @@ void SaveSession::writerLoop() {
     }
 }
 
+void SaveSession::clearWriteFailed() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    lastWriteFailed_ = false;
+}
+
 bool SaveSession::lastWriteFailed() const {
     const std::lock_guard<std::mutex> lock(mutex_);
     return lastWriteFailed_;
@@ -301,6 +411,20 @@ std::optional<std::string> SaveSession::finish() {
         writer_.join();
     }
     return takeError();
+}
+
+SaveSession::ResetBackup SaveSession::backupBeforeReset(const agent::LearningNpc& npc,
+                                                        std::int64_t tick) {
+    Snapshot s = snapshot(npc, tick);
+    const std::string bytes = persist::framePayload(s.payload);
+    const std::lock_guard<std::mutex> file(fileMutex_);
+    const std::string to =
+        persist::resetBackupPath(path_, persist::resetStamp(path_, clock_()), false);
+    if (auto e = persist::writeFileAtomic(to, bytes, persist::BackupMode::None)) {
+        return {to, *e};
+    }
+    persist::pruneResetBackups(path_, persist::kKeptResets);
+    return {to, std::nullopt};
 }
 
 std::uint64_t SaveSession::writes() const {

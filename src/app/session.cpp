@@ -10,6 +10,21 @@
 
 namespace dodge::app {
 
+Session::Options playSessionOptions(const GameOptions& o) {
+    Session::Options so;
+    so.game = o.game;
+    so.agent = o.agent;
+    so.mode = o.mode;
+    // Kept with a save too: a save made during training trains on until its ticksObserved
+    // reaches trainTicks (a save with a policy plays it at once: hasPolicy() is true).
+    so.trainTicks = o.trainTicks;
+    so.tps = o.tps;
+    so.background = true;
+    so.klThreshold = o.klThreshold;
+    so.minSolveInterval = o.minSolveInterval;
+    return so;
+}
+
 Session::Session(Options options) : Session(options, nullptr) {}
 
 Session::Session(Options options, std::unique_ptr<agent::LearningNpc> npc)
@@ -177,10 +192,6 @@ std::optional<std::string> Session::handleKey(int key) {
     case 'c':
         solve();
         return fmt::format("policy computed from {} observations", npc_->observations());
-    case 'X':
-        npc_->clearLearning();
-        unsavedTicks_ = 1;
-        return std::string("learning cleared: the FSM trains again");
     case '+':
     case '-': {
         double& m = npc_->mutableConfig().mistakes;
@@ -192,11 +203,37 @@ std::optional<std::string> Session::handleKey(int key) {
     }
 }
 
+std::string Session::resetLearning() {
+    std::string kept;
+    if (saves_ != nullptr) {
+        const SaveSession::ResetBackup b = saves_->backupBeforeReset(*npc_, world_.tick);
+        if (b.error) {
+            return "not reset: could not keep a backup (" + *b.error + ")";
+        }
+        kept = "; the old learning is kept in " + b.file;
+    }
+    npc_->clearLearning();
+    unsavedTicks_ = 1;
+    return "learning cleared: the FSM trains again" + kept;
+}
+
+std::optional<std::string> Session::retrySave() {
+    if (saves_ == nullptr) {
+        return std::string("there is no save file");
+    }
+    if (auto e = saves_->saveNow(*npc_, world_.tick)) {
+        return e;
+    }
+    saves_->clearWriteFailed();
+    markSaved();
+    return std::nullopt;
+}
+
 std::vector<KeyHelp> Session::keyHelp() const {
     return {{"1 2 3 4", "NPC mode: fsm (train), mdp, mdp-fsm, hybrid"},
             {"m", "cycle the NPC mode"},
             {"c", "compute the policy from what was observed"},
-            {"X", "forget everything learned"},
+            {"X", "forget everything learned (asks; a backup is kept)"},
             {"+ / -", "easier / harder: NPC mistakes +-5%"}};
 }
 

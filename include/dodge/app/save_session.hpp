@@ -69,9 +69,25 @@ int runMdpExport(const MdpExportOptions& options, std::ostream& out, std::ostrea
  * previous save in place and is reported (play goes on).
  *
  * Settings: the arena and the state design must match the save (else a Mismatch error); the
- * learner settings are taken from the save, since its counts and policy were made with them, and
- * the ones that differ from the request are listed in the notes.
+ * free settings (FreeSettings: gamma, prior, imitation, mistakes) given explicitly replace the
+ * save's (a saved policy is re-solved); the other learner settings are taken from the save,
+ * since its counts were made with them, and the ones that differ from the request are listed in
+ * the notes.
  */
+/**
+ * The learner settings a save does not pin (issue 12): its counts do not depend on them, so a
+ * value given on the command line replaces the save's, and a saved policy is re-solved from the
+ * saved counts. Unset: the save's value, silently.
+ */
+struct FreeSettings {
+    std::optional<double> gamma;
+    std::optional<std::optional<double>> alpha; ///< the prior; nullopt inside = auto (1/|S|)
+    std::optional<double> imitation;
+    std::optional<double> mistakes; ///< the difficulty
+    /** The settings given explicitly in `options` (their CLI::Option counts). */
+    static FreeSettings given(const GameOptions& options);
+};
+
 class SaveSession {
 public:
     struct Result {
@@ -97,7 +113,8 @@ public:
     static Result open(const std::string& path,
                        const persist::SaveConfig& config,
                        bool fresh,
-                       SaveClock clock = systemUtcSeconds);
+                       SaveClock clock = systemUtcSeconds,
+                       const FreeSettings& free = {});
     /** The same, from finalized command-line options. */
     static Result open(const std::string& path,
                        const GameOptions& options,
@@ -118,6 +135,16 @@ public:
      * PATH.tmp.x1y2z3: No space left on device; the previous save is untouched").
      */
     std::optional<std::string> saveNow(const agent::LearningNpc& npc, std::int64_t tick);
+    /**
+     * Before X resets the learning: write the NPC's state as it is now to the named pre-reset
+     * backup (persist::keepBeforeReset's scheme: NAME.before-reset-STAMP.dbsave, the last 3
+     * kept, never rotated by autosave). On error (then do not reset) nothing is left behind.
+     */
+    struct ResetBackup {
+        std::string file;                 ///< the backup's name
+        std::optional<std::string> error; ///< why it could not be written
+    };
+    ResetBackup backupBeforeReset(const agent::LearningNpc& npc, std::int64_t tick);
     /** Queue a background write of the NPC's state as it is now. */
     void autosave(const agent::LearningNpc& npc, std::int64_t tick);
     /**
@@ -131,6 +158,8 @@ public:
     /** The message of a failed background write, once; nullopt when none failed since. */
     /** The last background write failed (until one succeeds): quitting may lose learning. */
     bool lastWriteFailed() const;
+    /** After a successful saveNow() (q retrying a failed save): quitting loses nothing now. */
+    void clearWriteFailed();
     std::optional<std::string> takeError();
     /** Wait for the background writer to finish its queue and stop it; then takeError(). */
     std::optional<std::string> finish();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "dodge/agent/agent_config.hpp"
+#include "dodge/app/options.hpp"
 #include "dodge/control/simple_controllers.hpp"
 #include "dodge/core/world.hpp"
 
@@ -82,7 +83,12 @@ public:
      * consumed, std::nullopt when it is not the session's key.
      */
     std::optional<std::string> handleKey(int key);
-    /** Help overlay lines for the keys handleKey() takes. */
+    /** X, once confirmed: keep the learning in a named pre-reset backup (with a save), then
+     *  clear it; refuses (and says why) when the backup cannot be written. The message. */
+    std::string resetLearning();
+    /** Write the save now (q after a failed save): nullopt on success, else the reason. */
+    std::optional<std::string> retrySave();
+    /** Help overlay lines for the keys handleKey() takes (and X, which the loop confirms). */
     std::vector<KeyHelp> keyHelp() const;
     /** True when quitting now would lose learning: there is no save to write on the way out, or
      *  the last save attempt failed; and something was learned since the last save. */
@@ -132,5 +138,8 @@ private:
     std::vector<int> curve_{0};
     int curveFill_ = 0;
 };
+
+/** The interactive game's session options from the command line (with or without a save). */
+Session::Options playSessionOptions(const GameOptions& options);
 
 } // namespace dodge::app
