@@ -109,12 +109,14 @@ void addLearnerFlags(CLI::App& app, GameOptions& o) {
         ->check(kFinite)
         ->check(CLI::Range(1e-15, 1.0))
         ->capture_default_str();
-    o.imitationOpt = app.add_option("--imitation",
-                   o.imitation,
-                   "beta, the weight of log pi_player: soft policy pi ~ pi_player^beta "
-                   "exp(Q/tau); greedy: the reward term beta * log pi_player(a|s); auto = 1 for "
-                   "soft, 0 for greedy (the paper); 0..100")
-        ->capture_default_str();
+    o.imitationOpt =
+        app.add_option(
+               "--imitation",
+               o.imitation,
+               "beta, the weight of log pi_player: soft policy pi ~ pi_player^beta "
+               "exp(Q/tau); greedy: the reward term beta * log pi_player(a|s); auto = 1 for "
+               "soft, 0 for greedy (the paper); 0..100")
+            ->capture_default_str();
     app.add_option("--policy",
                    o.policy,
                    "How the learned levels act: greedy (argmax, the paper), soft (imitates the "

@@ -20,12 +20,14 @@ TEST_CASE("the paper's configuration: a short experiment is byte-identical to be
           "movement work") {
     const auto dir = std::filesystem::temp_directory_path() / "dodge_paper_config_test";
     std::filesystem::remove_all(dir);
-    // The command that made the golden file (docs/EXPERIMENTS.md, "Learning movement").
-    const std::string cmd = std::string(DODGE_BINARY) +
-                            " experiment -q --state paper --no-fallback --alpha 1 --seeds 2 "
-                            "--train-ticks 3000 --eval-ticks 2000 --demonstrator sidestepper,kiter "
-                            "--conditions fsm,mdp,mdp-fsm,hybrid --jobs 1 -o " +
-                            dir.string() + " > /dev/null";
+    // The command that made the golden file (docs/EXPERIMENTS.md, "Learning movement"); the
+    // difficulty is given because its default became 0.03 for the shared throwing rules.
+    const std::string cmd =
+        std::string(DODGE_BINARY) +
+        " experiment -q --state paper --no-fallback --alpha 1 --mistakes 0 --seeds 2 "
+        "--train-ticks 3000 --eval-ticks 2000 --demonstrator sidestepper,kiter "
+        "--conditions fsm,mdp,mdp-fsm,hybrid --jobs 1 -o " +
+        dir.string() + " > /dev/null";
     REQUIRE(std::system(cmd.c_str()) == 0);
     const std::string golden =
         readAll(std::filesystem::path(DODGE_TEST_DATA) / "experiment" / "paper_pure.csv");
