@@ -25,7 +25,7 @@ BackgroundSolver::BackgroundSolver(LearningNpc& npc) : npc_(npc), config_(npc.co
     for (std::size_t i = 0; i < levels.size(); ++i) {
         MdpLevel& l = *levels[i];
         Level copy{l.experience(),
-                   l.humanActions(),
+                   l.humanCounts(),
                    l.optionStats(),
                    &l.shape(),
                    l.recordRule() == RecordRule::Option,
@@ -171,7 +171,7 @@ void BackgroundSolver::run() {
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                     .count();
             result[i] = solveExperience(l.experience,
-                                        l.humanActions,
+                                        l.humanActions.values(),
                                         config_,
                                         true,
                                         l.warm.size() > 0 ? &l.warm : nullptr,

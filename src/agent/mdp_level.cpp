@@ -20,7 +20,7 @@ MdpLevel::MdpLevel(std::unique_ptr<StateEncoder> encoder,
     : encoder_(std::move(encoder)), rule_(rule), shape_(makeShape(*encoder_, rule)),
       config_(&config), experience_(static_cast<std::size_t>(encoder_->numStates()),
                                     static_cast<std::size_t>(numActions())),
-      humanActions_(learning::StateActionMatrix::Zero(encoder_->numStates(), numActions())),
+      humanActions_(encoder_->numStates(), numActions()),
       divergence_(static_cast<std::size_t>(encoder_->numStates()),
                   static_cast<std::size_t>(numActions())) {
     if (rule_ == RecordRule::Option) {
@@ -132,7 +132,7 @@ void MdpLevel::endTick(const core::World& world,
             continue;
         }
         if (side == core::kPlayer && move != core::Dir::None) {
-            humanActions_(s0, core::index(move)) += 1.0;
+            humanActions_.add(s0, core::index(move), 1.0);
             journal(JournalEntry::Kind::HumanAction, s0, core::index(move), 0, 1.0);
         }
         if (rule_ == RecordRule::Tick) {
@@ -232,7 +232,7 @@ void MdpLevel::recordOption(int side, int s, int o, int s1, const OptionSegment&
     }
     journal(JournalEntry::Kind::OptionEnd, s, o, seg.ticks, 1.0);
     if (side == core::kPlayer) {
-        humanActions_(s, o) += 1.0;
+        humanActions_.add(s, o, 1.0);
         journal(JournalEntry::Kind::HumanAction, s, o, 0, 1.0);
     }
 }
@@ -246,8 +246,10 @@ void MdpLevel::breakSegments() {
 
 learning::Rewards MdpLevel::solverRewards() const {
     const double lambda = config_->rewardImitation();
-    return learning::buildRewards(
-        experience_, lambda, lambda != 0.0 ? humanActions_ : learning::StateActionMatrix());
+    return learning::buildRewards(experience_,
+                                  lambda,
+                                  lambda != 0.0 ? humanActions_.values()
+                                                : learning::StateActionMatrix());
 }
 
 learning::LaplaceModel MdpLevel::model() const {
@@ -264,7 +266,7 @@ learning::ValueIterationSettings MdpLevel::solverSettings() const {
 void MdpLevel::solve(std::int64_t tick) {
     markSolving();
     solved_ = solveExperience(experience_,
-                              humanActions_,
+                              humanActions_.values(),
                               *config_,
                               false,
                               nullptr,
@@ -518,7 +520,7 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
 
 void applyJournal(const JournalEntry& e,
                   learning::Experience& experience,
-                  learning::StateActionMatrix& humanActions,
+                  FadingCounts& humanActions,
                   learning::OptionStats* options) {
     switch (e.kind) {
     case JournalEntry::Kind::OptionReward:
@@ -535,18 +537,18 @@ void applyJournal(const JournalEntry& e,
         experience.record(e.s, e.a, e.s1, e.value);
         break;
     case JournalEntry::Kind::HumanAction:
-        humanActions(static_cast<Eigen::Index>(e.s), static_cast<Eigen::Index>(e.a)) += e.value;
+        humanActions.add(static_cast<Eigen::Index>(e.s), static_cast<Eigen::Index>(e.a), e.value);
         break;
     case JournalEntry::Kind::Decay:
         experience.decay(e.value);
-        humanActions *= e.value;
+        humanActions.decay(e.value);
         if (options != nullptr) {
             options->decay(e.value);
         }
         break;
     case JournalEntry::Kind::Clear:
         experience.clear();
-        humanActions.setZero();
+        humanActions.clear();
         if (options != nullptr) {
             options->clear();
         }
@@ -642,7 +644,7 @@ void MdpLevel::clear() {
     journal(JournalEntry::Kind::Clear, 0, 0, 0, 0);
     divergence_.reset();
     experience_.clear();
-    humanActions_.setZero();
+    humanActions_.clear();
     options_.clear();
     breakSegments();
     solved_.reset();
@@ -651,7 +653,7 @@ void MdpLevel::clear() {
 void MdpLevel::decay(double factor) {
     journal(JournalEntry::Kind::Decay, 0, 0, 0, factor);
     experience_.decay(factor);
-    humanActions_ *= factor;
+    humanActions_.decay(factor);
     options_.decay(factor);
 }
 

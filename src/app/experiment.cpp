@@ -92,7 +92,7 @@ std::unique_ptr<agent::LearningNpc> evalLearner(const agent::AgentConfig& cfg,
     auto npc = std::make_unique<agent::LearningNpc>(cfg, arena, seed);
     auto copyLevel = [](const agent::MdpLevel& from, agent::MdpLevel& to) {
         to.experience() = from.experience();
-        to.humanActions() = from.humanActions();
+        to.setHumanActions(from.humanActions());
         to.optionStats() = from.optionStats();
         if (from.solved()) {
             to.setSolved(*from.solved());

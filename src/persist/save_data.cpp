@@ -37,7 +37,7 @@ SavedLevel captureLevel(const agent::MdpLevel& level, LevelKind kind) {
             out.pairs.push_back(std::move(p));
         }
     }
-    const learning::StateActionMatrix& h = level.humanActions();
+    const learning::StateActionMatrix h = level.humanActions();
     for (Eigen::Index s = 0; s < h.rows(); ++s) {
         for (Eigen::Index a = 0; a < h.cols(); ++a) {
             if (h(s, a) != 0.0) {
@@ -126,10 +126,12 @@ void restoreLevel(const SavedLevel& in, agent::MdpLevel& level, const agent::Age
         x.addRewardSum(s, a, p.rewardSum);
     }
     x.setRecordCount(in.records);
-    learning::StateActionMatrix& h = level.humanActions();
+    learning::StateActionMatrix h = learning::StateActionMatrix::Zero(
+        static_cast<Eigen::Index>(in.states), static_cast<Eigen::Index>(A));
     for (const SavedEntry& e : in.human) {
         h(static_cast<Eigen::Index>(e.row / A), static_cast<Eigen::Index>(e.row % A)) = e.value;
     }
+    level.setHumanActions(h);
     learning::OptionStats& os = level.optionStats();
     if (os.stateCount() > 0) {
         const std::size_t H = os.maxTicks();

@@ -25,7 +25,8 @@ struct Driver {
     Driver(core::World world, int hold) : w(std::move(world)) {
         cfg.holdTicks = hold;
         level = std::make_unique<agent::MdpLevel>(
-            std::make_unique<agent::PaperEncoder>(w.arena, 2, agent::PaperEncoder::Threat::Incoming),
+            std::make_unique<agent::PaperEncoder>(
+                w.arena, 2, agent::PaperEncoder::Threat::Incoming),
             agent::RecordRule::Option,
             cfg);
     }
@@ -46,13 +47,10 @@ struct Driver {
 
 TEST_CASE("option cutting: a zone change ends a go-d, holdTicks in the zone end a hold") {
     // 10 x 6 interior, G = 2: zone x = 0 for columns 0..4, 1 for 5..9.
-    Driver d(test::worldFromAscii({"..........",
-                                   "...@......",
-                                   "..........",
-                                   "..........",
-                                   "..........",
-                                   ".........N"}),
-             3);
+    Driver d(
+        test::worldFromAscii(
+            {"..........", "...@......", "..........", "..........", "..........", ".........N"}),
+        3);
     const int s0 = d.tick(Dir::E); // x 3 -> 4, same zone
     d.tick(Dir::E);                // x 4 -> 5: zone change east after 2 ticks
     CHECK(d.visits(s0, core::index(Dir::E)) == 1.0);
@@ -77,14 +75,11 @@ TEST_CASE("option cutting: an incoming ball starts a takeover, recorded as the t
           "state's one option") {
     test::BoardOptions opts;
     opts.ballOwner = core::kNpc;
-    Driver d(test::worldFromAscii({"..........",
-                                   ".@.......<",
-                                   "..........",
-                                   "..........",
-                                   "..........",
-                                   ".........N"},
-                                  opts),
-             8);
+    Driver d(
+        test::worldFromAscii(
+            {"..........", ".@.......<", "..........", "..........", "..........", ".........N"},
+            opts),
+        8);
     const int s0 = d.level->encoder().encode(d.w, core::kPlayer);
     const auto& enc = static_cast<const agent::PaperEncoder&>(d.level->encoder());
     REQUIRE(enc.decode(s0).threat); // 8 cells away on its line at 2 cells per tick: incoming
@@ -179,4 +174,24 @@ TEST_CASE("soft policy: the NPC's choices follow the acting distribution's frequ
         const double sd = std::sqrt(p[a] * (1 - p[a]) / draws);
         CHECK(std::abs(n[a] / static_cast<double>(draws) - p[a]) <= 4 * sd + 1e-12);
     }
+}
+
+TEST_CASE("FadingCounts: a decay is O(1) (a scale), values are the faded counts") {
+    agent::FadingCounts c(3, 4);
+    c.add(1, 2, 1.0);
+    for (int i = 0; i < 10; ++i) {
+        c.decay(0.5);
+    }
+    c.add(1, 2, 1.0);
+    CHECK(c(1, 2) == doctest::Approx(1.0 + std::pow(0.5, 10)));
+    CHECK(c.values()(1, 2) == doctest::Approx(1.0 + std::pow(0.5, 10)));
+    for (int i = 0; i < 40; ++i) {
+        c.decay(1e-5); // crosses the renormalisation threshold
+    }
+    c.add(0, 0, 2.0);
+    CHECK(c(0, 0) == doctest::Approx(2.0));
+    CHECK(c(1, 2) >= 0.0);
+    CHECK(c(1, 2) < 1e-150);
+    c.clear();
+    CHECK(c.values().sum() == 0.0);
 }

@@ -18,7 +18,7 @@ std::unique_ptr<agent::LearningNpc> copyByHand(const agent::LearningNpc& a,
         std::make_unique<agent::LearningNpc>(a.config(), core::makeWorld(game).arena, game.seed);
     auto copyLevel = [](const agent::MdpLevel& from, agent::MdpLevel& to) {
         to.experience() = from.experience();
-        to.humanActions() = from.humanActions();
+        to.setHumanActions(from.humanActions());
         to.optionStats() = from.optionStats();
         if (from.solved()) {
             to.setSolved(*from.solved());

@@ -46,7 +46,7 @@ public:
 private:
     struct Level {
         learning::Experience experience;
-        learning::StateActionMatrix humanActions;
+        FadingCounts humanActions;
         learning::OptionStats options;     ///< empty unless the level records options
         const LevelShape* shape = nullptr; ///< the level's (immutable, shared read-only)
         bool hasOptions = false;

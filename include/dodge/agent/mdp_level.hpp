@@ -65,6 +65,44 @@ struct SolvedPolicy {
     std::int64_t tickAtSolve = 0;
 };
 
+/**
+ * S x A counts that fade in O(1), as learning::Experience does: the true value is stored * scale,
+ * a decay multiplies the scale only (the stored values are renormalised when it gets tiny). The
+ * game's level and the background worker's copy apply the same operations in the same order, so
+ * both read the same bits.
+ */
+class FadingCounts {
+public:
+    FadingCounts() = default;
+    FadingCounts(Eigen::Index S, Eigen::Index A)
+        : stored_(learning::StateActionMatrix::Zero(S, A)) {}
+    void add(Eigen::Index s, Eigen::Index a, double n) { stored_(s, a) += n / scale_; }
+    void decay(double factor) {
+        scale_ *= factor;
+        if (scale_ < 1e-150) {
+            stored_ *= scale_;
+            scale_ = 1.0;
+        }
+    }
+    void clear() {
+        stored_.setZero();
+        scale_ = 1.0;
+    }
+    void assign(const learning::StateActionMatrix& values) {
+        stored_ = values;
+        scale_ = 1.0;
+    }
+    /** The true counts (a copy: read at solve and save time, never per tick). */
+    learning::StateActionMatrix values() const {
+        return scale_ == 1.0 ? stored_ : learning::StateActionMatrix(stored_ * scale_);
+    }
+    double operator()(Eigen::Index s, Eigen::Index a) const { return stored_(s, a) * scale_; }
+
+private:
+    learning::StateActionMatrix stored_;
+    double scale_ = 1.0;
+};
+
 /** One change to a level's experience, replayed by a background solver on its own copy. */
 struct JournalEntry {
     /** OptionReward: reward `value` at tick s1 of an option execution of (s, a); OptionEnd:
@@ -101,7 +139,7 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
 /** Apply a journal entry to an experience copy (`options` may be null for a level without). */
 void applyJournal(const JournalEntry& entry,
                   learning::Experience& experience,
-                  learning::StateActionMatrix& humanActions,
+                  FadingCounts& humanActions,
                   learning::OptionStats* options = nullptr);
 
 /**
@@ -187,8 +225,12 @@ public:
     const learning::Experience& experience() const { return experience_; }
     learning::Experience& experience() { return experience_; }
     /** Counts of the human's (side 0) actions per (s, a): the imitation term's demonstrator. */
-    const learning::StateActionMatrix& humanActions() const { return humanActions_; }
-    learning::StateActionMatrix& humanActions() { return humanActions_; }
+    learning::StateActionMatrix humanActions() const { return humanActions_.values(); }
+    const FadingCounts& humanCounts() const { return humanActions_; }
+    /** For loaders and copies: replace the human-action counts. */
+    void setHumanActions(const learning::StateActionMatrix& counts) {
+        humanActions_.assign(counts);
+    }
     const std::optional<SolvedPolicy>& solved() const { return solved_; }
     void setSolved(SolvedPolicy p) { solved_ = std::move(p); }
     void clear();
@@ -243,7 +285,7 @@ private:
     LevelShape shape_;
     const AgentConfig* config_;
     learning::Experience experience_;
-    learning::StateActionMatrix humanActions_;
+    FadingCounts humanActions_; ///< O(1) decay (--half-life decays every tick)
     std::array<int, 2> before_{-1, -1};
     /** The states endTick() encoded (-1 = not encoded), reused by the next beginTick() when it is
      *  called on the same world, unchanged since: encoding is most of the cost of observing. */
