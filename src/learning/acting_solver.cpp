@@ -134,19 +134,21 @@ ActingSolution solveActing(const LaplaceModel& model,
             sol.q.data()[r] = R.data()[r] + discount.data()[r] * (acc + base[r] * sumV);
         }
     };
+    // What s acts by: the acting distribution of its Q (decide) or its follow row.
+    const auto distribution = [&](std::size_t s) -> std::span<const double> {
+        if (!spec.decide[s]) {
+            return {spec.follow.data() + s * A, A};
+        }
+        actingDistribution({sol.q.data() + s * A, A},
+                           {spec.allowed.data() + s * A, A},
+                           {spec.prior.data() + s * A, A},
+                           spec.valueLoss,
+                           pi);
+        return pi;
+    };
     const auto stateValue = [&](std::size_t s) {
         const std::span<const double> qs(sol.q.data() + s * A, A);
-        std::span<const double> dist;
-        if (spec.decide[s]) {
-            actingDistribution(qs,
-                               {spec.allowed.data() + s * A, A},
-                               {spec.prior.data() + s * A, A},
-                               spec.valueLoss,
-                               pi);
-            dist = pi;
-        } else {
-            dist = {spec.follow.data() + s * A, A};
-        }
+        const std::span<const double> dist = distribution(s);
         double v = 0;
         for (std::size_t a = 0; a < A; ++a) {
             v += dist[a] * qs[a];
@@ -178,18 +180,7 @@ ActingSolution solveActing(const LaplaceModel& model,
     backup(sol.values);
     sol.policy.assign(S, 0);
     for (std::size_t s = 0; s < S; ++s) {
-        const std::span<const double> qs(sol.q.data() + s * A, A);
-        std::span<const double> dist;
-        if (spec.decide[s]) {
-            actingDistribution(qs,
-                               {spec.allowed.data() + s * A, A},
-                               {spec.prior.data() + s * A, A},
-                               spec.valueLoss,
-                               pi);
-            dist = pi;
-        } else {
-            dist = {spec.follow.data() + s * A, A};
-        }
+        const std::span<const double> dist = distribution(s);
         std::size_t best = 0;
         for (std::size_t a = 1; a < A; ++a) {
             if (dist[a] > dist[best]) {

@@ -240,14 +240,6 @@ void writeAgent(Writer& w, const agent::AgentConfig& a, std::uint16_t minor) {
     }
 }
 
-void writeSigned(Writer& w, const std::vector<SavedEntry>& entries) {
-    w.size32(entries.size());
-    for (const SavedEntry& e : entries) {
-        w.u32(e.row);
-        w.f64(e.value);
-    }
-}
-
 void writeEntries(Writer& w, const std::vector<SavedEntry>& entries) {
     w.size32(entries.size());
     for (const SavedEntry& e : entries) {
@@ -276,7 +268,7 @@ void writeLevel(Writer& w, const SavedLevel& l, std::uint16_t minor) {
     }
     if (minor >= 2) {
         writeEntries(w, l.optionExecutions);
-        writeSigned(w, l.optionRewards);
+        writeEntries(w, l.optionRewards); // any sign: read back with anySign
     }
     w.boolean(l.solved.has_value());
     if (!l.solved) {
@@ -420,7 +412,9 @@ std::uint32_t rowIn(Reader& r, const char* what, std::uint64_t rows, std::int64_
     return row;
 }
 
-std::vector<SavedEntry> readEntries(Reader& r, const char* what, std::uint64_t rows) {
+/** Sparse entries with strictly increasing rows; values > 0, or any finite value (`anySign`). */
+std::vector<SavedEntry>
+readEntries(Reader& r, const char* what, std::uint64_t rows, bool anySign = false) {
     const std::size_t n = r.count(what, 12);
     std::vector<SavedEntry> out;
     out.reserve(n);
@@ -429,22 +423,7 @@ std::vector<SavedEntry> readEntries(Reader& r, const char* what, std::uint64_t r
         SavedEntry e;
         e.row = rowIn(r, what, rows, previous);
         previous = e.row;
-        e.value = r.positive(what);
-        out.push_back(e);
-    }
-    return out;
-}
-
-std::vector<SavedEntry> readSignedEntries(Reader& r, const char* what, std::uint64_t rows) {
-    const std::size_t n = r.count(what, 12);
-    std::vector<SavedEntry> out;
-    out.reserve(n);
-    std::int64_t previous = -1;
-    for (std::size_t i = 0; i < n; ++i) {
-        SavedEntry e;
-        e.row = rowIn(r, what, rows, previous);
-        previous = e.row;
-        e.value = r.finite(what);
+        e.value = anySign ? r.finite(what) : r.positive(what);
         out.push_back(e);
     }
     return out;
@@ -514,7 +493,7 @@ readLevel(Reader& r, LevelKind expected, const agent::AgentConfig& config, std::
     if (minor >= 2) {
         const std::uint64_t cells = rows * static_cast<std::uint64_t>(config.holdTicks);
         l.optionExecutions = readEntries(r, "option executions", cells);
-        l.optionRewards = readSignedEntries(r, "option rewards", cells);
+        l.optionRewards = readEntries(r, "option rewards", cells, true);
         if (l.actions != agent::kOptionActions &&
             !(l.optionExecutions.empty() && l.optionRewards.empty())) {
             r.fail("option statistics stored for a level without options");
