@@ -205,26 +205,34 @@ TEST_CASE("metrics: jitter, the share of moves that reverse the previous move") 
 
 TEST_CASE("metrics: stalemates, 200-tick windows without a throw while a line existed") {
     using F = m::TickFlags;
-    const auto run = [](int n, bool line) {
-        return std::vector<F>(static_cast<std::size_t>(n), F{false, line});
+    // A tick sequence from runs of (length, thrown, line); built by push_back (GCC 12 at -O2
+    // reports a false -Warray-bounds on vector::insert of these two-bool structs).
+    struct Run {
+        int n;
+        bool thrown;
+        bool line;
     };
-    const auto cat = [](std::vector<F> a, const std::vector<F>& b) {
-        a.insert(a.end(), b.begin(), b.end());
-        return a;
+    const auto seq = [](std::initializer_list<Run> runs) {
+        std::vector<F> v;
+        for (const Run& r : runs) {
+            for (int i = 0; i < r.n; ++i) {
+                v.push_back(F{r.thrown, r.line});
+            }
+        }
+        return v;
     };
-    const std::vector<F> thrown{F{true, true}};
-    CHECK(m::stalemates(run(199, true)) == 0); // not a full window
-    CHECK(m::stalemates(run(200, true)) == 1);
-    CHECK(m::stalemates(run(599, true)) == 2);  // one per full 200 ticks of the stretch
-    CHECK(m::stalemates(run(600, false)) == 0); // no line: hiding from each other is no stalemate
+    CHECK(m::stalemates(seq({{199, false, true}})) == 0); // not a full window
+    CHECK(m::stalemates(seq({{200, false, true}})) == 1);
+    CHECK(m::stalemates(seq({{599, false, true}})) == 2);  // one per full 200 ticks of the stretch
+    CHECK(m::stalemates(seq({{600, false, false}})) == 0); // no line: hiding is no stalemate
     // One line tick anywhere in the window is enough; a window without one does not count.
-    CHECK(m::stalemates(cat(cat(run(150, false), run(1, true)), run(249, false))) == 1);
-    CHECK(m::stalemates(cat(run(200, false), cat(run(199, false), run(1, true)))) == 1);
+    CHECK(m::stalemates(seq({{150, false, false}, {1, false, true}, {249, false, false}})) == 1);
+    CHECK(m::stalemates(seq({{200, false, false}, {199, false, false}, {1, false, true}})) == 1);
     // A throw ends the stretch: 150 + 150 ticks around a throw are two short stretches.
-    CHECK(m::stalemates(cat(cat(run(150, true), thrown), run(150, true))) == 0);
-    CHECK(m::stalemates(cat(cat(run(250, true), thrown), run(400, true))) == 3);
+    CHECK(m::stalemates(seq({{150, false, true}, {1, true, true}, {150, false, true}})) == 0);
+    CHECK(m::stalemates(seq({{250, false, true}, {1, true, true}, {400, false, true}})) == 3);
     CHECK(m::stalemates({}) == 0);
-    CHECK(m::stalemates(run(30, true), 10) == 3); // the window is a parameter
+    CHECK(m::stalemates(seq({{30, false, true}}), 10) == 3); // the window is a parameter
 }
 
 TEST_CASE("metrics: a throwing line is a clear row or column within 12 cells") {
