@@ -220,6 +220,11 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
 }
 
 std::optional<std::string> finalize(GameOptions& o) {
+    const auto given = [](const CLI::Option* opt) { return opt != nullptr && opt->count() > 0; };
+    o.gammaGiven = given(o.gammaOpt);
+    o.alphaGiven = given(o.alphaOpt);
+    o.imitationGiven = given(o.imitationOpt);
+    o.mistakesGiven = given(o.mistakesOpt);
     const auto size = parseSize(o.arena);
     if (!size || size->first < core::kMinArenaWidth || size->second < core::kMinArenaHeight ||
         size->first > core::kMaxArenaSide || size->second > core::kMaxArenaSide) {

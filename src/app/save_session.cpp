@@ -93,18 +93,18 @@ SaveSession::Result SaveSession::open(const std::string& path,
 }
 
 FreeSettings FreeSettings::given(const GameOptions& o) {
-    auto set = [](const CLI::Option* opt) { return opt != nullptr && opt->count() > 0; };
+    // The flags' "given" bits were taken by finalize(): the CLI::App may be gone by now.
     FreeSettings f;
-    if (set(o.gammaOpt)) {
+    if (o.gammaGiven) {
         f.gamma = o.agent.gamma;
     }
-    if (set(o.alphaOpt)) {
+    if (o.alphaGiven) {
         f.alpha = o.agent.alpha;
     }
-    if (set(o.imitationOpt)) {
+    if (o.imitationGiven) {
         f.imitation = o.agent.imitation;
     }
-    if (set(o.mistakesOpt)) {
+    if (o.mistakesGiven) {
         f.mistakes = o.agent.mistakes;
     }
     return f;

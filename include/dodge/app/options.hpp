@@ -47,6 +47,12 @@ struct GameOptions {
     CLI::Option* alphaOpt = nullptr;
     CLI::Option* imitationOpt = nullptr;
     CLI::Option* mistakesOpt = nullptr;
+    /** Which free settings were given on the command line: set by finalize() while the CLI::App
+     *  (which owns the Option objects above) is alive; read later, when it may be gone. */
+    bool gammaGiven = false;
+    bool alphaGiven = false;
+    bool imitationGiven = false;
+    bool mistakesGiven = false;
 };
 
 /** Register the rules flags (--arena, --seed, --obstacles, ...) on `app`. */
