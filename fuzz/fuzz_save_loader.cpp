@@ -14,6 +14,12 @@ using namespace dodge;
 
 /** Invariants of a decoded save: canonical bytes, and restore() then capture() is the identity. */
 void checkDecoded(const persist::SaveData& data, std::uint16_t minor, std::string_view payload) {
+    if (!data.meta.upgraded.empty()) {
+        // An older format the decoder upgraded (an ego save before 1.2 loses its zone level):
+        // it has no canonical bytes in its own minor; check the upgraded save in today's.
+        minor = persist::kFormatMinor;
+        payload = {};
+    }
     const std::string again = persist::encodePayload(data, minor);
     if (!payload.empty() && again != payload) {
         __builtin_trap(); // two different byte strings decode to the same save
