@@ -18,7 +18,10 @@ int band(int distance) {
 
 int EgoEncoder::compose(const Features& f) const {
     int ball = f.ball;
-    if (ball >= 2) {
+    if (ball >= 2 && f.poised) {
+        ball = kFlyingValues + (core::index(f.ballDir) * 3 + f.offset + 1) * kPoisedEtaBuckets +
+               f.eta - 1;
+    } else if (ball >= 2) {
         ball = 2 + (core::index(f.ballDir) * 3 + f.offset + 1) * kEtaBuckets + f.eta - 1;
     }
     int s = ball * 16 + f.walls;
@@ -38,7 +41,13 @@ EgoEncoder::Features EgoEncoder::decode(int s) const {
     }
     f.walls = s % 16;
     f.ball = s / 16;
-    if (f.ball >= 2) {
+    if (f.ball >= kFlyingValues) {
+        const int b = f.ball - kFlyingValues;
+        f.poised = true;
+        f.eta = b % kPoisedEtaBuckets + 1;
+        f.offset = (b / kPoisedEtaBuckets) % 3 - 1;
+        f.ballDir = core::dirFromIndex(b / kPoisedEtaBuckets / 3);
+    } else if (f.ball >= 2) {
         const int b = f.ball - 2;
         f.eta = b % kEtaBuckets + 1;
         f.offset = (b / kEtaBuckets) % 3 - 1;
@@ -61,6 +70,13 @@ EgoEncoder::Features EgoEncoder::features(const core::World& w, int self) const 
             f.ballDir = t.dir;
             f.offset = t.offset;
             f.eta = std::min(t.eta, kEtaBuckets);
+        } else if (const core::Threat p = core::poisedOpponent(w, self, kPoisedEtaBuckets * speed);
+                   p.found) {
+            f.ball = 2;
+            f.poised = true;
+            f.ballDir = p.dir;
+            f.offset = p.offset;
+            f.eta = p.eta;
         }
     }
     // core::canMove(w, self, d) for the four moves, inlined (it runs four times per encode):
@@ -79,6 +95,15 @@ EgoEncoder::Features EgoEncoder::features(const core::World& w, int self) const 
     return f;
 }
 
+bool EgoEncoder::takeover(const core::World& w, int self) {
+    if (w.chars[static_cast<std::size_t>(self)].hit) {
+        return true;
+    }
+    const int speed = std::max(1, w.config.ballSpeed);
+    return core::nearestThreat(w, self, kEtaBuckets * speed, 1).found ||
+           core::poisedOpponent(w, self, kPoisedEtaBuckets * speed).found;
+}
+
 int EgoEncoder::encode(const core::World& w, int self) const {
     return compose(features(w, self));
 }
@@ -91,7 +116,7 @@ std::string EgoEncoder::describe(int s) const {
     } else if (f.ball == 1) {
         out = "hit";
     } else {
-        out = std::string("ball flying ") +
+        out = std::string(f.poised ? "opponent poised, its ball would fly " : "ball flying ") +
               static_cast<char>(std::toupper(core::dirLetter(f.ballDir))) + ", offset " +
               std::to_string(f.offset) + ", eta " + std::to_string(f.eta);
     }
@@ -123,7 +148,7 @@ int EgoEncoder::encodeWithReward(const core::World& after,
     double r = 0;
     if (f.ball == 1) {
         r -= w.hit;
-    } else if (f.ball >= 2 && f.offset == 0) {
+    } else if (f.ball >= 2 && !f.poised && f.offset == 0) {
         r -= w.near;
     }
     if (withOpponent_) {

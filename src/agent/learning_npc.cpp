@@ -139,6 +139,22 @@ Dir LearningNpc::holdMove(const core::World& world, int self, int zone) {
     return Dir::None;
 }
 
+std::optional<Dir> LearningNpc::keepLineMove(const core::World& world, int self) const {
+    // A throwing chance (the opponent in line and in range, a ball ready) lasts only while the
+    // line does, and a throw needs it for the reaction delay: keep the line meanwhile (stand,
+    // or step along it) instead of letting the option walk off it. Close range never gets
+    // here: the opponent poised to throw is the ego level's takeover.
+    const auto& me = world.chars[static_cast<std::size_t>(self)];
+    if (me.cooldown > 0) {
+        return std::nullopt;
+    }
+    const Dir aim = control::aimFrom(world, self, me.pos, config_->fsm.throwRange);
+    if (aim == Dir::None) {
+        return std::nullopt;
+    }
+    return me.facing == aim || !core::canMove(world, self, aim) ? Dir::None : aim;
+}
+
 Dir LearningNpc::optionMove(const core::World& world, int self) {
     // The option executor; its end rules are the ones MdpLevel cuts trajectories by.
     const auto& zones = zoneEncoder().zones();
@@ -217,6 +233,9 @@ Dir LearningNpc::learnedMove(const core::World& world, int self) {
         // not learned, so the learned NPC keeps attacking instead of drifting past its chances.
         if (const std::optional<Dir> turn = fsm_.aimMove(world, self)) {
             return *turn;
+        }
+        if (const std::optional<Dir> keep = keepLineMove(world, self)) {
+            return *keep;
         }
         return optionMove(world, self);
     }

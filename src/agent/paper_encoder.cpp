@@ -14,11 +14,7 @@ PaperEncoder::PaperEncoder(const core::Arena& arena, int G, Threat threat)
     : zones_(arena, G), threat_(threat) {}
 
 bool PaperEncoder::ballIncoming(const core::World& w, int self) {
-    if (w.chars[static_cast<std::size_t>(self)].hit) {
-        return true;
-    }
-    const int speed = std::max(1, w.config.ballSpeed);
-    return core::nearestThreat(w, self, EgoEncoder::kEtaBuckets * speed, 1).found;
+    return EgoEncoder::takeover(w, self);
 }
 
 bool PaperEncoder::ballNear(const core::World& w, int self) {

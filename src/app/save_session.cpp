@@ -253,8 +253,8 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
             result.loaded = true;
             if (!save.data.meta.upgraded.empty()) {
                 result.notes.push_back(path + " was " + save.data.meta.upgraded);
-                // Its policies were dropped with the old zone level: solve again from what is
-                // kept, so the NPC plays by what it learned from the first tick.
+                // Its policies were dropped (solved for an older state): solve again from what
+                // is kept, so the NPC plays by what it learned from the first tick.
                 result.npc->computePolicy(0);
             }
         }

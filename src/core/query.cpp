@@ -1,6 +1,7 @@
 // Shared read-only queries: incoming balls, lines of sight, legal moves.
 #include "dodge/core/query.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 
 namespace dodge::core {
@@ -84,6 +85,42 @@ Threat nearestThreat(const World& w, int self, int window, int lateral) {
         }
     }
     return best;
+}
+
+Threat poisedOpponent(const World& w, int self, int window) {
+    const Character& me = w.chars[static_cast<std::size_t>(self)];
+    const int them = other(self);
+    const Character& op = w.chars[static_cast<std::size_t>(them)];
+    if (op.cooldown > 1) {
+        return {};
+    }
+    int inFlight = 0;
+    for (const Ball& b : w.balls) {
+        inFlight += b.owner == them ? 1 : 0;
+    }
+    if (inFlight >= std::min(w.config.maxBallsPerSide, kMaxBallsPerSide)) {
+        return {};
+    }
+    const int dx = me.pos.x - op.pos.x;
+    const int dy = me.pos.y - op.pos.y;
+    // The line closer to the opponent's: horizontal when |dy| <= |dx| (x on ties, as dominantDir).
+    const bool horizontal = std::abs(dy) <= std::abs(dx);
+    Ball virtualBall;
+    virtualBall.pos = op.pos;
+    virtualBall.owner = them;
+    virtualBall.dir = horizontal ? (dx > 0 ? Dir::E : Dir::W) : (dy > 0 ? Dir::S : Dir::N);
+    int along = 0;
+    int offset = 0;
+    if (!approach(virtualBall, me.pos, along, offset) || along < 1 || along > window ||
+        std::abs(offset) > 1) {
+        return {};
+    }
+    const Vec2 cross = crossing(virtualBall, me.pos);
+    if (!clearLine(w.arena, op.pos, cross) || !w.arena.free(cross)) {
+        return {};
+    }
+    const int speed = w.config.ballSpeed > 0 ? w.config.ballSpeed : 1;
+    return Threat{true, -1, virtualBall.dir, along, offset, (along + speed - 1) / speed};
 }
 
 bool inBallPath(const World& w, int self, Vec2 cell, int horizon) {

@@ -439,7 +439,9 @@ readLevel(Reader& r, LevelKind expected, const agent::AgentConfig& config, std::
     }
     l.kind = expected;
     l.states = r.u32("states");
-    const std::uint64_t S = expectedStates(expected, config);
+    // Before 1.3 the ego state had no poised-opponent values: its states are the first of today's.
+    const bool legacyEgo = expected == LevelKind::Ego && minor < 3;
+    const std::uint64_t S = legacyEgo ? legacyEgoStates(config) : expectedStates(expected, config);
     if (l.states != S) {
         r.fail("states: " + std::to_string(l.states) + " where the configuration has " +
                std::to_string(S));
@@ -540,6 +542,33 @@ readLevel(Reader& r, LevelKind expected, const agent::AgentConfig& config, std::
     }
     l.solved = std::move(p);
     return l;
+}
+
+/** Bring an ego save of 1.0-1.2 to today's levels (see kFormatMinor). */
+std::string upgradeEgoSave(SaveData& d, std::uint16_t minor) {
+    std::string note = "made by an older version (format 1." + std::to_string(minor) + "): ";
+    SavedLevel& zone = d.levels[0];
+    SavedLevel& ego = d.levels[1];
+    if (minor < 2) {
+        // The zone level of 1.0/1.1 counted one-tick moves; today's is a semi-MDP over
+        // options: start it empty.
+        const std::uint64_t dropped = zone.records;
+        zone = SavedLevel{};
+        zone.kind = LevelKind::Zone;
+        zone.states = static_cast<std::uint32_t>(expectedStates(LevelKind::Zone, d.agent));
+        zone.actions = agent::kOptionActions;
+        note += "the zone level is re-learned as options (" + std::to_string(dropped) +
+                " observations dropped), ";
+    } else {
+        note += "the zone level's " + std::to_string(zone.records) + " observations are kept, ";
+    }
+    // The ego state gained the poised-opponent values after the old ones (1.3): the old counts
+    // keep their state numbers. Both policies were solved without them: dropped, re-solved.
+    ego.states = static_cast<std::uint32_t>(expectedStates(LevelKind::Ego, d.agent));
+    zone.solved.reset();
+    ego.solved.reset();
+    return note + "the ego level's " + std::to_string(ego.records) +
+           " observations are kept; the policies are re-solved";
 }
 
 void put16(std::string& out, std::size_t at, std::uint16_t v) {
@@ -667,22 +696,8 @@ DecodeResult decodePayload(std::string_view payload, std::uint16_t minor) {
         if (r.left() != 0) {
             r.fail(std::to_string(r.left()) + " trailing bytes after the content");
         }
-        if (minor < 2 && expected == 2) {
-            // The zone level of 1.0/1.1 counted one-tick moves; today's is a semi-MDP over
-            // options: start it empty. The ego level keeps its counts; both policies were
-            // greedy solves without an acting spec, so they are dropped and re-solved.
-            SavedLevel& zone = d.levels[0];
-            const std::uint64_t dropped = zone.records;
-            zone = SavedLevel{};
-            zone.kind = LevelKind::Zone;
-            zone.states = static_cast<std::uint32_t>(expectedStates(LevelKind::Zone, d.agent));
-            zone.actions = agent::kOptionActions;
-            d.levels[1].solved.reset();
-            d.meta.upgraded = "made by an older version (format 1." + std::to_string(minor) +
-                              "): the zone level is re-learned as options (" +
-                              std::to_string(dropped) + " observations dropped), the ego " +
-                              "level's " + std::to_string(d.levels[1].records) +
-                              " observations are kept";
+        if (minor < 3 && expected == 2) {
+            d.meta.upgraded = upgradeEgoSave(d, minor);
         }
         DecodeResult out;
         out.data = std::move(d);

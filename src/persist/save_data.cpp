@@ -222,6 +222,11 @@ bool sameAgentConfig(const agent::AgentConfig& a, const agent::AgentConfig& b) {
            f.throwProbability == g.throwProbability && f.wanderPersistence == g.wanderPersistence;
 }
 
+std::uint64_t legacyEgoStates(const agent::AgentConfig& config) {
+    return static_cast<std::uint64_t>(agent::EgoEncoder::kFlyingValues) * 16 *
+           (config.egoOpponent ? 12 : 1);
+}
+
 std::uint64_t expectedStates(LevelKind kind, const agent::AgentConfig& config) {
     if (kind == LevelKind::Ego) {
         return static_cast<std::uint64_t>(agent::EgoEncoder(config.egoOpponent).numStates());

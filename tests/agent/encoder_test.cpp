@@ -74,7 +74,7 @@ TEST_CASE("paper encoder: |S| = 2 G^4 and every state round-trips") {
 TEST_CASE("ego encoder: every state round-trips, with and without opponent features") {
     for (bool opp : {false, true}) {
         const agent::EgoEncoder enc(opp);
-        CHECK(enc.numStates() == (opp ? 9600 : 800));
+        CHECK(enc.numStates() == (opp ? 14208 : 1184));
         std::set<std::string> descriptions;
         for (int s = 0; s < enc.numStates(); ++s) {
             const auto f = enc.decode(s);

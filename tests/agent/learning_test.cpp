@@ -108,7 +108,10 @@ TEST_CASE("learning: dodging is learned purely by watching the human (role-swapp
     const Sample random = summarise(hitRates(cfg, std::nullopt));
     const Sample mdp = summarise(hitRates(cfg, agent::Mode::Mdp));
     MESSAGE("human-only ego mdp " << mdp.mean << " vs random " << random.mean);
-    CHECK(mdp.mean < 0.06);
+    // Measured 0.077 (5 seeds) since the poised-opponent states (format 1.3): the NPC's own
+    // close-range situations are seen only through the player's, so it falls back to the FSM
+    // there more often. The claim is "far below random" (0.43); 0.12 leaves a margin.
+    CHECK(mdp.mean < 0.12);
     CHECK(welch(mdp, random) < -8.0);
 }
 

@@ -64,12 +64,12 @@ TEST_CASE("budget: a configuration over the memory budget is refused naming esti
     app::GameOptions big;
     const auto e = parseGame({"--arena", "200x200", "--zones", "100"}, big);
     REQUIRE(e.has_value());
-    CHECK(e->find("200000800 states") != std::string::npos); // 2 * 100^4 + 800 (ego)
+    CHECK(e->find("200001184 states") != std::string::npos); // 2 * 100^4 + 1184 (ego)
     CHECK(e->find("memory budget of 2 GiB") != std::string::npos);
-    // The estimate follows the state count: 2 G^4 (+ 800 for ego).
+    // The estimate follows the state count: 2 G^4 (+ 1184 for ego).
     agent::AgentConfig a;
     a.zones = 10;
-    CHECK(app::learnerStates(a) == 2u * 10000u + 800u);
+    CHECK(app::learnerStates(a) == 2u * 10000u + 1184u);
     a.state = agent::StateKind::Paper;
     CHECK(app::learnerStates(a) == 2u * 10000u);
     // The default configuration fits; a lower budget refuses a middling one.

@@ -141,7 +141,7 @@ TEST_CASE("the binary: save info and mdp export of a good save") {
     const Run info = runBinary(dir, "save info " + q(save));
     CHECK(info.code == 0);
     CHECK(info.err.empty());
-    for (const char* key : {"format          1.2",
+    for (const char* key : {"format          1.3",
                             "written by      dodgeball ",
                             "created         2023-11-14 22:13:20 UTC",
                             "updated         2023-11-14 23:13:20 UTC",
@@ -149,7 +149,7 @@ TEST_CASE("the binary: save info and mdp export of a good save") {
                             "arena           12x8, 2 obstacles, seed 3",
                             "state           ego, zones 5",
                             "level zone      1250 states, 5 actions",
-                            "level ego       800 states, 4 actions",
+                            "level ego       1184 states, 4 actions",
                             "  policy        solved at tick 2500"}) {
         CHECK_MESSAGE(info.out.find(key) != std::string::npos, key << "\n" << info.out);
     }
@@ -158,7 +158,7 @@ TEST_CASE("the binary: save info and mdp export of a good save") {
     CHECK(ex.code == 0);
     const Run solve = runBinary(dir, "mdp solve " + q(mdp));
     CHECK(solve.code == 0);
-    CHECK(parseSolve(solve.out).policy.size() == 800);
+    CHECK(parseSolve(solve.out).policy.size() == 1184);
 }
 
 TEST_CASE("the binary: a bad save exits 2 with the message and is left byte-identical") {

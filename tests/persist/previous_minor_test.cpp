@@ -85,3 +85,43 @@ TEST_CASE("a save of the previous minor format (1.0) loads") {
     CHECK(upgraded.data->levels[0].records > d.levels[0].records);
     CHECK(test::readBytes(persist::backupPath(path)) == bytes); // the 1.0 file is the backup
 }
+
+// tests/data/saves/format_1_2_ego.dbsave was written by dodgeball at commit 47e1ae8 (format 1.2,
+// before the poised-opponent ego states): `dodgeball --headless --arena 12x8 --obstacles 2
+// --seed 3 --ticks 700 --player sidestepper --save format_1_2_ego.dbsave`.
+TEST_CASE("an ego save of format 1.2 loads with its counts kept and its policies re-solved") {
+    const std::string old = std::string(DODGE_TEST_DATA) + "/saves/format_1_2_ego.dbsave";
+    const std::string bytes = test::readBytes(old);
+    REQUIRE_MESSAGE(!bytes.empty(), "missing fixture " << old);
+    const persist::DecodeResult r = persist::decodeFile(bytes);
+    REQUIRE_MESSAGE(r.ok(), r.problem);
+    const persist::SaveData& d = *r.data;
+    CHECK(r.frame.minor == 2);
+    CHECK(d.meta.upgraded.find("re-solved") != std::string::npos);
+    REQUIRE(d.levels.size() == 2);
+    CHECK(d.levels[0].records == 555); // save info of the fixture, as written
+    CHECK(d.levels[1].records == 1121);
+    CHECK(d.levels[1].states == 1184); // the old 800 states, then the poised ones
+    CHECK_FALSE(d.levels[0].solved.has_value());
+    CHECK_FALSE(d.levels[1].solved.has_value());
+
+    test::ScratchDir dir("previous_minor_ego");
+    const std::string path = dir.file("old.dbsave");
+    test::writeBytes(path, bytes);
+    persist::SaveConfig c;
+    c.game = d.game;
+    c.agent = d.agent;
+    auto opened = app::SaveSession::open(path, c, false, [] { return std::int64_t{5}; });
+    REQUIRE_MESSAGE(opened.ok(), opened.error->message());
+    CHECK(opened.loaded);
+    CHECK(opened.npc->observations() == 555 + 1121);
+    CHECK(opened.npc->hasPolicy()); // re-solved from the kept counts
+    CHECK(test::decisions(*opened.npc, c.game, 200).size() == 200);
+    REQUIRE_FALSE(opened.session->saveNow(*opened.npc, 200).has_value());
+    const persist::DecodeResult upgraded = persist::decodeFile(test::readBytes(path));
+    REQUIRE(upgraded.ok());
+    CHECK(upgraded.frame.minor == persist::kFormatMinor);
+    CHECK(upgraded.data->meta.upgraded.empty());
+    CHECK(upgraded.data->levels[1].states == 1184);
+    CHECK(test::readBytes(persist::backupPath(path)) == bytes); // the 1.2 file is the backup
+}

@@ -12,15 +12,23 @@ namespace dodge::agent {
  *   ball:  0 = no incoming ball; 1 = self was hit this tick; otherwise the nearest approaching
  *          opponent ball within 4 ticks of flight whose line passes within one cell of self:
  *          2 + (dir * 3 + offset + 1) * 4 + eta - 1, dir = its flight direction, offset in
- *          {-1, 0, +1} (its line relative to self's), eta in 1..4 ticks to reach self's line.
+ *          {-1, 0, +1} (its line relative to self's), eta in 1..4 ticks to reach self's line;
+ *          with no such ball, the opponent poised to throw (core::poisedOpponent, within 2 ticks
+ *          of flight: a throw from there hits before any dodge): 50 + (dir * 3 + offset + 1) * 2
+ *          + eta - 1, as the ball it could throw.
  *   walls: 4 bits, bit d set when the move d is blocked (wall, obstacle or the opponent).
  *   opponent (optional): dominant direction (4) x distance band (< 4, 4..9, > 9 cells).
- * |S| = 50 * 16 = 800, or 50 * 16 * 12 = 9600 with the opponent features.
+ * |S| = 74 * 16 = 1184, or 74 * 16 * 12 = 14208 with the opponent features. The poised
+ * values came in save format 1.3, after the 50 ball values, so the states of older saves keep
+ * their numbers.
  */
 class EgoEncoder final : public StateEncoder {
 public:
-    static constexpr int kBallValues = 50;
     static constexpr int kEtaBuckets = 4;
+    static constexpr int kPoisedEtaBuckets = 2;
+    /** Ball values before format 1.3: none, hit, 48 flying balls. */
+    static constexpr int kFlyingValues = 2 + 12 * kEtaBuckets;
+    static constexpr int kBallValues = kFlyingValues + 12 * kPoisedEtaBuckets;
 
     explicit EgoEncoder(bool withOpponent = false) : withOpponent_(withOpponent) {}
 
@@ -36,7 +44,8 @@ public:
     bool withOpponent() const { return withOpponent_; }
 
     struct Features {
-        int ball = 0; ///< 0 none, 1 hit, else 2 + ...
+        int ball = 0;        ///< 0 none, 1 hit, else 2 + ... (>= 2: a threat)
+        bool poised = false; ///< the threat is the opponent poised to throw, not a ball
         core::Dir ballDir = core::Dir::None;
         int offset = 0;
         int eta = 0;
@@ -48,6 +57,9 @@ public:
     int compose(const Features& f) const;
     Features decode(int s) const;
     Features features(const core::World& world, int self) const;
+    /** The ego level's takeover condition: self was hit, a ball comes, or the opponent is
+     *  poised to throw (the zone level's threat bit says the same). */
+    static bool takeover(const core::World& world, int self);
 
 private:
     bool withOpponent_;

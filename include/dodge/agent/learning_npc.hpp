@@ -77,6 +77,7 @@ private:
     int pickGoal(const core::World& world, int self);
     /** The option zone level's executor (config.zoneOptions()). */
     core::Dir optionMove(const core::World& world, int self);
+    std::optional<core::Dir> keepLineMove(const core::World& world, int self) const;
     core::Dir holdMove(const core::World& world, int self, int zone);
     static constexpr int kFsmOption = -2; ///< option_: the FSM moves (fallback) until it ends
 

@@ -24,7 +24,7 @@ void addMemoryFlag(CLI::App& app);
 void addWorkFlag(CLI::App& app);
 
 /** States of the learner's levels for a configuration: the zone level (2 G^4) plus the ego
- *  level (800, or 9600 with the opponent) when the state is ego. */
+ *  level (1184, or 14208 with the opponent) when the state is ego. */
 std::uint64_t learnerStates(const agent::AgentConfig& config);
 /** Estimated bytes of a LearningNpc with this configuration. */
 std::uint64_t learnerBytes(const agent::AgentConfig& config);

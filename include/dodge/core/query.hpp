@@ -23,6 +23,16 @@ struct Threat {
 
 Threat nearestThreat(const World& world, int self, int window, int lateral = 1);
 
+/**
+ * The opponent poised to throw at `self`: able to throw now or next tick (cooldown <= 1, a ball
+ * left to throw), on self's row or column or the one beside it (|offset| <= 1), at most
+ * `window` cells away along that line, with a clear path. Described as the ball it could throw:
+ * `dir` is that ball's flight towards self, `along`, `offset` and `eta` as for nearestThreat
+ * (the ball would start on the opponent's cell). A throw from here can hit in the tick it is
+ * made, before any dodge, so a thrown ball's threat does not cover it.
+ */
+Threat poisedOpponent(const World& world, int self, int window);
+
 /** True when no obstacle lies strictly between two cells of one row or column. */
 bool clearLine(const Arena& arena, Vec2 a, Vec2 b);
 

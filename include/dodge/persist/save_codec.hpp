@@ -22,9 +22,12 @@ namespace dodge::persist {
  *        kind, value loss and hold ticks, and the acting solver's spec with a solved policy.
  *        An ego save of 1.0 or 1.1 loads with its ego counts kept and the zone level emptied
  *        (re-learned as options): SaveData::meta.upgraded says so.
+ *   1.3  the ego state's poised-opponent values (EgoEncoder: 800 -> 1184 states, appended, so
+ *        old state numbers stay), and the zone level's threat bit includes them. An ego save of
+ *        1.2 loads with both levels' counts kept and its policies re-solved.
  */
 inline constexpr std::uint16_t kFormatMajor = 1;
-inline constexpr std::uint16_t kFormatMinor = 2;
+inline constexpr std::uint16_t kFormatMinor = 3;
 
 /** "\x89DBS\r\n\x1a\n": the high byte and the CR LF / ^Z catch 7-bit and newline-mangling copies.
  */

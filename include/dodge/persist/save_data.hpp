@@ -113,8 +113,11 @@ struct SaveData {
 /** Every field of two AgentConfigs equal (AgentConfig's own == is deleted: Params has none). */
 bool sameAgentConfig(const agent::AgentConfig& a, const agent::AgentConfig& b);
 
-/** The states a level has under a configuration: 2 G^4 for the zone level, 800 or 9600 for ego. */
+/** The states a level has under a configuration: 2 G^4 for the zone level, 1184 or 14208 for ego.
+ */
 std::uint64_t expectedStates(LevelKind kind, const agent::AgentConfig& config);
+/** The ego level's states before format 1.3 (no poised-opponent values): 800 or 9600. */
+std::uint64_t legacyEgoStates(const agent::AgentConfig& config);
 
 /**
  * Everything learned by `npc`, in O(nnz + S * A). `meta.program` is filled with dodge::kVersion

@@ -1,0 +1,154 @@
+/** @file The opponent poised to throw: a threat before any ball flies (core::poisedOpponent), the
+ *  ego state's values for it, the takeover condition both levels share, and the option
+ *  executor keeping a throwing line while its chance matures. */
+#include "dodge/agent/ego_encoder.hpp"
+#include "dodge/agent/learning_npc.hpp"
+#include "dodge/agent/paper_encoder.hpp"
+#include "dodge/control/simple_controllers.hpp"
+#include "dodge/core/query.hpp"
+#include "support/board.hpp"
+
+#include <doctest/doctest.h>
+
+using namespace dodge;
+using core::Dir;
+
+namespace {
+
+/** Player and NPC on one row of an open 12 x 5 board, the player `gap` cells west of the NPC. */
+core::World row(int gap, const std::string& between = "") {
+    std::string line(12, '.');
+    line[1] = '@';
+    line[static_cast<std::size_t>(1 + gap)] = 'N';
+    for (std::size_t i = 0; i < between.size(); ++i) {
+        line[2 + i] = between[i];
+    }
+    return test::worldFromAscii(
+        {"............", "............", line, "............", "............"});
+}
+
+} // namespace
+
+TEST_CASE("poised opponent: in line, near, a ball ready; described as the ball it could throw") {
+    core::World w = row(2); // speed 2: window 4 cells
+    core::Threat p = core::poisedOpponent(w, core::kNpc, 4);
+    REQUIRE(p.found);
+    CHECK(p.dir == Dir::E); // its ball would fly east, at the NPC
+    CHECK(p.along == 2);
+    CHECK(p.offset == 0);
+    CHECK(p.eta == 1);
+    CHECK(core::poisedOpponent(row(4), core::kNpc, 4).eta == 2);
+    CHECK_FALSE(core::poisedOpponent(row(5), core::kNpc, 4).found); // beyond the window
+
+    w.chars[core::kPlayer].cooldown = 1; // throws next tick: still poised
+    CHECK(core::poisedOpponent(w, core::kNpc, 4).found);
+    w.chars[core::kPlayer].cooldown = 2; // no throw for two ticks
+    CHECK_FALSE(core::poisedOpponent(w, core::kNpc, 4).found);
+
+    CHECK_FALSE(core::poisedOpponent(row(3, "#"), core::kNpc, 4).found); // no clear line
+
+    // On the row beside: offset +-1, as for a ball (its line minus self's).
+    core::World beside = test::worldFromAscii(
+        {"............", ".@..........", "...N........", "............", "............"});
+    p = core::poisedOpponent(beside, core::kNpc, 4);
+    REQUIRE(p.found);
+    CHECK(p.dir == Dir::E);
+    CHECK(p.offset == -1);
+    // Two rows away: not poised (a throw would need a step onto the line and a turn).
+    core::World twoRows = test::worldFromAscii(
+        {".@..........", "............", "...N........", "............", "............"});
+    CHECK_FALSE(core::poisedOpponent(twoRows, core::kNpc, 4).found);
+}
+
+TEST_CASE("poised opponent: not while all its balls fly") {
+    test::BoardOptions o;
+    o.config.maxBallsPerSide = 1;
+    o.ballOwner = core::kPlayer;
+    // The player's one ball flies north, away from the NPC.
+    core::World w = test::worldFromAscii(
+        {"....^.......", "............", ".@.N........", "............", "............"}, o);
+    CHECK_FALSE(core::poisedOpponent(w, core::kNpc, 4).found);
+    w.balls.clear();
+    CHECK(core::poisedOpponent(w, core::kNpc, 4).found);
+}
+
+TEST_CASE("ego state: the poised values round-trip, take over, and cost nothing by themselves") {
+    const agent::EgoEncoder ego;
+    CHECK(agent::EgoEncoder::kBallValues == agent::EgoEncoder::kFlyingValues + 24);
+    core::World w = row(2);
+    const agent::EgoEncoder::Features f = ego.features(w, core::kNpc);
+    CHECK(f.poised);
+    CHECK(f.ball >= 2);
+    const int s = ego.compose(f);
+    CHECK(s >= agent::EgoEncoder::kFlyingValues * 16); // after every pre-1.3 state
+    CHECK(ego.decode(s).poised);
+    CHECK(ego.compose(ego.decode(s)) == s);
+    CHECK(ego.threatened(s));
+    CHECK(agent::EgoEncoder::takeover(w, core::kNpc));
+    agent::RewardWeights rw;
+    double r = 1;
+    ego.encodeWithReward(w, core::kNpc, rw, r);
+    CHECK(r == 0.0); // only a ball on the line (near) or a hit costs
+
+    // A ball coming wins over the poised opponent: it is the sooner danger.
+    test::BoardOptions o;
+    o.ballOwner = core::kPlayer;
+    core::World both = test::worldFromAscii(
+        {"............", ".@.N........", "...v........", "............", "............"}, o);
+    both.balls[0].dir = Dir::N; // flying at the NPC from the south
+    const agent::EgoEncoder::Features g = ego.features(both, core::kNpc);
+    CHECK_FALSE(g.poised);
+    CHECK(g.ballDir == Dir::N);
+}
+
+TEST_CASE("takeover: the zone level's threat bit is the ego level's condition, tick by tick") {
+    core::GameConfig game;
+    game.seed = 7;
+    core::World w = core::makeWorld(game);
+    const agent::EgoEncoder ego;
+    const agent::PaperEncoder zone(w.arena, 5, agent::PaperEncoder::Threat::Incoming);
+    control::RandomController a(11);
+    control::RandomController b(12);
+    int threatened = 0;
+    int poised = 0;
+    for (int t = 0; t < 4000; ++t) {
+        for (int self : {core::kPlayer, core::kNpc}) {
+            const bool egoSays = ego.threatened(ego.encode(w, self));
+            CHECK(zone.decode(zone.encode(w, self)).threat == egoSays);
+            threatened += egoSays ? 1 : 0;
+            poised += ego.features(w, self).poised ? 1 : 0;
+        }
+        if (w.matchOver) {
+            core::startNextMatch(w);
+        }
+        core::step(w, {a.decide(w, core::kPlayer), b.decide(w, core::kNpc)});
+    }
+    CHECK(poised > 0);
+    CHECK(threatened > poised);
+}
+
+TEST_CASE("option executor: a throwing chance keeps the line until the throw") {
+    agent::AgentConfig cfg; // ego, option zone level
+    cfg.mistakes = 0;
+    core::World w = row(8); // in line, beyond the poised window, within throw range
+    agent::LearningNpc npc(cfg, w.arena, 5);
+    npc.computePolicy(0);
+    npc.setMode(agent::Mode::Mdp);
+    REQUIRE(npc.hasPolicy());
+    w.chars[core::kNpc].facing = Dir::N; // not facing the player yet
+    const core::Command first = npc.decide(w, core::kNpc);
+    CHECK(first.move == Dir::W); // the turn that keeps the line: a step towards the player
+    core::step(w, {core::Command{}, first});
+    int thrownAt = -1;
+    for (int t = 1; t <= 8 && thrownAt < 0; ++t) {
+        const core::Command c = npc.decide(w, core::kNpc);
+        CAPTURE(t);
+        CHECK(c.move == Dir::None); // facing the player: stand on the line
+        if (c.throwDir != Dir::None) {
+            CHECK(c.throwDir == Dir::W);
+            thrownAt = t;
+        }
+        core::step(w, {core::Command{}, c});
+    }
+    CHECK(thrownAt == npc.config().reactionTicks()); // after the reaction delay, not before
+}
