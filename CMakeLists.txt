@@ -91,6 +91,12 @@ foreach(t ${e2e_tests})
     set_tests_properties(e2e.${tname} PROPERTIES TIMEOUT 120 LABELS e2e)
 endforeach()
 
+# Golden outputs (issue 14): headless JSON, recordings and their replay, `save info` and
+# `mdp export` of ten flag sets, hashed against tests/data/golden/outputs.sha256.
+add_test(NAME golden.outputs
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/golden/outputs.sh $<TARGET_FILE:dodgeball>)
+set_tests_properties(golden.outputs PROPERTIES TIMEOUT 600 LABELS golden)
+
 # Bounded inputs (issue 13): the bad-input corpus and the reduced save torture, against the real
 # binary, each case under 15 s; the corpus checks peak RSS <= 1 GiB except under the sanitizers
 # (their shadow memory counts; there allocator_may_return_null=1 turns a huge allocation into
