@@ -2,6 +2,7 @@
 #include "dodge/app/budget.hpp"
 #include "dodge/app/commands.hpp"
 #include "dodge/app/save_session.hpp"
+#include "dodge/core/settings.hpp"
 #include "dodge/persist/atomic_file.hpp"
 #include "dodge/persist/save_codec.hpp"
 #include "dodge/persist/save_export.hpp"
@@ -155,15 +156,7 @@ int runSaveInfo(const std::string& path, std::ostream& out, std::ostream& err) {
     row("updated", utc(d.meta.updated));
     row("observations", std::to_string(d.observations()));
     row("ticks observed", std::to_string(d.meta.ticksObserved));
-    row("arena",
-        fmt::format("{}; ball speed {}, cooldown {}, {} balls per side, score limit {}, time "
-                    "limit {}",
-                    persist::describeArena(g),
-                    g.ballSpeed,
-                    g.throwCooldown,
-                    g.maxBallsPerSide,
-                    g.scoreLimit,
-                    g.timeLimit));
+    row("arena", persist::describeArena(g) + "; " + core::describeSettings(g, false));
     row("state",
         fmt::format("{}, zones {}, ego opponent {}",
                     agent::stateKindName(a.state),

@@ -98,32 +98,18 @@ const char* signalName(int sig) {
 
 /** Script directives fill in only what the command line did not set. */
 void applyScriptDefaults(const control::ScriptDirectives& d, GameOptions& o) {
-    core::GameConfig fromScript = o.game;
-    control::applyDirectives(d, fromScript);
     auto given = [](CLI::Option* opt) { return opt != nullptr && opt->count() > 0; };
-    if (!given(o.seedOpt)) {
-        o.game.seed = fromScript.seed;
+    for (std::size_t i = 0; i < core::kGameSettingCount; ++i) {
+        const core::GameSetting& s = core::kGameSettings[i];
+        if (!d.has(s) || given(o.gameFlags[i])) {
+            continue;
+        }
+        if (s.type == core::SettingType::Size) {
+            o.arena = core::settingText(s, d.game); // finalize() reads the size from the text
+        } else {
+            core::copySetting(s, d.game, o.game);
+        }
     }
-    if (!given(o.arenaOpt)) {
-        // finalize() reads the size from the flag's text, so the script's size goes there.
-        o.arena = std::to_string(fromScript.width) + "x" + std::to_string(fromScript.height);
-    }
-    if (!given(o.obstaclesOpt)) {
-        o.game.obstacles = fromScript.obstacles;
-    }
-    if (!given(o.cooldownOpt)) {
-        o.game.throwCooldown = fromScript.throwCooldown;
-    }
-    if (!given(o.ballSpeedOpt)) {
-        o.game.ballSpeed = fromScript.ballSpeed;
-    }
-    if (!given(o.scoreLimitOpt)) {
-        o.game.scoreLimit = fromScript.scoreLimit;
-    }
-    if (!given(o.timeLimitOpt)) {
-        o.game.timeLimit = fromScript.timeLimit;
-    }
-    o.game.maxBallsPerSide = fromScript.maxBallsPerSide;
     if (d.tps && !given(o.tpsOpt)) {
         o.tps = *d.tps;
     }
@@ -132,17 +118,30 @@ void applyScriptDefaults(const control::ScriptDirectives& d, GameOptions& o) {
 nlohmann::ordered_json configJson(const GameOptions& o) {
     const auto& g = o.game;
     const auto& a = o.agent;
-    return {{"arena", {g.width, g.height}},
-            {"obstacles", g.obstacles},
-            {"ball_speed", g.ballSpeed},
-            {"cooldown", g.throwCooldown},
-            {"max_balls", g.maxBallsPerSide},
-            {"score_limit", g.scoreLimit},
-            {"time_limit", g.timeLimit},
-            {"state", agent::stateKindName(a.state)},
-            {"zones", a.zones},
-            {"mode", agent::modeName(o.mode)},
-            {"train_ticks", o.trainTicks}};
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    for (const std::size_t i : core::kGameSaveOrder) {
+        const core::GameSetting& s = core::kGameSettings[i];
+        if ((s.use & core::kUseJson) == 0) {
+            continue;
+        }
+        const std::string key(s.json);
+        switch (s.type) {
+        case core::SettingType::Size:
+            j[key] = {g.*s.member, g.*s.member2};
+            break;
+        case core::SettingType::Int:
+            j[key] = g.*s.member;
+            break;
+        case core::SettingType::Seed:
+            j[key] = g.*s.seed;
+            break;
+        }
+    }
+    j["state"] = agent::stateKindName(a.state);
+    j["zones"] = a.zones;
+    j["mode"] = agent::modeName(o.mode);
+    j["train_ticks"] = o.trainTicks;
+    return j;
 }
 
 } // namespace

@@ -12,23 +12,6 @@
 
 namespace dodge::app {
 
-std::optional<std::pair<int, int>> parseSize(const std::string& s) {
-    const auto x = s.find_first_of("xX");
-    if (x == std::string::npos) {
-        return std::nullopt;
-    }
-    int w = 0;
-    int h = 0;
-    const char* b = s.data();
-    const char* e = s.data() + s.size();
-    auto r1 = std::from_chars(b, b + x, w);
-    auto r2 = std::from_chars(b + x + 1, e, h);
-    if (r1.ec != std::errc{} || r1.ptr != b + x || r2.ec != std::errc{} || r2.ptr != e) {
-        return std::nullopt;
-    }
-    return std::pair{w, h};
-}
-
 /** Reject NaN and infinities, which CLI::Range lets through (NaN compares false both ways). */
 const CLI::Validator kFinite(
     [](std::string& text) -> std::string {
@@ -56,36 +39,31 @@ const CLI::Validator kSeed(
     "SEED");
 
 void addGameFlags(CLI::App& app, GameOptions& o) {
-    auto& g = o.game;
-    o.arenaOpt = app.add_option("--arena",
-                                o.arena,
-                                fmt::format("Arena size in cells, WxH ({}..{} x {}..{})",
-                                            core::kMinArenaWidth,
-                                            core::kMaxArenaSide,
-                                            core::kMinArenaHeight,
-                                            core::kMaxArenaSide))
-                     ->capture_default_str();
-    o.seedOpt = app.add_option("--seed", g.seed, "Random seed (layout, FSM, learner)")
-                    ->check(kSeed)
-                    ->capture_default_str();
-    o.obstaclesOpt = app.add_option("--obstacles",
-                                    g.obstacles,
-                                    "Obstacle blocks placed from the seed (0 = none)")
-                         ->check(CLI::Range(0, core::kMaxObstacles))
-                         ->capture_default_str();
-    o.cooldownOpt = app.add_option("--cooldown", g.throwCooldown, "Ticks between two throws")
-                        ->check(CLI::Range(core::kMinCooldown, core::kMaxCooldown))
-                        ->capture_default_str();
-    o.ballSpeedOpt = app.add_option("--ball-speed", g.ballSpeed, "Ball speed, cells per tick")
-                         ->check(CLI::Range(core::kMinBallSpeed, core::kMaxBallSpeed))
-                         ->capture_default_str();
-    o.scoreLimitOpt =
-        app.add_option("--score-limit", g.scoreLimit, "Hits that win a match (0 = no limit)")
-            ->check(CLI::Range(0, core::kMaxScoreLimit))
-            ->capture_default_str();
-    o.timeLimitOpt = app.add_option("--time-limit", g.timeLimit, "Ticks per match (0 = no limit)")
-                         ->check(CLI::Range(0, core::kMaxTimeLimit))
-                         ->capture_default_str();
+    for (std::size_t i = 0; i < core::kGameSettingCount; ++i) {
+        const core::GameSetting& s = core::kGameSettings[i];
+        if ((s.use & core::kUseFlag) == 0) {
+            continue;
+        }
+        const std::string flag = "--" + std::string(s.name);
+        CLI::Option* opt = nullptr;
+        switch (s.type) {
+        case core::SettingType::Size:
+            // Parsed and checked by finalize() (the text holds both sides).
+            opt = app.add_option(
+                flag,
+                o.arena,
+                fmt::format("{} ({}..{} x {}..{})", s.help, s.lo, s.hi, s.lo2, s.hi2));
+            break;
+        case core::SettingType::Seed:
+            opt = app.add_option(flag, o.game.*s.seed, std::string(s.help))->check(kSeed);
+            break;
+        case core::SettingType::Int:
+            opt = app.add_option(flag, o.game.*s.member, std::string(s.help))
+                      ->check(CLI::Range(s.lo, s.hi));
+            break;
+        }
+        o.gameFlags[i] = opt->capture_default_str();
+    }
     o.tpsOpt = app.add_option("--tps", o.tps, "Ticks per second")
                    ->check(kFinite)
                    ->check(CLI::Range(core::kMinTps, core::kMaxTps))
@@ -225,18 +203,13 @@ std::optional<std::string> finalize(GameOptions& o) {
     o.alphaGiven = given(o.alphaOpt);
     o.imitationGiven = given(o.imitationOpt);
     o.mistakesGiven = given(o.mistakesOpt);
-    const auto size = parseSize(o.arena);
-    if (!size || size->first < core::kMinArenaWidth || size->second < core::kMinArenaHeight ||
-        size->first > core::kMaxArenaSide || size->second > core::kMaxArenaSide) {
-        return fmt::format("--arena: expected WxH with W in {}..{} and H in {}..{}, got '{}'",
-                           core::kMinArenaWidth,
-                           core::kMaxArenaSide,
-                           core::kMinArenaHeight,
-                           core::kMaxArenaSide,
-                           o.arena);
+    for (const core::GameSetting& s : core::kGameSettings) {
+        if (s.type == core::SettingType::Size && (s.use & core::kUseFlag) != 0 &&
+            !core::parseSetting(s, o.arena, o.game)) {
+            return fmt::format(
+                "--{}: expected {}, got '{}'", s.name, core::settingExpects(s), o.arena);
+        }
     }
-    o.game.width = size->first;
-    o.game.height = size->second;
     o.agent.state = *agent::parseStateKind(o.state);
     o.mode = *agent::parseMode(o.modeName);
     o.agent.source = *agent::parseSource(o.observe);

@@ -42,47 +42,35 @@ Script::TickIterator& Script::TickIterator::operator++() {
 // ---------------------------------------------------------------------------------------------
 // Directives
 
+bool ScriptDirectives::has(const core::GameSetting& s) const {
+    return (given >> core::gameSettingIndex(s) & 1u) != 0;
+}
+
+bool ScriptDirectives::has(std::string_view name) const {
+    const core::GameSetting* s = core::findGameSetting(name);
+    return s != nullptr && has(*s);
+}
+
+void ScriptDirectives::set(const core::GameSetting& s, const core::GameConfig& from) {
+    core::copySetting(s, from, game);
+    given |= 1u << core::gameSettingIndex(s);
+}
+
 void applyDirectives(const ScriptDirectives& d, core::GameConfig& c) {
-    if (d.seed) {
-        c.seed = *d.seed;
-    }
-    if (d.width) {
-        c.width = *d.width;
-    }
-    if (d.height) {
-        c.height = *d.height;
-    }
-    if (d.obstacles) {
-        c.obstacles = *d.obstacles;
-    }
-    if (d.cooldown) {
-        c.throwCooldown = *d.cooldown;
-    }
-    if (d.ballSpeed) {
-        c.ballSpeed = *d.ballSpeed;
-    }
-    if (d.maxBalls) {
-        c.maxBallsPerSide = *d.maxBalls;
-    }
-    if (d.scoreLimit) {
-        c.scoreLimit = *d.scoreLimit;
-    }
-    if (d.timeLimit) {
-        c.timeLimit = *d.timeLimit;
+    for (const core::GameSetting& s : core::kGameSettings) {
+        if (d.has(s)) {
+            core::copySetting(s, d.game, c);
+        }
     }
 }
 
 ScriptDirectives directivesFromConfig(const core::GameConfig& c) {
     ScriptDirectives d;
-    d.seed = c.seed;
-    d.width = c.width;
-    d.height = c.height;
-    d.obstacles = c.obstacles;
-    d.cooldown = c.throwCooldown;
-    d.ballSpeed = c.ballSpeed;
-    d.maxBalls = c.maxBallsPerSide;
-    d.scoreLimit = c.scoreLimit;
-    d.timeLimit = c.timeLimit;
+    for (const core::GameSetting& s : core::kGameSettings) {
+        if ((s.use & core::kUseDirective) != 0) {
+            d.set(s, c);
+        }
+    }
     return d;
 }
 
@@ -221,71 +209,17 @@ std::string checkBytes(std::string_view line) {
     return {};
 }
 
-enum class DirectiveId : std::uint8_t {
-    Seed,
-    Arena,
-    Obstacles,
-    Ticks,
-    Cooldown,
-    BallSpeed,
-    MaxBalls,
-    ScoreLimit,
-    TimeLimit,
-    Tps,
-    Count
-};
+/** The directives that are not game settings (core/settings.hpp holds those). */
+constexpr std::string_view kTicks = "ticks";
+constexpr std::string_view kTps = "tps";
 
-struct DirectiveInfo {
-    std::string_view name;
-};
+std::string tpsExpects() {
+    return "a decimal number " + std::to_string(static_cast<int>(core::kMinTps)) + ".." +
+           std::to_string(static_cast<int>(core::kMaxTps)) + " (digits and at most one '.')";
+}
 
-constexpr std::array<DirectiveInfo, static_cast<std::size_t>(DirectiveId::Count)> kDirectives{{
-    {"seed"},
-    {"arena"},
-    {"obstacles"},
-    {"ticks"},
-    {"cooldown"},
-    {"ball-speed"},
-    {"max-balls"},
-    {"score-limit"},
-    {"time-limit"},
-    {"tps"},
-}};
-
-/** What a directive's value must be, for errors: the ranges are those of core/limits.hpp. */
-std::string expectsText(DirectiveId id) {
-    using std::to_string;
-    auto range = [](int lo, int hi) {
-        return "an integer " + to_string(lo) + ".." + to_string(hi);
-    };
-    switch (id) {
-    case DirectiveId::Seed:
-        return "an integer 0..18446744073709551615";
-    case DirectiveId::Arena:
-        return "WxH with W in " + to_string(core::kMinArenaWidth) + ".." +
-               to_string(core::kMaxArenaSide) + " and H in " + to_string(core::kMinArenaHeight) +
-               ".." + to_string(core::kMaxArenaSide);
-    case DirectiveId::Obstacles:
-        return range(0, core::kMaxObstacles);
-    case DirectiveId::Ticks:
-        return range(1, kIntMax);
-    case DirectiveId::Cooldown:
-        return range(core::kMinCooldown, core::kMaxCooldown) + " (ticks)";
-    case DirectiveId::BallSpeed:
-        return range(core::kMinBallSpeed, core::kMaxBallSpeed) + " (cells per tick)";
-    case DirectiveId::MaxBalls:
-        return range(1, core::kMaxBallsPerSide);
-    case DirectiveId::ScoreLimit:
-        return range(0, core::kMaxScoreLimit) + " (0 = none)";
-    case DirectiveId::TimeLimit:
-        return range(0, core::kMaxTimeLimit) + " (ticks, 0 = none)";
-    case DirectiveId::Tps:
-        return "a decimal number " + to_string(static_cast<int>(core::kMinTps)) + ".." +
-               to_string(static_cast<int>(core::kMaxTps)) + " (digits and at most one '.')";
-    case DirectiveId::Count:
-        break;
-    }
-    return {};
+std::string ticksExpects() {
+    return "an integer 1.." + std::to_string(kIntMax);
 }
 
 /** `12`, `12.5`, `.5`: digits with at most one '.', at least one digit; no sign or exponent. */
@@ -306,15 +240,26 @@ bool plainDecimal(std::string_view v) {
 
 std::string knownDirectives() {
     std::string s;
-    for (const DirectiveInfo& d : kDirectives) {
+    auto add = [&s](std::string_view name) {
         if (!s.empty()) {
             s += ", ";
         }
         s += '@';
-        s += d.name;
+        s += name;
+    };
+    for (const core::GameSetting& g : core::kGameSettings) {
+        if ((g.use & core::kUseDirective) != 0) {
+            add(g.name);
+        }
     }
+    add(kTicks);
+    add(kTps);
     return s;
 }
+
+/** A directive's slot in Parser::directiveLine_: the game settings, then ticks and tps. */
+constexpr std::size_t kTicksSlot = core::kGameSettingCount;
+constexpr std::size_t kTpsSlot = core::kGameSettingCount + 1;
 
 class Parser {
 public:
@@ -435,105 +380,73 @@ private:
         if (name.empty()) {
             return fail(line, "expected a directive name after '@' (" + knownDirectives() + ")");
         }
-        std::size_t id = 0;
-        while (id < kDirectives.size() && !equalsIgnoreCase(kDirectives[id].name, name)) {
-            ++id;
+        const core::GameSetting* setting = nullptr;
+        for (const core::GameSetting& g : core::kGameSettings) {
+            if ((g.use & core::kUseDirective) != 0 && equalsIgnoreCase(g.name, name)) {
+                setting = &g;
+            }
         }
-        if (id == kDirectives.size()) {
+        std::size_t slot = 0;
+        std::string_view canonical;
+        if (setting != nullptr) {
+            slot = core::gameSettingIndex(*setting);
+            canonical = setting->name;
+        } else if (equalsIgnoreCase(kTicks, name)) {
+            slot = kTicksSlot;
+            canonical = kTicks;
+        } else if (equalsIgnoreCase(kTps, name)) {
+            slot = kTpsSlot;
+            canonical = kTps;
+        } else {
             return fail(line,
                         "unknown directive " + quote(word) + " (known: " + knownDirectives() + ")");
         }
-        const DirectiveInfo& info = kDirectives[id];
+        const std::string expects = setting != nullptr   ? core::settingExpects(*setting)
+                                    : slot == kTicksSlot ? ticksExpects()
+                                                         : tpsExpects();
         std::string at = "@"; // (not "@" + string: GCC's -O3 -Wrestrict false positive)
-        at += info.name;
+        at += canonical;
         if (firstCommandLine_ != 0) {
             return fail(line,
                         "directive " + at + " after the first command (line " +
                             std::to_string(firstCommandLine_) +
                             "); directives go before the commands");
         }
-        if (directiveLine_[id] != 0) {
+        if (directiveLine_[slot] != 0) {
             return fail(line,
                         "directive " + at + " given twice (first on line " +
-                            std::to_string(directiveLine_[id]) + ")");
+                            std::to_string(directiveLine_[slot]) + ")");
         }
         if (tokens_.size() < 2) {
-            return fail(line, at + " expects " + expectsText(static_cast<DirectiveId>(id)));
+            return fail(line, at + " expects " + expects);
         }
         if (tokens_.size() > 2) {
             return fail(line,
                         "expected the end of the line after " + at + " " + std::string(tokens_[1]) +
                             ", got " + quote(tokens_[2]));
         }
-        directiveLine_[id] = line;
+        directiveLine_[slot] = line;
         const std::string_view v = tokens_[1];
         bool good = false;
-        int n = 0;
-        switch (static_cast<DirectiveId>(id)) {
-        case DirectiveId::Seed: {
-            std::uint64_t seed = 0;
-            good = parseUnsigned(v, std::numeric_limits<std::uint64_t>::max(), seed);
+        if (setting != nullptr) {
+            core::GameConfig parsed = directives_.game;
+            good = core::parseSetting(*setting, v, parsed);
             if (good) {
-                directives_.seed = seed;
+                directives_.set(*setting, parsed);
             }
-            break;
-        }
-        case DirectiveId::Arena: {
-            std::size_t x = v.find_first_of("xX");
-            int w = 0;
-            int h = 0;
-            good = x != std::string_view::npos &&
-                   parseIntIn(v.substr(0, x), core::kMinArenaWidth, core::kMaxArenaSide, w) &&
-                   parseIntIn(v.substr(x + 1), core::kMinArenaHeight, core::kMaxArenaSide, h);
-            if (good) {
-                directives_.width = w;
-                directives_.height = h;
-            }
-            break;
-        }
-        case DirectiveId::Obstacles:
-            good = parseIntIn(v, 0, core::kMaxObstacles, n);
-            directives_.obstacles = n;
-            break;
-        case DirectiveId::Ticks:
+        } else if (slot == kTicksSlot) {
+            int n = 0;
             good = parseIntIn(v, 1, kIntMax, n);
             directives_.ticks = n;
-            break;
-        case DirectiveId::Cooldown:
-            good = parseIntIn(v, core::kMinCooldown, core::kMaxCooldown, n);
-            directives_.cooldown = n;
-            break;
-        case DirectiveId::BallSpeed:
-            good = parseIntIn(v, core::kMinBallSpeed, core::kMaxBallSpeed, n);
-            directives_.ballSpeed = n;
-            break;
-        case DirectiveId::MaxBalls:
-            good = parseIntIn(v, 1, core::kMaxBallsPerSide, n);
-            directives_.maxBalls = n;
-            break;
-        case DirectiveId::ScoreLimit:
-            good = parseIntIn(v, 0, core::kMaxScoreLimit, n);
-            directives_.scoreLimit = n;
-            break;
-        case DirectiveId::TimeLimit:
-            good = parseIntIn(v, 0, core::kMaxTimeLimit, n);
-            directives_.timeLimit = n;
-            break;
-        case DirectiveId::Tps: {
+        } else {
             double tps = 0.0;
             const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), tps);
             good = plainDecimal(v) && ec == std::errc{} && ptr == v.data() + v.size() &&
                    std::isfinite(tps) && tps >= core::kMinTps && tps <= core::kMaxTps;
             directives_.tps = tps;
-            break;
-        }
-        case DirectiveId::Count:
-            break;
         }
         if (!good) {
-            return fail(line,
-                        at + " expects " + expectsText(static_cast<DirectiveId>(id)) + ", got " +
-                            quote(v));
+            return fail(line, at + " expects " + expects + ", got " + quote(v));
         }
         return true;
     }
@@ -670,7 +583,7 @@ private:
     ScriptDirectives directives_;
     std::vector<ScriptRun> runs_;
     std::vector<std::string_view> tokens_;
-    std::array<int, kDirectives.size()> directiveLine_{};
+    std::array<int, core::kGameSettingCount + 2> directiveLine_{};
     int firstCommandLine_ = 0;
     int npcLine_ = 0; ///< first command line (not wait): it decides whether there is an NPC part
     bool hasNpc_ = false;
@@ -728,19 +641,12 @@ void ScriptWriter::header(const ScriptDirectives& d, std::string_view comment) {
         out_ << safeComment(l) << '\n';
         comment = nl == std::string_view::npos ? std::string_view{} : comment.substr(nl + 1);
     }
-    if (d.seed) {
-        out_ << "@seed " << *d.seed << '\n';
+    for (const core::GameSetting& s : core::kGameSettings) {
+        if (d.has(s)) {
+            out_ << '@' << s.name << ' ' << core::settingText(s, d.game) << '\n';
+        }
     }
-    if (d.width && d.height) {
-        out_ << "@arena " << *d.width << 'x' << *d.height << '\n';
-    }
-    writeDirective(out_, "obstacles", d.obstacles);
-    writeDirective(out_, "ticks", d.ticks);
-    writeDirective(out_, "cooldown", d.cooldown);
-    writeDirective(out_, "ball-speed", d.ballSpeed);
-    writeDirective(out_, "max-balls", d.maxBalls);
-    writeDirective(out_, "score-limit", d.scoreLimit);
-    writeDirective(out_, "time-limit", d.timeLimit);
+    writeDirective(out_, kTicks, d.ticks);
     if (d.tps) {
         std::array<char, 64> buf{};
         const auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), *d.tps);

@@ -4,6 +4,7 @@
 #include "dodge/agent/mdp_level.hpp"
 #include "dodge/core/budget.hpp"
 #include "dodge/core/limits.hpp"
+#include "dodge/core/settings.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -189,16 +190,26 @@ private:
 
 // ---- encoding -------------------------------------------------------------------------------
 
-void writeGame(Writer& w, const core::GameConfig& g) {
-    w.i32(g.width);
-    w.i32(g.height);
-    w.i32(g.obstacles);
-    w.u64(g.seed);
-    w.i32(g.ballSpeed);
-    w.i32(g.throwCooldown);
-    w.i32(g.maxBallsPerSide);
-    w.i32(g.scoreLimit);
-    w.i32(g.timeLimit);
+/** The game block: the rows of core/settings.hpp in save order (their saveSlot). */
+void writeGame(Writer& w, const core::GameConfig& g, std::uint16_t minor) {
+    for (const std::size_t i : core::kGameSaveOrder) {
+        const core::GameSetting& s = core::kGameSettings[i];
+        if ((s.use & core::kUseSave) == 0 || s.minor > minor) {
+            continue;
+        }
+        switch (s.type) {
+        case core::SettingType::Size:
+            w.i32(g.*s.member);
+            w.i32(g.*s.member2);
+            break;
+        case core::SettingType::Int:
+            w.i32(g.*s.member);
+            break;
+        case core::SettingType::Seed:
+            w.u64(g.*s.seed);
+            break;
+        }
+    }
 }
 
 void writeAgent(Writer& w, const agent::AgentConfig& a, std::uint16_t minor) {
@@ -304,19 +315,30 @@ void writeLevel(Writer& w, const SavedLevel& l, std::uint16_t minor) {
 
 // ---- decoding -------------------------------------------------------------------------------
 
-core::GameConfig readGame(Reader& r) {
+core::GameConfig readGame(Reader& r, std::uint16_t minor) {
     core::GameConfig g;
-    // The same limits as the command line and the scripts (core/limits.hpp), so a save that
-    // loads can also be named on the command line.
-    g.width = r.intIn("arena width", core::kMinArenaWidth, core::kMaxArenaSide);
-    g.height = r.intIn("arena height", core::kMinArenaHeight, core::kMaxArenaSide);
-    g.obstacles = r.intIn("obstacles", 0, core::kMaxObstacles);
-    g.seed = r.u64("seed");
-    g.ballSpeed = r.intIn("ball speed", core::kMinBallSpeed, core::kMaxBallSpeed);
-    g.throwCooldown = r.intIn("throw cooldown", core::kMinCooldown, core::kMaxCooldown);
-    g.maxBallsPerSide = r.intIn("balls per side", 1, core::kMaxBallsPerSide);
-    g.scoreLimit = r.intIn("score limit", 0, core::kMaxScoreLimit);
-    g.timeLimit = r.intIn("time limit", 0, core::kMaxTimeLimit);
+    // The ranges of core/settings.hpp, as for the command line and the scripts, so a save that
+    // loads can also be named on the command line. A setting newer than the save's minor keeps
+    // its default.
+    for (const std::size_t i : core::kGameSaveOrder) {
+        const core::GameSetting& s = core::kGameSettings[i];
+        if ((s.use & core::kUseSave) == 0 || s.minor > minor) {
+            continue;
+        }
+        const std::string label(s.label);
+        switch (s.type) {
+        case core::SettingType::Size:
+            g.*s.member = r.intIn((label + " width").c_str(), s.lo, s.hi);
+            g.*s.member2 = r.intIn((label + " height").c_str(), s.lo2, s.hi2);
+            break;
+        case core::SettingType::Int:
+            g.*s.member = r.intIn(label.c_str(), s.lo, s.hi);
+            break;
+        case core::SettingType::Seed:
+            g.*s.seed = r.u64(label.c_str());
+            break;
+        }
+    }
     return g;
 }
 
@@ -588,7 +610,7 @@ std::string encodePayload(const SaveData& d, std::uint16_t minor) {
     w.i64(d.meta.updated);
     w.i64(d.meta.ticksObserved);
     w.i64(d.meta.sessionTick);
-    writeGame(w, d.game);
+    writeGame(w, d.game, minor);
     writeAgent(w, d.agent, minor);
     w.u8(static_cast<std::uint8_t>(d.levels.size()));
     for (const SavedLevel& l : d.levels) {
@@ -651,7 +673,7 @@ DecodeResult decodePayload(std::string_view payload, std::uint16_t minor) {
             r.fail("ticks observed: negative");
         }
         d.meta.sessionTick = r.i64("session tick");
-        d.game = readGame(r);
+        d.game = readGame(r, minor);
         d.agent = readAgent(r, d.game, minor);
         const std::uint8_t levels = r.u8("level count");
         const std::uint8_t expected = d.agent.state == agent::StateKind::Ego ? 2 : 1;

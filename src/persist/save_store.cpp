@@ -1,6 +1,7 @@
 // loadSave(), the shape check and the list of settings a save keeps.
 #include "dodge/persist/save_store.hpp"
 
+#include "dodge/core/settings.hpp"
 #include "dodge/persist/atomic_file.hpp"
 
 #include <algorithm>
@@ -51,11 +52,16 @@ std::string onOff(bool b) {
 }
 
 std::string shapeFlags(const SaveData& s) {
-    std::string f = "--arena " + std::to_string(s.game.width) + "x" +
-                    std::to_string(s.game.height) + " --obstacles " +
-                    std::to_string(s.game.obstacles) + " --seed " + std::to_string(s.game.seed) +
-                    " --state " + std::string(agent::stateKindName(s.agent.state)) + " --zones " +
-                    std::to_string(s.agent.zones);
+    std::string f;
+    for (const std::size_t i : core::kGameSaveOrder) {
+        const core::GameSetting& g = core::kGameSettings[i];
+        if (g.countsDepend && (g.use & core::kUseFlag) != 0) {
+            f += (f.empty() ? "--" : " --") + std::string(g.name) + " " +
+                 core::settingText(g, s.game);
+        }
+    }
+    f += " --state " + std::string(agent::stateKindName(s.agent.state)) + " --zones " +
+         std::to_string(s.agent.zones);
     if (s.agent.egoOpponent) {
         f += " --ego-opponent";
     }
@@ -76,8 +82,7 @@ std::string formatNumber(double v) {
 }
 
 std::string describeArena(const core::GameConfig& g) {
-    return std::to_string(g.width) + "x" + std::to_string(g.height) + ", " +
-           std::to_string(g.obstacles) + " obstacles, seed " + std::to_string(g.seed);
+    return core::describeSettings(g, true);
 }
 
 std::variant<LoadedSave, SaveError> loadSave(const std::string& path) {
@@ -122,13 +127,24 @@ checkShape(const std::string& path, const SaveData& saved, const SaveConfig& req
     const agent::AgentConfig& sa = saved.agent;
     const agent::AgentConfig& ra = requested.agent;
     std::string problem;
-    bool sameArena = sg.width == rg.width && sg.height == rg.height;
-    if (sameArena && (sg.obstacles != rg.obstacles || sg.seed != rg.seed)) {
-        // Different numbers may still give the same cells (no obstacles: any seed).
+    // The settings the counts depend on (core/settings.hpp) shape the arena: the same size
+    // with other numbers may still give the same cells (no obstacles: any seed).
+    bool sameSize = true;
+    bool sameRest = true;
+    for (const core::GameSetting& s : core::kGameSettings) {
+        if (s.countsDepend && !core::sameSetting(s, sg, rg)) {
+            (s.type == core::SettingType::Size ? sameSize : sameRest) = false;
+        }
+    }
+    bool sameArena = sameSize && sameRest;
+    if (sameSize && !sameRest) {
         core::GameConfig a = rg;
         core::GameConfig b = rg;
-        b.obstacles = sg.obstacles;
-        b.seed = sg.seed;
+        for (const core::GameSetting& s : core::kGameSettings) {
+            if (s.countsDepend) {
+                core::copySetting(s, sg, b);
+            }
+        }
         sameArena = core::makeWorld(a).arena == core::makeWorld(b).arena;
     }
     if (!sameArena) {

@@ -5,6 +5,7 @@
 #include "dodge/control/script.hpp"
 #include "dodge/core/budget.hpp"
 #include "dodge/core/limits.hpp"
+#include "dodge/core/settings.hpp"
 #include "dodge/learning/mdp_file.hpp"
 #include "dodge/persist/atomic_file.hpp"
 
@@ -136,18 +137,16 @@ TEST_CASE("budget: reads take only regular files, never wait on a FIFO, and stop
 TEST_CASE("budget: script directives accept exactly the command line's ranges") {
     using control::parseScript;
     // The flag's bounds pass, one past them fails, for every bounded directive.
-    struct Row {
-        const char* name;
-        int lo, hi;
-    };
-    for (const Row& r : {Row{"obstacles", 0, core::kMaxObstacles},
-                         Row{"cooldown", core::kMinCooldown, core::kMaxCooldown},
-                         Row{"ball-speed", core::kMinBallSpeed, core::kMaxBallSpeed},
-                         Row{"max-balls", 1, core::kMaxBallsPerSide},
-                         Row{"score-limit", 0, core::kMaxScoreLimit},
-                         Row{"time-limit", 0, core::kMaxTimeLimit}}) {
+    // Every bounded game directive: the bounds of its row in core/settings.hpp, which the flags
+    // read too (tests/app/options_test.cpp checks the flags against the same rows).
+    int checked = 0;
+    for (const core::GameSetting& r : core::kGameSettings) {
+        if (r.type != core::SettingType::Int || (r.use & core::kUseDirective) == 0) {
+            continue;
+        }
         CAPTURE(r.name);
-        const std::string d = std::string("@") + r.name + " ";
+        ++checked;
+        const std::string d = "@" + std::string(r.name) + " ";
         CHECK(parseScript(d + std::to_string(r.lo) + "\n", "s").ok());
         CHECK(parseScript(d + std::to_string(r.hi) + "\n", "s").ok());
         CHECK_FALSE(parseScript(d + std::to_string(r.hi + 1) + "\n", "s").ok());
@@ -155,6 +154,11 @@ TEST_CASE("budget: script directives accept exactly the command line's ranges") 
             CHECK_FALSE(parseScript(d + std::to_string(r.lo - 1) + "\n", "s").ok());
         }
     }
+    CHECK(checked == 6); // obstacles, cooldown, ball-speed, max-balls, score-limit, time-limit
+    // The issue's examples (issue 14): refused like the flags.
+    CHECK_FALSE(parseScript("@cooldown 0\n", "s").ok());
+    CHECK_FALSE(parseScript("@ball-speed 200\n", "s").ok());
+    CHECK_FALSE(parseScript("@obstacles 5000\n", "s").ok());
     CHECK(parseScript("@tps 12.5\n", "s").ok());
     CHECK_FALSE(parseScript("@tps 1e3\n", "s").ok());
     CHECK_FALSE(parseScript("@tps 0.5\n", "s").ok()); // the flag's minimum is 1

@@ -171,16 +171,27 @@ TEST_CASE("script: directives parse and fill only what they set in a GameConfig"
                              "@TPS 12.5\n"
                              "e\n");
     const auto& d = s.directives();
-    CHECK(d.seed == 18446744073709551615ULL);
-    CHECK(d.width == 30);
-    CHECK(d.height == 12);
-    CHECK(d.obstacles == 0);
+    for (const char* name : {"seed",
+                             "arena",
+                             "obstacles",
+                             "cooldown",
+                             "ball-speed",
+                             "max-balls",
+                             "score-limit",
+                             "time-limit"}) {
+        CAPTURE(name);
+        CHECK(d.has(name));
+    }
+    CHECK(d.game.seed == 18446744073709551615ULL);
+    CHECK(d.game.width == 30);
+    CHECK(d.game.height == 12);
+    CHECK(d.game.obstacles == 0);
     CHECK(d.ticks == 500);
-    CHECK(d.cooldown == 3);
-    CHECK(d.ballSpeed == 4);
-    CHECK(d.maxBalls == 2);
-    CHECK(d.scoreLimit == 0);
-    CHECK(d.timeLimit == 900);
+    CHECK(d.game.throwCooldown == 3);
+    CHECK(d.game.ballSpeed == 4);
+    CHECK(d.game.maxBallsPerSide == 2);
+    CHECK(d.game.scoreLimit == 0);
+    CHECK(d.game.timeLimit == 900);
     CHECK(d.tps == 12.5);
 
     dodge::core::GameConfig c;
@@ -243,12 +254,12 @@ TEST_CASE("script: every error names its line and what was expected") {
         {"tn t\n", 1, "expected at most one throw, got a second one 't'"},
         {"@seed 1\n@colour red\n",
          2,
-         "unknown directive '@colour' (known: @seed, @arena, @obstacles, @ticks, @cooldown, "
-         "@ball-speed, @max-balls, @score-limit, @time-limit, @tps)"},
+         "unknown directive '@colour' (known: @seed, @arena, @obstacles, @cooldown, "
+         "@ball-speed, @max-balls, @score-limit, @time-limit, @ticks, @tps)"},
         {"@ seed\n",
          1,
-         "expected a directive name after '@' (@seed, @arena, @obstacles, @ticks, @cooldown, "
-         "@ball-speed, @max-balls, @score-limit, @time-limit, @tps)"},
+         "expected a directive name after '@' (@seed, @arena, @obstacles, @cooldown, "
+         "@ball-speed, @max-balls, @score-limit, @time-limit, @ticks, @tps)"},
         {"@seed 1\ne\n# c\n@arena 10x10\n",
          4,
          "directive @arena after the first command (line 2); directives go before the commands"},
@@ -361,11 +372,17 @@ TEST_CASE("script: the example files in tests/data/scripts") {
         const Script s = parseOk(readFile(dir + "dodge_and_throw.txt"));
         CHECK_FALSE(s.hasNpc());
         CHECK(s.tickCount() == 14);
-        CHECK(s.directives().seed == 42u);
-        CHECK(s.directives().width == 25);
-        CHECK(s.directives().obstacles == 0);
-        CHECK(s.directives().cooldown == 4);
-        CHECK_FALSE(s.directives().ticks.has_value());
+        const auto& d = s.directives();
+        CHECK(d.has("seed"));
+        CHECK(d.game.seed == 42u);
+        CHECK(d.has("arena"));
+        CHECK(d.game.width == 25);
+        CHECK(d.has("obstacles"));
+        CHECK(d.game.obstacles == 0);
+        CHECK(d.has("cooldown"));
+        CHECK(d.game.throwCooldown == 4);
+        CHECK_FALSE(d.has("ball-speed"));
+        CHECK_FALSE(d.ticks.has_value());
     }
     SUBCASE("a two-column replay") {
         const Script s = parseOk(readFile(dir + "replay_both.txt"));
@@ -447,10 +464,14 @@ TEST_CASE("script: ScriptWriter writes compact lines") {
     {
         ScriptWriter wr(out);
         dodge::control::ScriptDirectives d;
-        d.seed = 42;
-        d.width = 25;
-        d.height = 15;
-        d.obstacles = 6;
+        dodge::core::GameConfig c;
+        c.seed = 42;
+        c.width = 25;
+        c.height = 15;
+        c.obstacles = 6;
+        for (const char* name : {"seed", "arena", "obstacles"}) {
+            d.set(*dodge::core::findGameSetting(name), c);
+        }
         d.tps = 12.5;
         wr.header(d, "recorded by a test\nsecond line\x01");
         for (int i = 0; i < 3; ++i) {

@@ -2,9 +2,11 @@
 #pragma once
 
 #include "dodge/agent/agent_config.hpp"
+#include "dodge/core/settings.hpp"
 #include "dodge/core/world.hpp"
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -33,14 +35,9 @@ struct GameOptions {
     std::string policy = "auto";
     bool noFallback = false;
 
-    /** The options given explicitly on the command line (they beat script directives). */
-    CLI::Option* seedOpt = nullptr;
-    CLI::Option* arenaOpt = nullptr;
-    CLI::Option* obstaclesOpt = nullptr;
-    CLI::Option* cooldownOpt = nullptr;
-    CLI::Option* ballSpeedOpt = nullptr;
-    CLI::Option* scoreLimitOpt = nullptr;
-    CLI::Option* timeLimitOpt = nullptr;
+    /** The options given explicitly on the command line (they beat script directives):
+     *  gameFlags[i] is the flag of core::kGameSettings[i] (nullptr: it has none). */
+    std::array<CLI::Option*, core::kGameSettingCount> gameFlags{};
     CLI::Option* tpsOpt = nullptr;
     /** Learner settings that change freely with a save (the counts do not depend on them). */
     CLI::Option* gammaOpt = nullptr;
@@ -68,7 +65,5 @@ extern const CLI::Validator kFinite;
 /** Turn raw flag strings into config values and check cross-flag rules (zones vs arena).
  *  Returns an error message naming the flag, or nullopt. */
 std::optional<std::string> finalize(GameOptions& o);
-/** Parse "WxH". */
-std::optional<std::pair<int, int>> parseSize(const std::string& s);
 
 } // namespace dodge::app

@@ -4,6 +4,7 @@
 #include "dodge/core/command.hpp"
 #include "dodge/core/geometry.hpp"
 #include "dodge/core/limits.hpp"
+#include "dodge/core/settings.hpp"
 #include "dodge/core/world.hpp"
 
 #include <cstddef>
@@ -54,21 +55,22 @@ struct ScriptCommand {
 
 /**
  * `@` directives: the settings a script carries so a recording is self-contained. Each is
- * optional; the command line's explicit flags override them (see applyDirectives).
+ * optional; the command line's explicit flags override them (see applyDirectives). The game
+ * settings among them are the rows of core/settings.hpp with kUseDirective.
  */
 struct ScriptDirectives {
-    std::optional<std::uint64_t> seed;
-    std::optional<int> width, height; ///< `@arena WxH`: both or neither
-    std::optional<int> obstacles;
-    std::optional<int> ticks; ///< run length for a headless run (not a GameConfig field)
-    std::optional<int> cooldown;
-    std::optional<int> ballSpeed;
-    std::optional<int> maxBalls; ///< `@max-balls`: GameConfig::maxBallsPerSide
-    std::optional<int> scoreLimit;
-    std::optional<int> timeLimit;
+    core::GameConfig game;     ///< the values of the game settings given (the others: defaults)
+    std::uint32_t given = 0;   ///< bit i: kGameSettings[i] was given
+    std::optional<int> ticks;  ///< run length for a headless run (not a GameConfig field)
     std::optional<double> tps; ///< ticks per second (not a GameConfig field)
+    bool has(const core::GameSetting& s) const;
+    /** Was the directive `name` (a row of kGameSettings) given? */
+    bool has(std::string_view name) const;
+    /** Give the setting `s` with its value in `from`. */
+    void set(const core::GameSetting& s, const core::GameConfig& from);
     friend bool operator==(const ScriptDirectives&, const ScriptDirectives&) = default;
 };
+static_assert(core::kGameSettingCount <= 32, "ScriptDirectives::given has 32 bits");
 
 /**
  * Copy every set directive that is a GameConfig field into `config` and leave the rest alone.

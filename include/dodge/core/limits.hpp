@@ -1,28 +1,23 @@
 /**
- * The bounds every input (flags, scripts, saves, model files) is checked against, in one place:
- * the command line, the script directives (docs/SCRIPTS.md) and the save reader all use these, so
- * whatever one accepts the others accept too. docs/SAVES.md ("Limits") lists them. The resource
- * budget is its neighbour, core/budget.hpp.
+ * The bounds not held by a settings table: the engine's ball capacity, ticks per second and the
+ * zone count. The game settings' bounds are their rows in core/settings.hpp. The command line,
+ * the script directives (docs/SCRIPTS.md) and the save reader all use these, so whatever one
+ * accepts the others accept too. docs/SAVES.md ("Limits") lists them. The resource budget is its
+ * neighbour, core/budget.hpp.
  */
 #pragma once
 
 namespace dodge::core {
 
-// ---- the game's settings ---------------------------------------------------------------------
+// The game settings' ranges (arena, obstacles, cooldown, ball speed, balls per side, score and
+// time limits) are in their rows, core/settings.hpp (kGameSettings): only there.
 
-/** Smallest playable arena: room for the spawn margins and for 5 x 5 zones of at least 1 x 1. */
-inline constexpr int kMinArenaWidth = 8;
-inline constexpr int kMinArenaHeight = 6;
-inline constexpr int kMaxArenaSide = 200;
-/** Live balls one side may have in flight. Bounded so a tick's events fit a fixed array. */
+/** Live balls one side may have in flight: the engine's capacity (TickEvents has a fixed array
+ *  of 2 * kMaxBallsPerSide ball ends); the `max-balls` row's upper bound. */
 inline constexpr int kMaxBallsPerSide = 7;
-inline constexpr int kMaxObstacles = 200;
-inline constexpr int kMinCooldown = 1;
-inline constexpr int kMaxCooldown = 1000;
-inline constexpr int kMinBallSpeed = 1;
-inline constexpr int kMaxBallSpeed = 10;
-inline constexpr int kMaxScoreLimit = 1'000'000;
-inline constexpr int kMaxTimeLimit = 1'000'000'000;
+
+// ---- settings outside the game's table -------------------------------------------------------
+
 inline constexpr double kMinTps = 1.0;
 inline constexpr double kMaxTps = 1000.0;
 inline constexpr int kMinZones = 2;
