@@ -45,6 +45,7 @@ int play(GameOptions& o,
          const std::string& color,
          bool ascii,
          bool noIntro,
+         double idlePause,
          const std::string& record,
          const SaveFlags& saveFlags) {
     if (const auto e = finalize(o)) {
@@ -102,12 +103,15 @@ int play(GameOptions& o,
     po.ascii = ascii;
     // A first start (no save loaded: a new learner) opens on the "how to play" card.
     po.intro = !noIntro && !saves.loaded;
+    po.idlePauseSeconds = idlePause;
     po.color = color == "always"  ? ColorMode::Always
                : color == "never" ? ColorMode::Never
                                   : ColorMode::Auto;
-    const int code = runInteractive(session, po); // quit, SIGTERM, SIGHUP: all return here
-    if (recorder) {
-        recorder->finish();
+    int code = runInteractive(session, po); // quit, SIGTERM, SIGHUP: all return here
+    if (recorder && !recorder->finish()) {
+        // A full disk must not truncate a recording silently (the save is still written below).
+        std::cerr << "dodgeball: --record: writing '" << record << "' failed\n";
+        code = code == 0 ? 1 : code;
     }
     for (const auto& note : saves.notes) {
         std::cerr << "dodgeball: " << note << "\n";
@@ -137,6 +141,10 @@ namespace {
 
 int runCliUnguarded(int argc, char** argv) {
     CLI::App app{kDescription, "dodgeball"};
+    // Parser errors start like every other error (subcommands inherit this when added).
+    app.failure_message([](const CLI::App* a, const CLI::Error& e) {
+        return "dodgeball: " + CLI::FailureMessage::simple(a, e);
+    });
     app.set_version_flag("--version", std::string("dodgeball ") + kVersion);
     app.require_subcommand(0, 1);
     app.fallthrough(false);
@@ -151,7 +159,8 @@ int runCliUnguarded(int argc, char** argv) {
     std::string color = "auto";
     bool ascii = false;
     app.add_flag("--headless", headless, "Run without a screen, as fast as possible; print JSON");
-    app.add_option("--script", h.script, "Script of per-tick commands (- for stdin); see README");
+    app.add_option(
+        "--script", h.script, "Script of per-tick commands (- for stdin); see docs/SCRIPTS.md");
     ticksOpt =
         app.add_option("--ticks", ticks, "Headless: run this many ticks (default: one match)")
             ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
@@ -168,6 +177,13 @@ int runCliUnguarded(int argc, char** argv) {
     bool noIntro = false;
     app.add_flag(
         "--no-intro", noIntro, "Skip the 'how to play' card a first start (no save yet) opens on");
+    double idlePause = 60;
+    app.add_option("--idle-pause",
+                   idlePause,
+                   "Pause the game after this many seconds without a key (0 = never)")
+        ->check(kFinite)
+        ->check(CLI::Range(0.0, 1e9))
+        ->capture_default_str();
     SaveFlags saveFlags;
     app.add_option("--save",
                    saveFlags.path,
@@ -207,7 +223,7 @@ int runCliUnguarded(int argc, char** argv) {
             std::cerr << "dodgeball: --script, --ticks and --player need --headless\n";
             return 2;
         }
-        return play(options, color, ascii, noIntro, h.record, saveFlags);
+        return play(options, color, ascii, noIntro, idlePause, h.record, saveFlags);
     }
     return ctx.exitCode;
 }

@@ -105,14 +105,33 @@ std::optional<std::string> wouldDestroySave(const std::string& output, const std
     return std::nullopt;
 }
 
+/**
+ * The hint of a load error for the read-only commands: the game's hints suggest --new and
+ * --save PATH, which `save info` and `mdp export` do not have. What they can use is kept: a
+ * good backup to copy back, and --max-memory.
+ */
+std::string readerHint(const persist::SaveError& e) {
+    if (e.kind == persist::SaveProblem::TooLarge) {
+        return e.hint;
+    }
+    if (e.hint.rfind("The backup ", 0) == 0) {
+        const std::size_t end = e.hint.find("to go back to it.");
+        return end == std::string::npos ? std::string() : e.hint.substr(0, end + 17);
+    }
+    if (e.kind == persist::SaveProblem::TooNew) {
+        return "Read it with the newer dodgeball that wrote it.";
+    }
+    return {};
+}
+
 /** Load for the read-only commands: the error is printed, the file never touched. */
 std::optional<persist::LoadedSave> loadForReading(const std::string& path, std::ostream& err) {
     auto loaded = persist::loadSave(path);
     if (auto* e = std::get_if<persist::SaveError>(&loaded)) {
         if (e->kind == persist::SaveProblem::Missing) {
             e->problem = "no such file";
-            e->hint = "";
         }
+        e->hint = readerHint(*e);
         err << "dodgeball: " << e->message() << "\n";
         return std::nullopt;
     }

@@ -270,8 +270,7 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
         }
     }
     if (recorder) {
-        recorder->finish();
-        if (!recorder->good()) {
+        if (!recorder->finish()) {
             err << "dodgeball: --record: writing '" << h.record << "' failed\n";
             return 1;
         }

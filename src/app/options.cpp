@@ -79,10 +79,20 @@ void addLearnerFlags(CLI::App& app, GameOptions& o) {
                                 o.alpha,
                                 "Laplace prior per successor: a number >= 0, or auto = 1/|S|")
                      ->capture_default_str();
-    o.gammaOpt = app.add_option("--gamma", a.gamma, "Discount factor in (0, 1]")
-                     ->check(kFinite)
-                     ->check(CLI::Range(1e-9, 1.0))
-                     ->capture_default_str();
+    o.gammaOpt =
+        app.add_option("--gamma", a.gamma, "Discount factor in (0, 1]")
+            ->check(kFinite)
+            ->check(CLI::Validator(
+                [](std::string& text) -> std::string {
+                    // kFinite ran first: a finite number. Not CLI::Range, whose message
+                    // ("not in range 0.000000 to 1.000000") hides the open end.
+                    const double v = std::stod(text);
+                    return v > 0.0 && v <= 1.0
+                               ? std::string()
+                               : "expected a number in (0, 1] (0 excluded), got '" + text + "'";
+                },
+                "(0, 1]"))
+            ->capture_default_str();
     app.add_option("--epsilon", a.epsilon, "Value iteration stops when the max change <= epsilon")
         ->check(kFinite)
         ->check(CLI::Range(1e-15, 1.0))

@@ -56,6 +56,9 @@ public:
         nextMatchDelay_ = seconds(std::max(0.0, options.nextMatchDelay));
         flashFor_ = seconds(std::max(0.0, options.flashSeconds));
         intro_ = options.intro;
+        idlePause_ = options.idlePauseSeconds > 0 && std::isfinite(options.idlePauseSeconds)
+                         ? std::optional<Clock::duration>(seconds(options.idlePauseSeconds))
+                         : std::nullopt;
     }
 
     PlayResult run();
@@ -100,6 +103,9 @@ private:
     std::string flash_;
     Clock::time_point flashUntil_{};
     std::optional<Clock::time_point> nextMatchAt_; ///< set while a match is over
+    std::optional<Clock::duration> idlePause_;     ///< PlayOptions::idlePauseSeconds, if any
+    Clock::time_point lastKeyAt_{};
+    bool idleFlash_ = false; ///< the flash is the idle pause's (cleared by the next key)
 };
 
 void Loop::flash(std::string text, Clock::time_point now) {
@@ -406,6 +412,7 @@ PlayResult Loop::run() {
         flashUntil_ = Clock::now() + 4 * flashFor_;
     }
     bool wasRunning = false;
+    lastKeyAt_ = Clock::now();
     for (;;) {
         if (const int sig = signals_.terminateSignal(); sig != 0) {
             term_.restore();
@@ -432,6 +439,15 @@ PlayResult Loop::run() {
             !ui::computeLayout(
                  term_.width(), term_.height(), world.arena.width(), world.arena.height(), false)
                  .fits;
+        if (idlePause_ && !blocked() && !world.matchOver && now - lastKeyAt_ >= *idlePause_) {
+            paused_ = true; // nobody at the keyboard: do not play on alone
+            flash("paused: no key for " +
+                      std::to_string(static_cast<long long>(options_.idlePauseSeconds)) +
+                      " s (p resumes)",
+                  now);
+            flashUntil_ = now + std::chrono::hours(24); // until a key
+            idleFlash_ = true;
+        }
         const bool running = !blocked() && !world.matchOver;
         if (running && !wasRunning) {
             next = now + tick_; // after a pause: no burst of catch-up ticks
@@ -479,6 +495,9 @@ PlayResult Loop::run() {
         auto earliest = [&](Clock::time_point t) { wake = wake ? std::min(*wake, t) : t; };
         if (running) {
             earliest(next);
+            if (idlePause_) {
+                earliest(lastKeyAt_ + *idlePause_);
+            }
         }
         if (nextMatchAt_ && !blocked()) {
             const auto left = *nextMatchAt_ - now;
@@ -494,6 +513,11 @@ PlayResult Loop::run() {
         }
         now = Clock::now();
         for (int key = term_.readKey(); key != ui::kNoKey; key = term_.readKey()) {
+            lastKeyAt_ = now;
+            if (idleFlash_) {
+                flash_.clear();
+                idleFlash_ = false;
+            }
             if (handleKey(key, now) == KeyResult::Quit) {
                 term_.restore();
                 return {0, PlayResult::Reason::Quit, 0, ""};

@@ -606,7 +606,8 @@ void DebugPane::draw(FrameBuffer& buf,
                   {"  bound " + sig2(st.bound), kText}}));
     }
     {
-        std::string obs = "obs " + std::to_string(st.observations);
+        // This level's observations (the status line's `obs` counts every level's).
+        std::string obs = (zone ? "zone obs " : "ego obs ") + std::to_string(st.observations);
         if (st.stepping) {
             obs = "snapshot of " + std::to_string(st.observationsAtSolve) + " obs";
         } else if (st.available) {
@@ -670,6 +671,11 @@ void DebugPane::draw(FrameBuffer& buf,
         }
     }
     lines.push_back(line(6, {{"N npc  @ player  dim FSM", kDimText}}));
+    if (extras.online) {
+        // What the D line measures: the model's change since the policy was solved (a re-solve
+        // starts when it reaches the threshold, --kl-threshold).
+        lines.push_back(line(6, {{"D: model change/re-solve", kDimText}}));
+    }
     if (st.stepping) {
         lines.push_back(line(6, {{". sweep  G conv  0 V=0", kDimText}}));
         lines.push_back(line(6, {{"S leave  rev: changed", kDimText}}));

@@ -5,6 +5,7 @@
 #include "dodge/persist/save_codec.hpp"
 #include "persist/persist_support.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <doctest/doctest.h>
 #include <sstream>
@@ -193,11 +194,20 @@ TEST_CASE("the binary: a bad save exits 2 with the message and is left byte-iden
             const Run r = runBinary(dir, args);
             CHECK(r.code == 2);
             CHECK(r.err.find("dodgeball: " + save + ": " + problem) == 0);
-            const std::string hint = problem == "not a dodgeball save"
-                                         ? persist::notASaveHint()
-                                         : "Start fresh with --new, or pick another file with "
-                                           "--save PATH.";
-            CHECK(r.err.find(hint + "\n") != std::string::npos);
+            const bool reader = args.rfind("--headless", 0) != 0;
+            if (reader) {
+                // save info and mdp export have neither --new nor --save PATH (issue 12):
+                // the problem alone, no hint that names them.
+                CHECK(r.err.find("--new") == std::string::npos);
+                CHECK(r.err.find("--save PATH") == std::string::npos);
+                CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+            } else {
+                const std::string hint = problem == "not a dodgeball save"
+                                             ? persist::notASaveHint()
+                                             : "Start fresh with --new, or pick another file "
+                                               "with --save PATH.";
+                CHECK(r.err.find(hint + "\n") != std::string::npos);
+            }
             CHECK(r.out.empty());
             CHECK(test::readBytes(save) == bytes);
         }

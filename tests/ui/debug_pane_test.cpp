@@ -396,3 +396,23 @@ TEST_CASE("Numbers and Q-values on demand; the learning curve as bars") {
     CHECK(row.substr(0, 5) == U"\u2588\u2585\u2583\u2581\u2581");
     CHECK(ui::encodeUtf8(row[6]) == "6");
 }
+
+TEST_CASE("The pane says whose observations it counts and what D is (issue 12, item 7)") {
+    Fixture f;
+    f.npc.computePolicy(0);
+    ui::PaneExtras extras;
+    extras.online = true;
+    extras.divergence = 0.004;
+    extras.threshold = 0.02;
+    FrameBuffer buf(30, 40);
+    DebugPane(false, false).draw(buf, buf.bounds(), f.view.snapshot(f.npc, f.world), extras);
+    // The level's own count, labelled: the status line's `obs` is the sum over the levels.
+    CHECK(
+        contains(buf, "zone obs " + std::to_string(f.npc.zoneLevel().experience().recordCount())));
+    CHECK(contains(buf, "D 0.004/0.02"));
+    CHECK(contains(buf, "D: model change/re-solve"));
+    // Offline (no background solver): no D, so no legend for it.
+    FrameBuffer quiet(30, 40);
+    DebugPane(false, false).draw(quiet, quiet.bounds(), f.view.snapshot(f.npc, f.world), {});
+    CHECK_FALSE(contains(quiet, "D: model change"));
+}

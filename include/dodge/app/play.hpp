@@ -18,6 +18,9 @@ struct PlayOptions {
     double nextMatchDelay = 5.0; ///< seconds after a match ends before the next starts by itself
     double flashSeconds = 2.0;   ///< how long a session message stays on the status line
     bool intro = false;          ///< start on the "how to play" card (first start; --no-intro)
+    /** The keyboard plays: pause after this many seconds without a key (an abandoned game, a
+     *  hung SSH client, does not play on forever); 0 = never (a driver without a keyboard). */
+    double idlePauseSeconds = 60.0;
 };
 
 /** How the interactive game ended. */

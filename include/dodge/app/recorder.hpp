@@ -20,7 +20,12 @@ public:
                                           std::optional<double> tps,
                                           std::string& error);
     void add(core::Command player, core::Command npc) { writer_->add(player, npc); }
-    void finish() { writer_->finish(); }
+    /** Write the pending run and flush; false when anything written so far failed (a full
+     *  disk, an I/O error): the recording is then incomplete. */
+    [[nodiscard]] bool finish() {
+        writer_->finish();
+        return out_.good();
+    }
     bool good() const { return out_.good(); }
 
 private:
