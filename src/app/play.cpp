@@ -7,6 +7,7 @@
 #include "dodge/ui/debug_pane.hpp"
 #include "dodge/ui/frame_buffer.hpp"
 #include "dodge/ui/key_map.hpp"
+#include "dodge/ui/key_table.hpp"
 #include "dodge/ui/layout.hpp"
 #include "dodge/ui/renderer.hpp"
 #include "dodge/ui/signals.hpp"
@@ -208,7 +209,7 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
         }
         break;
     case Action::Other:
-        if (key == 'X') {
+        if (ui::sessionCommand(key) == ui::SessionCommand::Reset) {
             confirmReset_ = true;
             session_.keyboard().clear();
             break;

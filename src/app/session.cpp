@@ -5,6 +5,7 @@
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/app/recorder.hpp"
 #include "dodge/app/save_session.hpp"
+#include "dodge/ui/key_table.hpp"
 
 #include <fmt/format.h>
 
@@ -176,31 +177,34 @@ std::optional<std::string> Session::handleKey(int key) {
         }
         return fmt::format("mode {}", agent::modeName(m));
     };
-    switch (key) {
-    case '1':
+    switch (ui::sessionCommand(key)) {
+    case ui::SessionCommand::ModeFsm:
         return setMode(agent::Mode::Fsm);
-    case '2':
+    case ui::SessionCommand::ModeMdp:
         return setMode(agent::Mode::Mdp);
-    case '3':
+    case ui::SessionCommand::ModeMdpFsm:
         return setMode(agent::Mode::MdpFsm);
-    case '4':
+    case ui::SessionCommand::ModeHybrid:
         return setMode(agent::Mode::Hybrid);
-    case 'm': {
+    case ui::SessionCommand::CycleMode: {
         const int next = (static_cast<int>(npc_->mode()) + 1) % 4;
         return setMode(static_cast<agent::Mode>(next));
     }
-    case 'c':
+    case ui::SessionCommand::Solve:
         solve();
         return fmt::format("policy computed from {} observations", npc_->observations());
-    case '+':
-    case '-': {
+    case ui::SessionCommand::Easier:
+    case ui::SessionCommand::Harder: {
+        const bool easier = ui::sessionCommand(key) == ui::SessionCommand::Easier;
         double& m = npc_->mutableConfig().mistakes;
-        m = std::clamp(m + (key == '+' ? 0.05 : -0.05), 0.0, 1.0);
-        return fmt::format("NPC mistakes {:.0f}% ({})", m * 100, key == '+' ? "easier" : "harder");
+        m = std::clamp(m + (easier ? 0.05 : -0.05), 0.0, 1.0);
+        return fmt::format("NPC mistakes {:.0f}% ({})", m * 100, easier ? "easier" : "harder");
     }
-    default:
+    case ui::SessionCommand::Reset: // the loop asks first, then calls resetLearning()
+    case ui::SessionCommand::None:
         return std::nullopt;
     }
+    return std::nullopt;
 }
 
 std::string Session::resetLearning() {
@@ -230,11 +234,11 @@ std::optional<std::string> Session::retrySave() {
 }
 
 std::vector<KeyHelp> Session::keyHelp() const {
-    return {{"1 2 3 4", "NPC mode: fsm (train), mdp, mdp-fsm, hybrid"},
-            {"m", "cycle the NPC mode"},
-            {"c", "compute the policy from what was observed"},
-            {"X", "forget everything learned (asks; a backup is kept)"},
-            {"+ / -", "easier / harder: NPC mistakes +-5%"}};
+    std::vector<KeyHelp> out;
+    for (const ui::HelpLine& h : ui::keyHelp(ui::KeyContext::Session)) {
+        out.push_back({h.keys, h.what});
+    }
+    return out;
 }
 
 OnlineStatus Session::onlineStatus() const {

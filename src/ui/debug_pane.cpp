@@ -1,6 +1,8 @@
 // The debug pane: heat map with arrows, legend, solver status and the learning curve.
 #include "dodge/ui/debug_pane.hpp"
 
+#include "dodge/ui/key_table.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -146,56 +148,10 @@ void drawBars(FrameBuffer& buf, Rect r, const std::vector<double>& values, bool 
 
 } // namespace
 
-PaneCommand paneCommand(int key, bool paneOpen) {
-    if (key == 'v') {
-        return PaneCommand::Toggle;
-    }
-    if (key == 'S') {
-        return PaneCommand::Step;
-    }
-    if (!paneOpen) {
-        return PaneCommand::None;
-    }
-    switch (key) {
-    case 'z':
-        return PaneCommand::Level;
-    case 'n':
-        return PaneCommand::Numbers;
-    case 'V':
-        return PaneCommand::Visits;
-    case 'K':
-        return PaneCommand::CursorN;
-    case 'L':
-        return PaneCommand::CursorE;
-    case 'J':
-        return PaneCommand::CursorS;
-    case 'H':
-        return PaneCommand::CursorW;
-    case 'P':
-        return PaneCommand::PinPlayer;
-    case 't':
-        return PaneCommand::Ball;
-    case 'f':
-        return PaneCommand::Follow;
-    case '.':
-        return PaneCommand::Sweep;
-    case 'G':
-        return PaneCommand::Converge;
-    case '0':
-        return PaneCommand::ResetValues;
-    default:
-        return PaneCommand::None;
-    }
-}
+// paneCommand() is made from the key table (src/ui/key_table.cpp).
 
 std::vector<HelpLine> paneKeyHelp() {
-    return {
-        {"v", "debug pane: the NPC's values and policy"},
-        {"z  n  V", "pane: zone/ego level, numbers and Q, visits"},
-        {"H J K L  P t f", "pane cursor, P player there, t ball, f follow"},
-        {"S", "step mode: pause, value iteration from V=0"},
-        {".  G  0", "step: one sweep, to convergence, V = 0"},
-    };
+    return keyHelp(KeyContext::Pane);
 }
 
 int DebugPane::level(double v, double lo, double hi, int n) {

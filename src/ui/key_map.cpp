@@ -5,45 +5,7 @@
 
 namespace dodge::ui {
 
-using core::Dir;
-
-KeyAction mapKey(int k) {
-    switch (k) {
-    case key::kUp:
-    case 'w':
-    case 'k':
-        return {Action::Move, Dir::N};
-    case key::kDown:
-    case 's':
-    case 'j':
-        return {Action::Move, Dir::S};
-    case key::kLeft:
-    case 'a':
-    case 'h':
-        return {Action::Move, Dir::W};
-    case key::kRight:
-    case 'd':
-    case 'l':
-        return {Action::Move, Dir::E};
-    case ' ':
-        return {Action::Throw, Dir::None};
-    case 'p':
-    case key::kEscape:
-        return {Action::Pause, Dir::None};
-    case '?':
-        return {Action::Help, Dir::None};
-    case 'q':
-        return {Action::Quit, Dir::None};
-    case key::kEnter:
-    case '\r':
-        return {Action::Enter, Dir::None};
-    case key::kResize:
-        return {Action::Resize, Dir::None};
-    default:
-        break;
-    }
-    return {Action::Other, Dir::None};
-}
+// mapKey() is made from the key table: src/ui/key_table.cpp.
 
 std::string keyName(int k) {
     switch (k) {

@@ -1,6 +1,8 @@
 // Renderer: arena, status line, help, pause and match-over banners, too-small screen.
 #include "dodge/ui/renderer.hpp"
 
+#include "dodge/ui/key_table.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -149,14 +151,7 @@ Glyphs Glyphs::makeUnicode() {
 }
 
 std::vector<HelpLine> Renderer::builtinKeys() {
-    return {
-        {"arrows, w a s d, h j k l", "move one cell"},
-        {"space", "throw the way you face"},
-        {"p, ESC", "pause / resume"},
-        {"?", "show / hide this help"},
-        {"Enter", "next match (after a match)"},
-        {"q", "quit"},
-    };
+    return keyHelp(KeyContext::Game);
 }
 
 std::string Renderer::timeLeft(const core::World& world, double tps) {

@@ -1,5 +1,7 @@
 // The fixed key map: arrows, WASD and hjkl move; the loop's keys; everything else is Other.
 #include "dodge/ui/key_map.hpp"
+#include "dodge/ui/key_table.hpp"
+#include "dodge/ui/renderer.hpp"
 
 #include <doctest/doctest.h>
 
@@ -58,4 +60,55 @@ TEST_CASE("Key names") {
     CHECK(dodge::ui::keyName('x') == "x");
     CHECK(dodge::ui::keyName(key::kF1 + 2) == "F3");
     CHECK(dodge::ui::keyName(1) == "^A");
+}
+
+TEST_CASE("key table: no key is bound twice where both bindings are live") {
+    // Game, Session and Pane keys are all live at once, and PaneOpen keys on top of them: so no
+    // key may appear twice in the table, whatever the contexts.
+    const auto table = dodge::ui::keyTable();
+    REQUIRE(table.size() > 30);
+    for (std::size_t i = 0; i < table.size(); ++i) {
+        for (std::size_t j = i + 1; j < table.size(); ++j) {
+            CAPTURE(dodge::ui::keyName(table[i].key));
+            CHECK(table[i].key != table[j].key);
+        }
+    }
+}
+
+TEST_CASE("key table: every lookup and every help line comes from it") {
+    using dodge::ui::KeyContext;
+    int helpLines = 0;
+    for (const dodge::ui::KeyBinding& b : dodge::ui::keyTable()) {
+        CAPTURE(dodge::ui::keyName(b.key));
+        const dodge::ui::KeyAction a = dodge::ui::mapKey(b.key);
+        switch (b.context) {
+        case KeyContext::Game:
+            CHECK(a.action == b.action);
+            CHECK(a.dir == b.dir);
+            CHECK(a.action != dodge::ui::Action::Other);
+            break;
+        case KeyContext::Session:
+            CHECK(a.action == dodge::ui::Action::Other); // reaches the session
+            CHECK(dodge::ui::sessionCommand(b.key) == b.session);
+            CHECK(b.session != dodge::ui::SessionCommand::None);
+            CHECK(dodge::ui::paneCommand(b.key, true) == dodge::ui::PaneCommand::None);
+            break;
+        case KeyContext::Pane:
+            CHECK(dodge::ui::paneCommand(b.key, false) == b.pane);
+            CHECK(a.action == dodge::ui::Action::Other);
+            break;
+        case KeyContext::PaneOpen:
+            CHECK(dodge::ui::paneCommand(b.key, false) == dodge::ui::PaneCommand::None);
+            CHECK(dodge::ui::paneCommand(b.key, true) == b.pane);
+            CHECK(a.action == dodge::ui::Action::Other);
+            break;
+        }
+        helpLines += b.helpKeys.empty() ? 0 : 1;
+    }
+    // The help overlay's three lists are the table's help lines, nothing else.
+    CHECK(dodge::ui::Renderer::builtinKeys().size() +
+              dodge::ui::keyHelp(KeyContext::Session).size() + dodge::ui::paneKeyHelp().size() ==
+          static_cast<std::size_t>(helpLines));
+    CHECK(dodge::ui::mapKey('x').action == dodge::ui::Action::Other); // unbound
+    CHECK(dodge::ui::sessionCommand('x') == dodge::ui::SessionCommand::None);
 }

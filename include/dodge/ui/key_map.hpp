@@ -35,8 +35,9 @@ struct KeyAction {
 };
 
 /**
- * The fixed key map: arrows, w a s d and h j k l move (lower case only, so capitals stay free for
- * the session), space throws, p and ESC pause, ? helps, q quits, Enter starts the next match.
+ * The fixed key map (the Game rows of ui/key_table.hpp): arrows, w a s d and h j k l move (lower
+ * case only, so capitals stay free for the session), space throws, p and ESC pause, ? helps,
+ * q quits, Enter starts the next match.
  */
 KeyAction mapKey(int key);
 

@@ -1,0 +1,64 @@
+/**
+ * Every key of the interactive game, once: key -> what it does, in which context, and its line in
+ * the `?` help. ui::mapKey (the loop's keys), ui::paneCommand (the debug pane's),
+ * app::Session::handleKey (the session's, through sessionCommand) and Renderer::builtinKeys /
+ * paneKeyHelp / Session::keyHelp (the help overlay) all read this table, and
+ * tests/ui/key_map_test.cpp checks that no key is bound twice where both bindings are live.
+ */
+#pragma once
+
+#include "dodge/ui/debug_pane.hpp"
+#include "dodge/ui/key_map.hpp"
+
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+namespace dodge::ui {
+
+/** Where a key is read. Game, Session and Pane keys are live together; PaneOpen keys only while
+ *  the debug pane is open (on top of the others). */
+enum class KeyContext : std::uint8_t {
+    Game,     ///< the loop: move, throw, pause, help, quit, Enter (mapKey)
+    Session,  ///< the NPC: modes, solve, reset, difficulty (Session::handleKey; X: the loop asks)
+    Pane,     ///< the debug pane, always: v, S
+    PaneOpen, ///< the debug pane, while open
+};
+
+/** What a session key does (Session::handleKey). */
+enum class SessionCommand : std::uint8_t {
+    None,
+    ModeFsm,
+    ModeMdp,
+    ModeMdpFsm,
+    ModeHybrid,
+    CycleMode,
+    Solve,
+    Reset, ///< X: forget the learning; the loop asks y/n first
+    Easier,
+    Harder,
+};
+
+struct KeyBinding {
+    int key = 0;
+    KeyContext context = KeyContext::Game;
+    Action action = Action::Other;   ///< Game
+    core::Dir dir = core::Dir::None; ///< Game, Action::Move
+    PaneCommand pane = PaneCommand::None;
+    SessionCommand session = SessionCommand::None;
+    /** The help line this key starts ("" = it shares the line of a key above it). */
+    std::string_view helpKeys;
+    std::string_view helpWhat;
+};
+
+/** The table, in help order. */
+std::span<const KeyBinding> keyTable();
+
+/** The session's command for `key` (None when it is not a session key). */
+SessionCommand sessionCommand(int key);
+
+/** The help lines of one context, in table order. */
+std::vector<HelpLine> keyHelp(KeyContext context);
+
+} // namespace dodge::ui
