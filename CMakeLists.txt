@@ -81,7 +81,10 @@ target_link_libraries(dodge_tests PRIVATE dodge_app doctest::doctest dodge_warni
 target_compile_definitions(dodge_tests PRIVATE DODGE_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
                                                DODGE_BINARY="$<TARGET_FILE:dodgeball>")
 add_dependencies(dodge_tests dodgeball)
-doctest_discover_tests(dodge_tests)
+# A test case's doctest suite becomes its CTest label: `* doctest::test_suite("slow")` marks the
+# heavy statistical tests, which tools/test runs in the Release build and skips under the
+# sanitizers (ctest -LE slow).
+doctest_discover_tests(dodge_tests ADD_LABELS 1)
 
 # End-to-end tests of the real binary in a real terminal (tmux); see tests/e2e/.
 file(GLOB e2e_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/e2e/*.sh)

@@ -87,7 +87,8 @@ std::vector<double> hitRates(agent::AgentConfig cfg, std::optional<agent::Mode> 
 // learned from the human's moves alone 0.0022. The assertions leave wide margins: the target of the
 // learning issue (<= 0.03 in the best mode), and Welch t < -8 against random (with 5 + 5 seeds,
 // |t| > 4.6 is already p < 0.002).
-TEST_CASE("learning: the ego NPC learns to dodge, far better than random (statistical)") {
+TEST_CASE("learning: the ego NPC learns to dodge, far better than random (statistical)" *
+          doctest::test_suite("slow")) {
     const agent::AgentConfig cfg; // defaults: ego state, both sources
     const Sample random = summarise(hitRates(cfg, std::nullopt));
     const Sample mdp = summarise(hitRates(cfg, agent::Mode::Mdp));
@@ -102,7 +103,8 @@ TEST_CASE("learning: the ego NPC learns to dodge, far better than random (statis
     CHECK(mdp.mean * 10 < random.mean);
 }
 
-TEST_CASE("learning: dodging is learned purely by watching the human (role-swapped only)") {
+TEST_CASE("learning: dodging is learned purely by watching the human (role-swapped only)" *
+          doctest::test_suite("slow")) {
     agent::AgentConfig cfg;
     cfg.source = agent::Source::Human;
     const Sample random = summarise(hitRates(cfg, std::nullopt));
@@ -134,21 +136,32 @@ TEST_CASE("learning: an untrained table does not dodge (it is learning that help
     CHECK(u.mean > 0.1);
 }
 
-TEST_CASE("learning: the paper's state, measured and reported (not asserted to learn)") {
+// Measured (same runs as above): random 0.433, paper state with our prior and fallback mdp 0.224,
+// hybrid 0.228, the pure paper (alpha 1, no fallback) 0.396, ego mdp 0.019. Asserted with wide
+// margins: the paper's state dodges better than a random walker (Welch t well below -3), and the
+// egocentric state is hit at least five times less than the paper's.
+TEST_CASE("learning: the paper's state beats random, the ego state beats it far" *
+          doctest::test_suite("slow")) {
     agent::AgentConfig cfg;
     cfg.state = agent::StateKind::Paper;
     agent::AgentConfig pure = cfg;
     pure.fallback = false;
     pure.alpha = 1.0;
+    const Sample random = summarise(hitRates(cfg, std::nullopt));
     const Sample mdp = summarise(hitRates(cfg, agent::Mode::Mdp));
     const Sample hybrid = summarise(hitRates(cfg, agent::Mode::Hybrid));
     const Sample pureMdp = summarise(hitRates(pure, agent::Mode::Mdp));
-    MESSAGE("paper state, hits per ball: mdp " << mdp.mean << ", hybrid " << hybrid.mean
-                                               << ", pure paper (alpha 1, no fallback) mdp "
-                                               << pureMdp.mean);
-    // Only sanity: the numbers are rates.
-    CHECK(mdp.mean >= 0.0);
-    CHECK(pureMdp.mean <= 1.0);
+    const Sample ego = summarise(hitRates(agent::AgentConfig{}, agent::Mode::Mdp));
+    MESSAGE("paper state, hits per ball: random "
+            << random.mean << ", mdp " << mdp.mean << " (t " << welch(mdp, random) << "), hybrid "
+            << hybrid.mean << " (t " << welch(hybrid, random)
+            << "), pure paper (alpha 1, no fallback) mdp " << pureMdp.mean << "; ego mdp "
+            << ego.mean);
+    CHECK(welch(mdp, random) < -3.0);
+    CHECK(welch(hybrid, random) < -3.0);
+    CHECK(mdp.mean < 0.75 * random.mean);
+    CHECK(ego.mean * 5 < mdp.mean);
+    CHECK(pureMdp.mean > mdp.mean); // the paper's prior and no fallback: worse than ours
 }
 
 TEST_CASE("modes: no policy is used before one is computed") {

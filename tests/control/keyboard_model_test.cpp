@@ -85,7 +85,8 @@ TEST_CASE("keyboard model: made by name; over many ticks every throw goes the wa
     CHECK(throws > 50);
 }
 
-TEST_CASE("keyboard model: wins 35-65% of first matches against the default NPC (fair throwing)") {
+TEST_CASE("keyboard model: wins 35-65% of first matches against the default NPC (fair throwing)" *
+          doctest::test_suite("slow")) {
     // One match per seed, as `dodgeball --headless --player keyboard --seed S` plays it: the
     // default settings, FSM training for trainTicks, then the learned policy.
     constexpr int kMatches = 100;

@@ -8,8 +8,10 @@
 #include "learning/csr_kernel.hpp"
 #include "learning/jacobi_engine.hpp"
 
+#include <cstdlib>
 #include <doctest/doctest.h>
 #include <random>
+#include <string>
 #include <vector>
 
 using namespace dodge::learning;
@@ -17,19 +19,43 @@ namespace t = dodge::learning::test;
 
 namespace {
 
-/** Runs the body once per SIMD level the CPU has, then restores the default. */
+/** The kernel levels this CPU runs, asked of the CPU directly (not of the dispatcher). */
+bool cpuHas(detail::Simd s) {
+#if defined(__x86_64__) || defined(__i386__)
+    return s == detail::Simd::Scalar ||
+           (s == detail::Simd::Avx2 ? __builtin_cpu_supports("avx2")
+                                    : __builtin_cpu_supports("avx512f"));
+#else
+    return s == detail::Simd::Scalar;
+#endif
+}
+
+/**
+ * Runs the body once per SIMD level the CPU has, then restores the default. A level the CPU
+ * lacks is reported (MESSAGE), never skipped silently; with DODGE_REQUIRE_SIMD=avx2 or avx512 in
+ * the environment (a CI runner known to have it) a missing level fails the test.
+ */
 template <typename F>
 void forEachSimd(F&& body) {
     const detail::Simd before = detail::simd();
+    const char* required = std::getenv("DODGE_REQUIRE_SIMD");
+    const std::string need = required == nullptr ? "" : required;
+    int ran = 0;
     for (const detail::Simd s : {detail::Simd::Scalar, detail::Simd::Avx2, detail::Simd::Avx512}) {
         detail::setSimd(s);
-        if (detail::simd() != s) {
-            continue; // not on this CPU
-        }
         CAPTURE(detail::simdName(s));
+        // The dispatcher takes a level exactly when the CPU has it.
+        CHECK((detail::simd() == s) == cpuHas(s));
+        if (detail::simd() != s) {
+            MESSAGE("kernel " << detail::simdName(s) << " not run: this CPU lacks it");
+            CHECK_FALSE((need == "avx512" || (need == "avx2" && s == detail::Simd::Avx2)));
+            continue;
+        }
         body(s);
+        ++ran;
     }
     detail::setSimd(before);
+    CHECK(ran >= 1); // scalar at least
 }
 
 /** A random model with many exact ties: pairs of states share rows and rewards. */
