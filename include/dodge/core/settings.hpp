@@ -7,7 +7,7 @@
  * `save info` and the headless JSON's "config" are all produced from kGameSettings, and the
  * ranges below are the only place a game setting's bounds are written. Adding a GameConfig
  * setting is adding its field to GameConfig, its row here (and a save minor if it is saved), and
- * the engine code that uses it: tests/core/settings_test.cpp shows one.
+ * the engine code that uses it (docs/ARCHITECTURE.md, "Settings and limits", shows one).
  */
 #pragma once
 
