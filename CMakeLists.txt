@@ -83,7 +83,8 @@ target_compile_definitions(dodge_tests PRIVATE DODGE_TEST_DATA="${PROJECT_SOURCE
 add_dependencies(dodge_tests dodgeball)
 # A test case's doctest suite becomes its CTest label: `* doctest::test_suite("slow")` marks the
 # heavy statistical tests, which tools/test runs in the Release build and skips under the
-# sanitizers (ctest -LE slow).
+# sanitizers (ctest -LE slow). A slow test's name must not contain a comma: doctest's label lookup
+# (doctestAddTests.cmake) does not escape it and the label is lost.
 doctest_discover_tests(dodge_tests ADD_LABELS 1)
 
 # End-to-end tests of the real binary in a real terminal (tmux); see tests/e2e/.
@@ -98,7 +99,8 @@ endforeach()
 # `mdp export` of ten flag sets, hashed against tests/data/golden/outputs.sha256.
 add_test(NAME golden.outputs
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/golden/outputs.sh $<TARGET_FILE:dodgeball>)
-set_tests_properties(golden.outputs PROPERTIES TIMEOUT 600 LABELS golden)
+# Labelled slow too: the byte comparison needs no sanitizer, so only the Release run pays its ~20 s.
+set_tests_properties(golden.outputs PROPERTIES TIMEOUT 600 LABELS "golden;slow")
 
 # Bounded inputs (issue 13): the bad-input corpus and the reduced save torture, against the real
 # binary, each case under 15 s; the corpus checks peak RSS <= 1 GiB except under the sanitizers

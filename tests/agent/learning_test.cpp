@@ -87,7 +87,7 @@ std::vector<double> hitRates(agent::AgentConfig cfg, std::optional<agent::Mode> 
 // learned from the human's moves alone 0.0022. The assertions leave wide margins: the target of the
 // learning issue (<= 0.03 in the best mode), and Welch t < -8 against random (with 5 + 5 seeds,
 // |t| > 4.6 is already p < 0.002).
-TEST_CASE("learning: the ego NPC learns to dodge, far better than random (statistical)" *
+TEST_CASE("learning: the ego NPC learns to dodge far better than random (statistical)" *
           doctest::test_suite("slow")) {
     const agent::AgentConfig cfg; // defaults: ego state, both sources
     const Sample random = summarise(hitRates(cfg, std::nullopt));
@@ -140,7 +140,7 @@ TEST_CASE("learning: an untrained table does not dodge (it is learning that help
 // hybrid 0.228, the pure paper (alpha 1, no fallback) 0.396, ego mdp 0.019. Asserted with wide
 // margins: the paper's state dodges better than a random walker (Welch t well below -3), and the
 // egocentric state is hit at least five times less than the paper's.
-TEST_CASE("learning: the paper's state beats random, the ego state beats it far" *
+TEST_CASE("learning: the paper's state beats random and the ego state beats it far" *
           doctest::test_suite("slow")) {
     agent::AgentConfig cfg;
     cfg.state = agent::StateKind::Paper;

@@ -231,7 +231,7 @@ TEST_CASE("experiment: the binary writes byte-identical results.csv for --jobs 1
 // every learned seed below every random seed (a rank bound: the chance of that under "no
 // difference" is 1 / C(16, 8) = 1/12870). The engine is deterministic, so this changes only when
 // the game, the learner or the seeding does.
-TEST_CASE("experiment: with the ego state, mdp and hybrid are hit far less than random" *
+TEST_CASE("experiment: with the ego state mdp and hybrid are hit far less than random" *
           doctest::test_suite("slow")) {
     app::ExperimentOptions o;
     o.states = {agent::StateKind::Ego};

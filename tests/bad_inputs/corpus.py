@@ -92,8 +92,8 @@ def run(args, stdin_cmd=None, stdout=None, signal_after=None):
 
 def case(name, args, expect, stdin_cmd=None, stdout=None, signal_after=None, check=None,
          message=None, parse_error=False):
-    """parse_error: the flag parser (CLI11) reports it, as "--flag: ..." without the
-    "dodgeball: " prefix (issue 12 adds the prefix); the message must still name the flag."""
+    """parse_error: the flag parser (CLI11) reports it, as "dodgeball: --flag: ..." (the prefix
+    since issue 12); the message must name the flag."""
     code, err, out, secs, rss = run(args, stdin_cmd, stdout, signal_after)
     results.append((name, code, secs, rss, args))
     problems = []
@@ -105,7 +105,8 @@ def case(name, args, expect, stdin_cmd=None, stdout=None, signal_after=None, che
         problems.append(f"exit {code}, expected {sorted(expect)}")
     if code not in (None, 0) and not parse_error and "dodgeball" not in err:
         problems.append("no 'dodgeball ...' message on stderr")
-    if parse_error and not err.startswith(args[-2] + ":"):
+    # Parser errors start like every other error (issue 12): "dodgeball: --flag: ...".
+    if parse_error and not err.startswith("dodgeball: " + args[-2] + ":"):
         problems.append(f"the message does not name {args[-2]}")
     if message is not None and message not in err:
         problems.append(f"stderr lacks {message!r}")
