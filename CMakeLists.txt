@@ -81,7 +81,11 @@ target_link_libraries(dodge_tests PRIVATE dodge_app doctest::doctest dodge_warni
 target_compile_definitions(dodge_tests PRIVATE DODGE_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
                                                DODGE_BINARY="$<TARGET_FILE:dodgeball>")
 add_dependencies(dodge_tests dodgeball)
-doctest_discover_tests(dodge_tests)
+# A test case's doctest suite becomes its CTest label: `* doctest::test_suite("slow")` marks the
+# heavy statistical tests, which tools/test runs in the Release build and skips under the
+# sanitizers (ctest -LE slow). A slow test's name must not contain a comma: doctest's label lookup
+# (doctestAddTests.cmake) does not escape it and the label is lost.
+doctest_discover_tests(dodge_tests ADD_LABELS 1)
 
 # End-to-end tests of the real binary in a real terminal (tmux); see tests/e2e/.
 file(GLOB e2e_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/e2e/*.sh)
@@ -90,6 +94,13 @@ foreach(t ${e2e_tests})
     add_test(NAME e2e.${tname} COMMAND bash ${t} $<TARGET_FILE:dodgeball>)
     set_tests_properties(e2e.${tname} PROPERTIES TIMEOUT 120 LABELS e2e)
 endforeach()
+
+# Golden outputs (issue 14): headless JSON, recordings and their replay, `save info` and
+# `mdp export` of ten flag sets, hashed against tests/data/golden/outputs.sha256.
+add_test(NAME golden.outputs
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/golden/outputs.sh $<TARGET_FILE:dodgeball>)
+# Labelled slow too: the byte comparison needs no sanitizer, so only the Release run pays its ~20 s.
+set_tests_properties(golden.outputs PROPERTIES TIMEOUT 600 LABELS "golden;slow")
 
 # Bounded inputs (issue 13): the bad-input corpus and the reduced save torture, against the real
 # binary, each case under 15 s; the corpus checks peak RSS <= 1 GiB except under the sanitizers
