@@ -28,6 +28,8 @@ find_package(ZLIB REQUIRED)
 set(CURSES_NEED_WIDE TRUE)
 set(CURSES_NEED_NCURSES TRUE)
 find_package(Curses REQUIRED)
+# LBFGSpp (Debian liblbfgspp-dev, header-only on Eigen): the bounded L-BFGS of the IRL fit.
+find_path(LBFGSPP_INCLUDE_DIR LBFGSB.h REQUIRED)
 
 add_library(dodge_warnings INTERFACE)
 target_compile_options(dodge_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -60,6 +62,7 @@ endfunction()
 dodge_module(core)
 dodge_module(control dodge_core)
 dodge_module(learning Eigen3::Eigen)
+target_include_directories(dodge_learning SYSTEM PRIVATE ${LBFGSPP_INCLUDE_DIR})
 dodge_module(agent dodge_core dodge_control dodge_learning)
 dodge_module(persist dodge_core dodge_learning dodge_agent ZLIB::ZLIB)
 dodge_module(ui dodge_core dodge_agent ${CURSES_LIBRARIES})

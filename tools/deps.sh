@@ -4,7 +4,7 @@
 set -euo pipefail
 
 DODGE_PACKAGES=(cmake make g++ clang clang-format libclang-rt-14-dev
-    libeigen3-dev libfmt-dev doctest-dev libcli11-dev libbenchmark-dev
+    libeigen3-dev libfmt-dev doctest-dev libcli11-dev libbenchmark-dev liblbfgspp-dev
     libncurses-dev nlohmann-json3-dev zlib1g-dev tmux ncurses-term)
 
 missing=()
