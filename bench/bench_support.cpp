@@ -120,6 +120,7 @@ int main(int argc, char** argv) {
     dodge::bench::registerTickBenchmarks();
     dodge::bench::registerLatencyBenchmarks();
     dodge::bench::registerRenderBenchmarks();
+    dodge::bench::registerIrlBenchmarks();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
         return 1;

@@ -86,5 +86,6 @@ void registerRecordBenchmarks();
 void registerTickBenchmarks();
 void registerLatencyBenchmarks();
 void registerRenderBenchmarks();
+void registerIrlBenchmarks();
 
 } // namespace dodge::bench

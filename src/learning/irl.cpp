@@ -182,7 +182,7 @@ IrlEvaluation evaluateIrl(const LaplaceModel& model,
                           const StateActionMatrix& counts,
                           const IrlPrior& prior,
                           const Eigen::VectorXd& w,
-                          const Eigen::VectorXd& warm,
+                          const IrlWarmStart& warm,
                           SoftSettings settings) {
     const View v(model, spec);
     const std::size_t S = v.S;
@@ -195,7 +195,7 @@ IrlEvaluation evaluateIrl(const LaplaceModel& model,
     assert(prior.mean.size() == K && prior.sigma.size() == K);
 
     IrlEvaluation ev;
-    ev.solution = solveSoft(model, linearRewards(phi, A, w), spec, warm, settings);
+    ev.solution = solveSoft(model, linearRewards(phi, A, w), spec, warm.values, settings);
     const SoftSolution& sol = ev.solution;
     const double* q = sol.q.data();
     const double* pi = sol.policy.data();
@@ -237,6 +237,9 @@ IrlEvaluation evaluateIrl(const LaplaceModel& model,
     const double* tw = model.weights().data();
     const double* base = model.base().data();
     std::vector<double> x = c;
+    if (warm.adjoint.size() == static_cast<Eigen::Index>(rows)) {
+        std::copy(warm.adjoint.data(), warm.adjoint.data() + rows, x.data());
+    }
     std::vector<double> rho(S);
     const double tol = settings.epsilon * std::max(cNorm, 1e-300);
     if (cNorm > 0) {
@@ -273,10 +276,11 @@ IrlEvaluation evaluateIrl(const LaplaceModel& model,
             }
         }
     } else {
+        std::fill(x.begin(), x.end(), 0.0); // no data: x = 0 whatever the warm start
         ev.adjointConverged = true;
     }
-    const Eigen::Map<const Eigen::VectorXd> xv(x.data(), static_cast<Eigen::Index>(rows));
-    ev.gradient = phi.transpose() * xv;
+    ev.adjoint = Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(rows));
+    ev.gradient = phi.transpose() * ev.adjoint;
 
     for (Eigen::Index k = 0; k < K; ++k) {
         const double sigma = prior.sigma[k];
@@ -301,7 +305,7 @@ struct Objective {
     const IrlPrior& prior;
     SoftSettings soft;
     double scale;
-    Eigen::VectorXd warm;
+    IrlWarmStart warm;
     int evaluations = 0;
     double bestF = kInf;
     Eigen::VectorXd bestW;
@@ -312,8 +316,9 @@ struct Objective {
         ++evaluations;
         const double f = -ev.objective() / scale;
         grad = -ev.gradient / scale;
-        if (ev.solution.converged) {
-            warm = ev.solution.values;
+        if (ev.solution.converged && ev.adjointConverged) {
+            warm.values = ev.solution.values;
+            warm.adjoint = ev.adjoint;
         }
         if (f < bestF) {
             bestF = f;
@@ -333,7 +338,7 @@ IrlResult fitIrl(const LaplaceModel& model,
                  const IrlPrior& prior,
                  IrlSettings settings,
                  const Eigen::VectorXd& start,
-                 const Eigen::VectorXd& warm) {
+                 const IrlWarmStart& warm) {
     const Eigen::Index K = prior.mean.size();
     const Eigen::VectorXd lower =
         prior.lower.size() ? prior.lower : Eigen::VectorXd::Constant(K, -kInf);
@@ -403,6 +408,8 @@ IrlResult fitIrl(const LaplaceModel& model,
     result.objective = f.best.objective();
     result.logLikelihood = f.best.logLikelihood;
     result.evaluations = f.evaluations;
+    result.warm.values = f.best.solution.values;
+    result.warm.adjoint = f.best.adjoint;
     result.solution = std::move(f.best.solution);
     return result;
 }

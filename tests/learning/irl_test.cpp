@@ -110,8 +110,7 @@ Eigen::VectorXd denseSoftBackup(const std::vector<Eigen::MatrixXd>& T,
 }
 
 double objectiveAt(const Small& m, const Eigen::VectorXd& w, SoftSettings st) {
-    return evaluateIrl(m.model, m.phi, m.spec, m.counts, m.prior, w, Eigen::VectorXd(), st)
-        .objective();
+    return evaluateIrl(m.model, m.phi, m.spec, m.counts, m.prior, w, {}, st).objective();
 }
 
 /** The rest of the recovery setup: a sparse true kernel, features, weights and samples. */
@@ -245,7 +244,7 @@ TEST_CASE("evaluateIrl's gradient matches central finite differences; a wrong on
         CAPTURE(seed);
         Small m(seed);
         const IrlEvaluation ev =
-            evaluateIrl(m.model, m.phi, m.spec, m.counts, m.prior, m.w, Eigen::VectorXd(), tight);
+            evaluateIrl(m.model, m.phi, m.spec, m.counts, m.prior, m.w, {}, tight);
         REQUIRE(ev.solution.converged);
         REQUIRE(ev.adjointConverged);
         // The same pieces with the successor features' future term dropped (x = c): what a

@@ -82,6 +82,14 @@ struct IrlPrior {
 /** A prior with one sigma for every weight and no bounds. */
 IrlPrior gaussianPrior(const Eigen::VectorXd& mean, double sigma);
 
+/** Where the iterations of one evaluation start: the values V (S) of the soft solve and the
+ *  adjoint x (S * A) behind the gradient. Empty: V = 0, x = its source c. From a nearby w
+ *  (the previous evaluation, the previous fit) both take far fewer sweeps. */
+struct IrlWarmStart {
+    Eigen::VectorXd values;
+    Eigen::VectorXd adjoint;
+};
+
 /** The log-posterior at one w, its exact gradient, and the soft solution it was computed on. */
 struct IrlEvaluation {
     /** sum over decide states s and allowed a of n(s, a) log pi_w(a|s). */
@@ -92,7 +100,9 @@ struct IrlEvaluation {
     /** d(logLikelihood + logPrior) / dw, K. */
     Eigen::VectorXd gradient;
     SoftSolution solution;
-    /** Sweeps of the adjoint (discounted occupancy) iteration behind the gradient. */
+    /** The adjoint (discounted occupancy) x, S * A, with dL/dw = Phi^T x + the prior's part. */
+    Eigen::VectorXd adjoint;
+    /** Sweeps of the adjoint iteration. */
     std::size_t adjointSweeps = 0;
     bool adjointConverged = false;
 };
@@ -115,11 +125,15 @@ IrlEvaluation evaluateIrl(const LaplaceModel& model,
                           const StateActionMatrix& counts,
                           const IrlPrior& prior,
                           const Eigen::VectorXd& w,
-                          const Eigen::VectorXd& warm = Eigen::VectorXd(),
+                          const IrlWarmStart& warm = {},
                           SoftSettings settings = {});
 
 struct IrlSettings {
-    SoftSettings soft;
+    /** The soft solves' and the adjoint's stopping rule. The line search compares objectives
+     *  that differ by ~gradientTolerance^2 per observation near the optimum, and warm starts
+     *  make the solver's error path-dependent noise: 1e-7 already breaks line searches
+     *  (docs/IRL.md), 1e-9 does not. */
+    SoftSettings soft{1e-9, 100000};
     /** L-BFGS-B iterations; 0 = until converged. */
     int maxIterations = 100;
     /** Stop when the projected gradient of the objective per observation is below this. */
@@ -140,16 +154,18 @@ struct IrlResult {
     /** projectedGradient <= gradientTolerance (false: stopped by maxIterations, by the
      *  relative-decrease test or by line searches that failed; the best point seen is kept). */
     bool converged = false;
-    SoftSolution solution; ///< the soft solution at weights (its values warm the next fit)
+    SoftSolution solution; ///< the soft solution at weights
+    /** The best evaluation's values and adjoint: pass them to the next fit. */
+    IrlWarmStart warm;
     /** Empty, or why the optimiser gave up (LBFGSpp's line-search message). */
     std::string stopReason;
 };
 
 /**
  * Maximise the log-posterior over the box by L-BFGS-B (the Debian-packaged LBFGSpp), from
- * `start` (empty: the prior mean; clamped into the box), soft solves warm-started from `warm`
- * (empty: 0) and then from each other. With no counts the prior mean is the optimum and is
- * returned unchanged. No I/O.
+ * `start` (empty: the prior mean; clamped into the box), the first evaluation warm-started
+ * from `warm` and each later one from the one before. With no counts the prior mean is the optimum
+ * and is returned unchanged. No I/O.
  */
 IrlResult fitIrl(const LaplaceModel& model,
                  const FeatureMatrix& phi,
@@ -158,7 +174,7 @@ IrlResult fitIrl(const LaplaceModel& model,
                  const IrlPrior& prior,
                  IrlSettings settings = {},
                  const Eigen::VectorXd& start = Eigen::VectorXd(),
-                 const Eigen::VectorXd& warm = Eigen::VectorXd());
+                 const IrlWarmStart& warm = {});
 
 /**
  * The expected discounted reward V^pi of a fixed stochastic policy (S x A) under R:
