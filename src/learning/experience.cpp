@@ -1,6 +1,7 @@
 /** @file Experience: sparse transition counts with O(1) decay. */
 #include "dodge/learning/experience.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace dodge::learning {
@@ -42,6 +43,16 @@ void Experience::addRewardSum(std::size_t s, std::size_t a, double r) {
     pairs_[s * A_ + a].rewardSum += r * invScale_;
 }
 
+void Experience::setFeatureCount(std::size_t K) {
+    K_ = K;
+    features_.assign(S_ * A_ * K, 0.0);
+}
+
+void Experience::addFeatureSum(std::size_t s, std::size_t a, std::size_t k, double v) {
+    assert(s < S_ && a < A_ && k < K_);
+    features_[(s * A_ + a) * K_ + k] += v * invScale_;
+}
+
 void Experience::decay(double factor) {
     assert(std::isfinite(factor) && factor > 0.0);
     scale_ *= factor;
@@ -62,6 +73,9 @@ void Experience::renormalise() {
         p.visits *= scale_;
         p.rewardSum *= scale_;
     }
+    for (double& f : features_) {
+        f *= scale_;
+    }
     scale_ = 1.0;
     invScale_ = 1.0;
 }
@@ -73,6 +87,7 @@ void Experience::clear() {
     for (Pair& p : pairs_) {
         p = Pair{};
     }
+    std::fill(features_.begin(), features_.end(), 0.0);
     scale_ = 1.0;
     invScale_ = 1.0;
     records_ = 0;

@@ -1,6 +1,9 @@
 /** @file Soft value iteration, the IRL log-posterior with its adjoint gradient, and the fit. */
 #include "dodge/learning/irl.hpp"
 
+#include "dodge/learning/experience.hpp"
+#include "dodge/learning/option_stats.hpp"
+
 #include <LBFGSB.h>
 #include <algorithm>
 #include <cassert>
@@ -109,6 +112,38 @@ double stateValue(const View& v, std::size_t s, const double* q, double* pi) {
 }
 
 } // namespace
+
+FeatureMatrix meanFeatures(const Experience& experience) {
+    const std::size_t S = experience.stateCount();
+    const std::size_t A = experience.actionCount();
+    const std::size_t K = experience.featureCount();
+    FeatureMatrix phi =
+        FeatureMatrix::Zero(static_cast<Eigen::Index>(S * A), static_cast<Eigen::Index>(K));
+    for (std::size_t s = 0; s < S; ++s) {
+        for (std::size_t a = 0; a < A; ++a) {
+            const double n = experience.visits(s, a);
+            if (!(n > 0)) {
+                continue;
+            }
+            for (std::size_t k = 0; k < K; ++k) {
+                phi(static_cast<Eigen::Index>(s * A + a), static_cast<Eigen::Index>(k)) =
+                    experience.featureSum(s, a, k) / n;
+            }
+        }
+    }
+    return phi;
+}
+
+FeatureMatrix optionFeatures(const OptionStats& options, double gamma) {
+    const std::size_t S = options.stateCount();
+    const std::size_t A = options.optionCount();
+    const std::size_t K = options.featureCount();
+    FeatureMatrix phi(static_cast<Eigen::Index>(S * A), static_cast<Eigen::Index>(K));
+    for (std::size_t r = 0; r < S * A; ++r) {
+        options.discountedFeatures(r / A, r % A, gamma, {phi.data() + r * K, K});
+    }
+    return phi;
+}
 
 Rewards linearRewards(const FeatureMatrix& phi, std::size_t A, const Eigen::VectorXd& w) {
     assert(A > 0 && phi.rows() % static_cast<Eigen::Index>(A) == 0 && phi.cols() == w.size());

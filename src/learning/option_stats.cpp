@@ -34,6 +34,47 @@ void OptionStats::addRewardAt(std::size_t s, std::size_t o, std::size_t t, doubl
     rew_[cell(s, o, t)] += r * invScale_;
 }
 
+void OptionStats::setFeatureCount(std::size_t K) {
+    K_ = K;
+    feat_.assign(S_ * A_ * H_ * K, 0.0);
+}
+
+void OptionStats::addFeatures(std::size_t s, std::size_t o, std::span<const double> phi, double w) {
+    assert(K_ > 0 && phi.size() % K_ == 0 && phi.size() / K_ >= 1 && phi.size() / K_ <= H_);
+    assert(w >= 0.0);
+    const double sw = w * invScale_;
+    double* out = feat_.data() + cell(s, o, 0) * K_;
+    for (std::size_t i = 0; i < phi.size(); ++i) {
+        out[i] += sw * phi[i];
+    }
+}
+
+void OptionStats::addFeatureAt(
+    std::size_t s, std::size_t o, std::size_t t, std::size_t k, double v) {
+    assert(k < K_);
+    feat_[cell(s, o, t) * K_ + k] += v * invScale_;
+}
+
+void OptionStats::discountedFeatures(std::size_t s,
+                                     std::size_t o,
+                                     double gamma,
+                                     std::span<double> out) const {
+    assert(out.size() == K_);
+    std::fill(out.begin(), out.end(), 0.0);
+    double n = 0;
+    double gt = 1.0;
+    for (std::size_t i = 0; i < H_; ++i, gt *= gamma) {
+        n += dur_[cell(s, o, i)];
+        const double* f = feat_.data() + cell(s, o, i) * K_;
+        for (std::size_t k = 0; k < K_; ++k) {
+            out[k] += f[k] * gt;
+        }
+    }
+    for (double& v : out) {
+        v = n > 0 ? v / n : 0.0;
+    }
+}
+
 double OptionStats::count(std::size_t s, std::size_t o) const {
     double n = 0;
     for (std::size_t i = 0; i < H_; ++i) {
@@ -96,6 +137,9 @@ void OptionStats::renormalise() {
     for (double& r : rew_) {
         r *= scale_;
     }
+    for (double& f : feat_) {
+        f *= scale_;
+    }
     scale_ = 1.0;
     invScale_ = 1.0;
 }
@@ -103,6 +147,7 @@ void OptionStats::renormalise() {
 void OptionStats::clear() {
     std::fill(dur_.begin(), dur_.end(), 0.0);
     std::fill(rew_.begin(), rew_.end(), 0.0);
+    std::fill(feat_.begin(), feat_.end(), 0.0);
     scale_ = 1.0;
     invScale_ = 1.0;
 }

@@ -2,8 +2,11 @@
  *  against central finite differences, the prior and the bound, and recovery of known weights
  *  on random 50-state MDPs from 10 000 sampled transitions. */
 #include "dense_mdp.hpp"
+#include "dodge/learning/experience.hpp"
 #include "dodge/learning/irl.hpp"
+#include "dodge/learning/option_stats.hpp"
 
+#include <array>
 #include <cmath>
 #include <doctest/doctest.h>
 #include <limits>
@@ -377,4 +380,60 @@ TEST_CASE("IRL recovers known weights' policy on 50-state MDPs from 10 000 trans
         // Stricter: 95% of the true policy's gain over acting uniformly at random.
         CHECK(vGot - vUniform >= 0.95 * (vTrue - vUniform));
     }
+}
+
+TEST_CASE("feature sums stored at record time give back the reward sums and decay with them") {
+    // Features (reward, 1, a made-up second feature): w = (1, 0, 0) is the stored reward.
+    Experience exp(6, 3);
+    CHECK(exp.featureCount() == 0);
+    exp.setFeatureCount(3);
+    OptionStats opts(6, 3, 4);
+    opts.setFeatureCount(3);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int i = 0; i < 400; ++i) {
+        const auto s = static_cast<std::size_t>(i / 3 % 6);
+        const auto a = static_cast<std::size_t>(i % 3);
+        const double r = u(rng);
+        const double w = 0.5 + (u(rng) + 1.0);
+        const std::array<double, 3> phi{r, 1.0, r * r};
+        exp.record(s, a, (s + 1) % 6, r, w);
+        exp.recordFeatures(s, a, phi, w);
+        const std::size_t ticks = 1 + static_cast<std::size_t>(i % 4);
+        std::vector<double> rewards(ticks);
+        std::vector<double> feats;
+        for (std::size_t t = 0; t < ticks; ++t) {
+            rewards[t] = u(rng);
+            feats.insert(feats.end(), {rewards[t], 1.0, 0.0});
+        }
+        opts.add(s, a, rewards, w);
+        opts.addFeatures(s, a, feats, w);
+        if (i % 50 == 49) {
+            exp.decay(1e-30); // the fifth call renormalises (scale below 1e-150)
+            opts.decay(1e-30);
+        }
+    }
+    const Rewards stored = meanRewards(exp);
+    const Eigen::Vector3d pick(1.0, 0.0, 0.0);
+    const Rewards fromFeatures = linearRewards(meanFeatures(exp), 3, pick);
+    CHECK((stored - fromFeatures).cwiseAbs().maxCoeff() < 1e-12);
+    const FeatureMatrix opt = optionFeatures(opts, 0.9);
+    double worst = 0;
+    for (std::size_t s = 0; s < 6; ++s) {
+        for (std::size_t a = 0; a < 3; ++a) {
+            const auto r = static_cast<Index>(s * 3 + a);
+            worst = std::max(worst, std::abs(opt(r, 0) - opts.discountedReward(s, a, 0.9)));
+            // Feature 1 is 1 per tick: its discounted sum is E[(1 - gamma^k) / (1 - gamma)].
+            REQUIRE(opts.count(s, a) > 0);
+            const double ticks = (1.0 - opts.discount(s, a, 0.9, 0.0)) / (1.0 - 0.9);
+            worst = std::max(worst, std::abs(opt(r, 1) - ticks));
+            CHECK(exp.featureSum(s, a, 1) == doctest::Approx(exp.visits(s, a)).epsilon(1e-12));
+        }
+    }
+    CHECK(worst < 1e-12);
+    CHECK(exp.featureSum(0, 0, 1) > 0);
+    exp.clear();
+    opts.clear();
+    CHECK(exp.featureSum(0, 0, 1) == 0.0);
+    CHECK(opts.featureAt(0, 0, 0, 1) == 0.0);
 }

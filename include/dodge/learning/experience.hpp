@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
+#include <span>
 #include <vector>
 
 namespace dodge::learning {
@@ -122,6 +123,33 @@ public:
     void addRewardSum(std::size_t s, std::size_t a, double r);
     void setRecordCount(std::uint64_t n) { records_ = n; }
 
+    /**
+     * @name Reward features (docs/IRL.md): K sums per (s, a) of weight * phi, kept beside the
+     * reward sums and decayed with them. Off (K = 0) unless set, so saves and every existing
+     * reader are unchanged; nothing here is saved yet.
+     */
+    ///@{
+    /** Keep K feature sums per (s, a), all zero (K = 0: none). */
+    void setFeatureCount(std::size_t K);
+    std::size_t featureCount() const { return K_; }
+    /** Add weight * phi (K entries) to the sums of (s, a): call beside record(), same weight. */
+    void
+    recordFeatures(std::size_t s, std::size_t a, std::span<const double> phi, double weight = 1.0) {
+        assert(s < S_ && a < A_ && phi.size() == K_ && weight >= 0.0);
+        const double w = weight * invScale_;
+        double* out = features_.data() + (s * A_ + a) * K_;
+        for (std::size_t k = 0; k < K_; ++k) {
+            out[k] += w * phi[k];
+        }
+    }
+    /** For loaders: add v to feature sum k of (s, a). */
+    void addFeatureSum(std::size_t s, std::size_t a, std::size_t k, double v);
+    double featureSum(std::size_t s, std::size_t a, std::size_t k) const {
+        assert(s < S_ && a < A_ && k < K_);
+        return features_[(s * A_ + a) * K_ + k] * scale_;
+    }
+    ///@}
+
     /** Multiply every count and reward sum by factor (finite, > 0) in O(1) amortised. */
     void decay(double factor);
     /** Forget everything; keeps S, A and the allocated capacity. */
@@ -179,6 +207,8 @@ private:
     std::size_t A_;
     std::vector<std::vector<Entry>> rows_; // row s*A + a
     std::vector<Pair> pairs_;              // row s*A + a
+    std::size_t K_ = 0;
+    std::vector<double> features_; // (s*A + a) * K + k, scaled
     double scale_ = 1.0;
     double invScale_ = 1.0;
     std::uint64_t records_ = 0;

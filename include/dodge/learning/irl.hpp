@@ -20,6 +20,15 @@ namespace dodge::learning {
  */
 using FeatureMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+class Experience;
+class OptionStats;
+
+/** Phi(s, a) = featureSum(s, a, .) / visits(s, a), 0 where never visited: a one-tick level's
+ *  features from the sums stored at record time (experience.featureCount() columns). */
+FeatureMatrix meanFeatures(const Experience& experience);
+/** Phi(s, o) = E[sum_{t<k} gamma^t phi_t]: an option level's features (discountedFeatures). */
+FeatureMatrix optionFeatures(const OptionStats& options, double gamma);
+
 /** R(s, a) = phi(s, a) . w as an S x A matrix (S = phi.rows() / A). */
 Rewards linearRewards(const FeatureMatrix& phi, std::size_t A, const Eigen::VectorXd& w);
 

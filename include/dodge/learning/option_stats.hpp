@@ -50,6 +50,29 @@ public:
     /** E[gamma^k] over every execution of option o in any state; `fallback` when none. */
     double meanDiscount(std::size_t o, double gamma, double fallback) const;
 
+    /**
+     * @name Reward features per tick (docs/IRL.md): featureAt(s, o, t, k) = the sum over
+     * executions of feature k at their tick t, beside rewardAt() and decayed with it. Off
+     * (K = 0) unless set; nothing here is saved yet.
+     */
+    ///@{
+    /** Keep K features per (s, o, t), all zero (K = 0: none). */
+    void setFeatureCount(std::size_t K);
+    std::size_t featureCount() const { return K_; }
+    /** One execution's features, tick-major (phi.size() = ticks * K, ticks 1..H): call beside
+     *  add() with the same weight. */
+    void addFeatures(std::size_t s, std::size_t o, std::span<const double> phi, double w = 1.0);
+    /** For loaders: add v to featureAt(s, o, t, k). */
+    void addFeatureAt(std::size_t s, std::size_t o, std::size_t t, std::size_t k, double v);
+    double featureAt(std::size_t s, std::size_t o, std::size_t t, std::size_t k) const {
+        assert(k < K_);
+        return feat_[cell(s, o, t) * K_ + k] * scale_;
+    }
+    /** E[sum_{t<k} gamma^t phi_t] over the executions of (s, o) into out (K); 0 when none. */
+    void
+    discountedFeatures(std::size_t s, std::size_t o, double gamma, std::span<double> out) const;
+    ///@}
+
     void decay(double factor);
     void clear();
     /** True when (s, o) has any stored value (for sparse writers). */
@@ -67,6 +90,8 @@ private:
     std::size_t H_ = 0;
     std::vector<double> dur_; ///< (s, o, k-1), scaled
     std::vector<double> rew_; ///< (s, o, t), scaled
+    std::size_t K_ = 0;
+    std::vector<double> feat_; ///< (s, o, t) * K + k, scaled
     double scale_ = 1.0;
     double invScale_ = 1.0;
 };
