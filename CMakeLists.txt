@@ -58,7 +58,7 @@ function(dodge_module name)
 endfunction()
 
 dodge_module(core)
-dodge_module(control dodge_core)
+dodge_module(control dodge_core fmt::fmt nlohmann_json::nlohmann_json)
 dodge_module(learning Eigen3::Eigen)
 dodge_module(agent dodge_core dodge_control dodge_learning)
 dodge_module(persist dodge_core dodge_learning dodge_agent ZLIB::ZLIB)
@@ -72,6 +72,10 @@ target_link_libraries(dodgeball PRIVATE dodge_app dodge_warnings)
 # The game finds saves/ next to its sources when run from the build tree.
 target_compile_definitions(dodge_app PRIVATE DODGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The example bots of the external player protocol (docs/PROTOCOL.md, examples/).
+add_executable(example_bot examples/bot.cpp)
+target_link_libraries(example_bot PRIVATE nlohmann_json::nlohmann_json dodge_warnings)
+
 enable_testing()
 include(doctest)
 file(GLOB_RECURSE test_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*_test.cpp)
@@ -79,8 +83,10 @@ add_executable(dodge_tests tests/main.cpp ${test_srcs})
 target_include_directories(dodge_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(dodge_tests PRIVATE dodge_app doctest::doctest dodge_warnings)
 target_compile_definitions(dodge_tests PRIVATE DODGE_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
-                                               DODGE_BINARY="$<TARGET_FILE:dodgeball>")
-add_dependencies(dodge_tests dodgeball)
+                                               DODGE_BINARY="$<TARGET_FILE:dodgeball>"
+                                               DODGE_EXAMPLE_BOT="$<TARGET_FILE:example_bot>"
+                                               DODGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(dodge_tests dodgeball example_bot)
 doctest_discover_tests(dodge_tests)
 
 # End-to-end tests of the real binary in a real terminal (tmux); see tests/e2e/.
@@ -126,5 +132,9 @@ if(DODGE_BENCH)
         add_executable(dodge_bench ${bench_srcs})
         target_include_directories(dodge_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
         target_link_libraries(dodge_bench PRIVATE dodge_app benchmark::benchmark dodge_warnings)
+        target_compile_definitions(dodge_bench PRIVATE
+                                   DODGE_EXAMPLE_BOT="$<TARGET_FILE:example_bot>"
+                                   DODGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+        add_dependencies(dodge_bench example_bot)
     endif()
 endif()

@@ -5,7 +5,7 @@ set -euo pipefail
 
 DODGE_PACKAGES=(cmake make g++ clang clang-format libclang-rt-14-dev
     libeigen3-dev libfmt-dev doctest-dev libcli11-dev libbenchmark-dev
-    libncurses-dev nlohmann-json3-dev zlib1g-dev tmux ncurses-term)
+    libncurses-dev nlohmann-json3-dev zlib1g-dev tmux ncurses-term python3)
 
 missing=()
 for p in "${DODGE_PACKAGES[@]}"; do

@@ -10,12 +10,16 @@
 #include "dodge/app/recorder.hpp"
 #include "dodge/app/save_session.hpp"
 #include "dodge/app/session.hpp"
+#include "dodge/app/trace.hpp"
 #include "dodge/control/demonstrators.hpp"
+#include "dodge/control/external_controller.hpp"
+#include "dodge/core/rng.hpp"
 #include "dodge/persist/atomic_file.hpp"
 #include "dodge/persist/save_store.hpp"
 #include "dodge/ui/terminal.hpp"
 #include "dodge/version.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -41,14 +45,38 @@ struct SaveFlags {
     double autosave = 60;
 };
 
+/** Watch mode's bots: --player and --npc as controllers (a cmd: bot answers within one tick
+ *  unless --bot-timeout says otherwise). */
+struct Bots {
+    std::unique_ptr<control::Controller> player;
+    std::unique_ptr<control::Controller> npc;
+};
+
 int play(GameOptions& o,
          const std::string& color,
          bool ascii,
          bool noIntro,
          const std::string& record,
-         const SaveFlags& saveFlags) {
+         const SaveFlags& saveFlags,
+         const HeadlessOptions& botFlags,
+         bool timeoutGiven) {
     if (const auto e = finalize(o)) {
         std::cerr << "dodgeball: " << *e << "\n";
+        return 2;
+    }
+    Bots bots;
+    try {
+        const double timeout = timeoutGiven ? botFlags.botTimeout : 1.0 / o.tps;
+        if (!botFlags.player.empty()) {
+            bots.player = control::makePlayer(
+                botFlags.player, core::deriveSeed(o.game.seed, 0xbe), timeout, botFlags.botLog);
+        }
+        if (!botFlags.npc.empty()) {
+            bots.npc = control::makePlayer(
+                botFlags.npc, core::deriveSeed(o.game.seed, 0xbf), timeout, botFlags.botLog);
+        }
+    } catch (const control::BotError& e) {
+        std::cerr << "dodgeball: " << e.what() << "\n";
         return 2;
     }
     // Refuse early, before the save is touched: a game needs a terminal.
@@ -74,6 +102,8 @@ int play(GameOptions& o,
     saves.session->setAutosaveInterval(saveFlags.autosave);
     Session session(playSessionOptions(o), std::move(saves.npc));
     session.setSaves(saves.session.get());
+    session.setPlayer(std::move(bots.player));
+    session.setNpcDriver(std::move(bots.npc));
     // What opening the save said is shown in the game (the screen would hide stderr), and
     // repeated on stderr after it.
     std::string notice;
@@ -97,6 +127,16 @@ int play(GameOptions& o,
         }
         session.setRecorder(recorder.get());
     }
+    std::unique_ptr<Tracer> tracer;
+    if (!botFlags.trace.empty()) {
+        std::string error;
+        tracer = Tracer::open(botFlags.trace, error);
+        if (!tracer) {
+            std::cerr << "dodgeball: " << error << "\n";
+            return 2;
+        }
+        session.setTracer(tracer.get());
+    }
     PlayOptions po;
     po.tps = o.tps;
     po.ascii = ascii;
@@ -111,6 +151,9 @@ int play(GameOptions& o,
     }
     for (const auto& note : saves.notes) {
         std::cerr << "dodgeball: " << note << "\n";
+    }
+    if (!session.botError().empty()) {
+        std::cerr << "dodgeball: " << session.botError() << "\n";
     }
     if (auto error = saves.session->saveNow(*session.npc(), session.world().tick)) {
         std::cerr << "dodgeball: " << *error << "\n";
@@ -156,11 +199,43 @@ int runCliUnguarded(int argc, char** argv) {
         app.add_option("--ticks", ticks, "Headless: run this many ticks (default: one match)")
             ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
     const auto demos = control::demonstratorNames();
-    app.add_option("--player",
-                   h.player,
-                   "Headless: a bot plays the player: " + fmt::format("{}", fmt::join(demos, ", ")))
-        ->check(CLI::IsMember(std::vector<std::string>(demos.begin(), demos.end())));
+    const CLI::Validator playerSpec(
+        [demos](std::string& text) -> std::string {
+            if (control::isBotSpec(text) ||
+                std::find(demos.begin(), demos.end(), text) != demos.end()) {
+                return {};
+            }
+            return fmt::format("'{}' is neither a demonstrator ({}) nor cmd:COMMAND",
+                               text,
+                               fmt::join(demos, ", "));
+        },
+        "PLAYER");
+    app.add_option(
+           "--player",
+           h.player,
+           "A bot plays the player (in play: watch mode): " +
+               fmt::format("{}", fmt::join(demos, ", ")) +
+               ", or cmd:COMMAND / cmd:NAME=COMMAND, an external program (docs/PROTOCOL.md)")
+        ->check(playerSpec);
+    app.add_option("--npc",
+                   h.npc,
+                   "A demonstrator or cmd:COMMAND drives the NPC instead of the learner (which "
+                   "still watches)")
+        ->check(playerSpec);
+    CLI::Option* botTimeoutOpt =
+        app.add_option("--bot-timeout",
+                       h.botTimeout,
+                       "Seconds a cmd: bot may take to answer one tick (play: one tick at --tps)")
+            ->check(kFinite)
+            ->check(CLI::Range(0.001, 3600.0))
+            ->capture_default_str();
+    app.add_option("--bot-log", h.botLog, "File the cmd: bots' stderr is appended to")
+        ->capture_default_str();
     app.add_option("--record", h.record, "Write this session's commands as a replayable script");
+    app.add_option("--trace",
+                   h.trace,
+                   "Write one JSON line per tick: positions, score, the learner's counts, a hash "
+                   "of the current policy");
     app.add_option("--color", color, "Colours: auto (honours NO_COLOR), always, never")
         ->check(CLI::IsMember({"auto", "always", "never"}))
         ->capture_default_str();
@@ -203,11 +278,12 @@ int runCliUnguarded(int argc, char** argv) {
             h.autosave = saveFlags.autosave;
             return runHeadless(options, h, std::cout, std::cerr);
         }
-        if (!h.script.empty() || ticksOpt->count() > 0 || !h.player.empty()) {
-            std::cerr << "dodgeball: --script, --ticks and --player need --headless\n";
+        if (!h.script.empty() || ticksOpt->count() > 0) {
+            std::cerr << "dodgeball: --script and --ticks need --headless\n";
             return 2;
         }
-        return play(options, color, ascii, noIntro, h.record, saveFlags);
+        return play(
+            options, color, ascii, noIntro, h.record, saveFlags, h, botTimeoutOpt->count() > 0);
     }
     return ctx.exitCode;
 }

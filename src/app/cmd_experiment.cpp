@@ -4,6 +4,7 @@
 #include "dodge/app/experiment.hpp"
 #include "dodge/app/options.hpp"
 #include "dodge/control/demonstrators.hpp"
+#include "dodge/control/external_controller.hpp"
 #include "dodge/core/budget.hpp"
 #include "dodge/core/limits.hpp"
 
@@ -29,6 +30,8 @@ struct ExperimentFlags {
     std::string out = "experiment-results";
     bool quiet = false;
     double fsmMistakes = 0.2;
+    double botTimeout = 1.0;
+    std::string botLog = "dodgeball-bot.log";
 };
 
 void addExperimentLearnerFlags(CLI::App& app, ExperimentFlags& f) {
@@ -95,19 +98,36 @@ int run(ExperimentFlags& f, std::ostream& out, std::ostream& err) {
         demos.assign(known.begin(), known.end());
     }
     for (const std::string& d : demos) {
-        if (std::find(known.begin(), known.end(), d) == known.end()) {
+        std::string name = d;
+        if (control::isBotSpec(d)) {
+            const auto bot = control::parseBotSpec(d);
+            if (!bot) {
+                err << "dodgeball: --demonstrator: '" << d << "': no command after cmd:\n";
+                return 2;
+            }
+            name = bot->name;
+        } else if (std::find(known.begin(), known.end(), d) == known.end()) {
             err << "dodgeball: --demonstrator: unknown demonstrator '" << d << "'\n";
             return 2;
         }
-        if (std::find(o.demonstrators.begin(), o.demonstrators.end(), d) == o.demonstrators.end()) {
-            o.demonstrators.push_back(d);
+        if (std::find(o.demonstrators.begin(), o.demonstrators.end(), name) ==
+            o.demonstrators.end()) {
+            o.demonstrators.push_back(name);
+            o.demonstratorSpecs.push_back(d);
         }
     }
+    o.botTimeout = f.botTimeout;
+    o.botLog = f.botLog;
     if (o.states.empty() || o.conditions.empty() || o.demonstrators.empty()) {
         err << "dodgeball: nothing to run (an empty list)\n";
         return 2;
     }
-    return runExperimentCommand(o, f.out, f.quiet, out, err);
+    try {
+        return runExperimentCommand(o, f.out, f.quiet, out, err);
+    } catch (const control::BotError& e) {
+        err << "dodgeball: --demonstrator: " << e.what() << "\n";
+        return 2;
+    }
 }
 
 } // namespace
@@ -127,8 +147,17 @@ void addExperimentCommand(CLI::App& root, CommandContext& ctx) {
     sub->add_option("--demonstrator",
                     f->demonstrators,
                     "Comma-separated: sidestepper, kiter, charger, random, lefty, sniper, "
-                    "brawler, wallrunner (default: all)")
+                    "brawler, wallrunner, or cmd:NAME=COMMAND, an external bot "
+                    "(docs/PROTOCOL.md) (default: all built-in)")
         ->delimiter(',');
+    sub->add_option("--bot-timeout",
+                    f->botTimeout,
+                    "Seconds a cmd: demonstrator may take to answer one message")
+        ->check(kFinite)
+        ->check(CLI::Range(0.001, 3600.0))
+        ->capture_default_str();
+    sub->add_option("--bot-log", f->botLog, "File the cmd: demonstrators' stderr is appended to")
+        ->capture_default_str();
     sub->add_option("--state", f->states, "Comma-separated state encoders: paper, ego")
         ->delimiter(',')
         ->capture_default_str();

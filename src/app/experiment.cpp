@@ -4,6 +4,7 @@
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/agent/simulation.hpp"
 #include "dodge/control/demonstrators.hpp"
+#include "dodge/control/external_controller.hpp"
 #include "dodge/control/fsm_controller.hpp"
 
 #include <algorithm>
@@ -12,8 +13,11 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <fmt/format.h>
 #include <memory>
+#include <mutex>
+#include <stdexcept>
 #include <thread>
 #include <tuple>
 
@@ -133,6 +137,17 @@ void runUnit(const ExperimentOptions& o,
              std::vector<RunResult>& results,
              std::vector<TimingRow>& timings) {
     const std::string& demo = o.demonstrators[u.demonstrator];
+    const std::string& spec =
+        u.demonstrator < o.demonstratorSpecs.size() && !o.demonstratorSpecs[u.demonstrator].empty()
+            ? o.demonstratorSpecs[u.demonstrator]
+            : demo;
+    const auto makeDemo = [&](std::uint64_t seed) {
+        auto c = control::makePlayer(spec, seed, o.botTimeout, o.botLog);
+        if (!c) {
+            throw std::invalid_argument("unknown demonstrator '" + spec + "'");
+        }
+        return c;
+    };
     agent::AgentConfig cfg = o.agent;
     cfg.state = o.states[u.state];
     core::GameConfig game = o.game;
@@ -143,7 +158,7 @@ void runUnit(const ExperimentOptions& o,
     //    observes both sides.
     auto t0 = Clock::now();
     core::World world = core::makeWorld(game);
-    auto trainer = control::makeDemonstrator(demo, core::deriveSeed(unit, kTrainPlayer));
+    auto trainer = makeDemo(core::deriveSeed(unit, kTrainPlayer));
     agent::LearningNpc learner(cfg, world.arena, core::deriveSeed(unit, kTrainNpc));
     learner.setMode(agent::Mode::Fsm);
     // The distance the demonstrator keeps from the FSM in training (issue 16's reference).
@@ -180,7 +195,7 @@ void runUnit(const ExperimentOptions& o,
         const Condition& cond = o.conditions[ci];
         t0 = Clock::now();
         core::World w = world;
-        auto player = control::makeDemonstrator(demo, core::deriveSeed(unit, kEvalPlayer));
+        auto player = makeDemo(core::deriveSeed(unit, kEvalPlayer));
         const std::uint64_t npcSeed = core::deriveSeed(unit, kEvalNpc);
         std::unique_ptr<control::Controller> npc;
         agent::LearningNpc* learned = nullptr;
@@ -319,9 +334,19 @@ ExperimentResults runExperiment(const ExperimentOptions& o) {
     std::vector<std::vector<RunResult>> results(units.size());
     std::vector<std::vector<TimingRow>> timings(units.size());
     std::atomic<std::size_t> next{0};
+    std::mutex failedMutex;
+    std::exception_ptr failed; // the first unit that threw (a bad bot): rethrown after the join
     const auto worker = [&] {
         for (std::size_t i = next++; i < units.size(); i = next++) {
-            runUnit(o, units[i], results[i], timings[i]);
+            try {
+                runUnit(o, units[i], results[i], timings[i]);
+            } catch (...) {
+                const std::lock_guard lock(failedMutex);
+                if (!failed) {
+                    failed = std::current_exception();
+                }
+                next = units.size(); // the other workers stop after their unit
+            }
         }
     };
     const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(units.size())));
@@ -332,6 +357,9 @@ ExperimentResults runExperiment(const ExperimentOptions& o) {
     worker();
     for (auto& t : threads) {
         t.join();
+    }
+    if (failed) {
+        std::rethrow_exception(failed);
     }
 
     ExperimentResults out;

@@ -5,7 +5,9 @@
 #include "dodge/app/budget.hpp"
 #include "dodge/app/recorder.hpp"
 #include "dodge/app/save_session.hpp"
+#include "dodge/app/trace.hpp"
 #include "dodge/control/demonstrators.hpp"
+#include "dodge/control/external_controller.hpp"
 #include "dodge/control/script_controller.hpp"
 #include "dodge/control/simple_controllers.hpp"
 #include "dodge/core/budget.hpp"
@@ -179,12 +181,29 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
 
     core::World world = core::makeWorld(o.game);
     std::unique_ptr<control::Controller> player;
-    if (!h.player.empty()) {
-        player = control::makeDemonstrator(h.player, core::deriveSeed(o.game.seed, 0xbe));
-        if (!player) {
-            err << "dodgeball: --player: unknown demonstrator '" << h.player << "'\n";
-            return 2;
+    std::unique_ptr<control::Controller> botNpc; // --npc: a bot or demonstrator drives the NPC
+    try {
+        if (!h.player.empty()) {
+            player = control::makePlayer(
+                h.player, core::deriveSeed(o.game.seed, 0xbe), h.botTimeout, h.botLog);
+            if (!player) {
+                err << "dodgeball: --player: unknown demonstrator '" << h.player << "'\n";
+                return 2;
+            }
         }
+        if (!h.npc.empty()) {
+            botNpc = control::makePlayer(
+                h.npc, core::deriveSeed(o.game.seed, 0xbf), h.botTimeout, h.botLog);
+            if (!botNpc) {
+                err << "dodgeball: --npc: unknown demonstrator '" << h.npc << "'\n";
+                return 2;
+            }
+        }
+    } catch (const control::BotError& e) {
+        err << "dodgeball: " << e.what() << "\n";
+        return 2;
+    }
+    if (player) {
     } else if (script) {
         player = std::make_unique<control::ScriptController>(script);
     } else {
@@ -214,14 +233,25 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
     if (script && script->hasNpc()) {
         scriptedNpc = std::make_unique<control::ScriptController>(script);
     }
-    control::Controller& npc = scriptedNpc ? static_cast<control::Controller&>(*scriptedNpc)
-                                           : static_cast<control::Controller&>(learner);
+    control::Controller& npc = botNpc        ? *botNpc
+                               : scriptedNpc ? static_cast<control::Controller&>(*scriptedNpc)
+                                             : static_cast<control::Controller&>(learner);
 
     std::unique_ptr<Recorder> recorder;
     if (!h.record.empty()) {
         std::string error;
         recorder = Recorder::open(h.record, o.game, o.tps, error);
         if (!recorder) {
+            err << "dodgeball: " << error << "\n";
+            return 2;
+        }
+    }
+
+    std::unique_ptr<Tracer> tracer;
+    if (!h.trace.empty()) {
+        std::string error;
+        tracer = Tracer::open(h.trace, error);
+        if (!tracer) {
             err << "dodgeball: " << error << "\n";
             return 2;
         }
@@ -234,40 +264,61 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
     const std::int64_t limit = ticks.value_or(std::int64_t{1} << 62);
     int stoppedBy = 0;
     const StopSignals signals; // after the script is read: a read of stdin stays interruptible
-    for (; t < limit; ++t) {
-        if ((stoppedBy = signals.received()) != 0) {
-            break;
-        }
-        if (world.matchOver) {
-            if (!ticks) {
-                break; // no --ticks: the run is one match
+    std::optional<std::string> botError; // a bad bot stops the run; the save is still written
+    try {
+        for (; t < limit; ++t) {
+            if ((stoppedBy = signals.received()) != 0) {
+                break;
             }
-            core::startNextMatch(world);
-            player->reset();
-            learner.reset();
+            if (world.matchOver) {
+                if (!ticks) {
+                    break; // no --ticks: the run is one match
+                }
+                core::startNextMatch(world);
+                player->reset();
+                learner.reset();
+                if (botNpc) {
+                    botNpc->reset();
+                }
+            }
+            const std::array<core::Command, 2> cmds{player->decide(world, core::kPlayer),
+                                                    npc.decide(world, core::kNpc)};
+            learner.beginTick(world);
+            const core::TickEvents ev = core::step(world, cmds);
+            learner.endTick(world, cmds, ev);
+            if (recorder) {
+                recorder->add(cmds[0], cmds[1]);
+            }
+            for (std::size_t i = 0; i < 2; ++i) {
+                thrown[i] += ev.threw[i] ? 1 : 0;
+                hits[i] += ev.hitsTaken[i];
+            }
+            matches += ev.matchOver ? 1 : 0;
+            if (!learner.hasPolicy() && o.trainTicks > 0 &&
+                learner.ticksObserved() >= o.trainTicks) {
+                learner.computePolicy(world.tick);
+            }
+            if (tracer) {
+                tracer->add(world, cmds, learner);
+            }
+            if (saves) {
+                saves->autosaveIfDue(learner, world.tick); // --autosave, as in the game
+            }
+            if (!ticks && world.matchOver) {
+                ++t;
+                break;
+            }
         }
-        const std::array<core::Command, 2> cmds{player->decide(world, core::kPlayer),
-                                                npc.decide(world, core::kNpc)};
-        learner.beginTick(world);
-        const core::TickEvents ev = core::step(world, cmds);
-        learner.endTick(world, cmds, ev);
-        if (recorder) {
-            recorder->add(cmds[0], cmds[1]);
-        }
-        for (std::size_t i = 0; i < 2; ++i) {
-            thrown[i] += ev.threw[i] ? 1 : 0;
-            hits[i] += ev.hitsTaken[i];
-        }
-        matches += ev.matchOver ? 1 : 0;
-        if (!learner.hasPolicy() && o.trainTicks > 0 && learner.ticksObserved() >= o.trainTicks) {
-            learner.computePolicy(world.tick);
-        }
-        if (saves) {
-            saves->autosaveIfDue(learner, world.tick); // --autosave, as in the game
-        }
-        if (!ticks && world.matchOver) {
-            ++t;
-            break;
+    } catch (const control::BotError& e) {
+        botError = e.what();
+        player.reset(); // end the bots' processes now
+        botNpc.reset();
+    }
+    if (tracer) {
+        tracer->flush();
+        if (!tracer->good()) {
+            err << "dodgeball: --trace: writing '" << h.trace << "' failed\n";
+            return 1;
         }
     }
     if (recorder) {
@@ -280,9 +331,19 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
 
     if (saves) {
         if (auto error = saves->saveNow(learner, world.tick)) {
+            if (botError) {
+                err << "dodgeball: " << *botError << "\n";
+            }
             err << "dodgeball: " << *error << "\n";
             return 1;
         }
+    }
+    if (botError) {
+        err << "dodgeball: " << *botError << "\n";
+        if (saves) {
+            err << "dodgeball: what was learned until then is saved in " << h.save << "\n";
+        }
+        return 2;
     }
 
     nlohmann::ordered_json j;
@@ -301,7 +362,10 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
     j["thrown"] = {{"player", thrown[0]}, {"npc", thrown[1]}};
     j["hits"] = {{"player", hits[1]}, {"npc", hits[0]}};
     j["hits_taken"] = {{"player", hits[0]}, {"npc", hits[1]}};
-    j["npc"] = {{"driver", scriptedNpc ? "script" : "learner"},
+    j["npc"] = {{"driver",
+                 botNpc        ? std::string(botNpc->name())
+                 : scriptedNpc ? "script"
+                               : "learner"},
                 {"mode", agent::modeName(learner.effectiveMode())},
                 {"observations", learner.observations()},
                 {"has_policy", learner.hasPolicy()}};

@@ -12,6 +12,7 @@
 #include "dodge/ui/signals.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -53,6 +54,7 @@ public:
                                : 10.0;
         tps_ = tps;
         tick_ = seconds(1.0 / tps);
+        baseTick_ = tick_;
         nextMatchDelay_ = seconds(std::max(0.0, options.nextMatchDelay));
         flashFor_ = seconds(std::max(0.0, options.flashSeconds));
         intro_ = options.intro;
@@ -68,6 +70,12 @@ private:
                view_.stepping();
     }
     KeyResult handleKey(int key, Clock::time_point now);
+    /** Watch mode's keys (< > speed, o one tick); false when `key` is not one of them. */
+    bool handleWatchKey(int key, Clock::time_point now);
+    /** One tick of the session and what it has to say. */
+    void tickOnce(Clock::time_point now);
+    /** Watch mode speeds: multiples of --tps, 0 = as fast as the terminal draws. */
+    static constexpr std::array<int, 6> kSpeeds{1, 2, 4, 8, 16, 0};
     /** The debug pane's keys; false when `key` is not one of them (now). */
     bool handlePaneKey(int key, Clock::time_point now);
     void drawPane(ui::FrameBuffer& buf, const ui::Layout& layout);
@@ -87,6 +95,10 @@ private:
     ui::FrameBuffer frame_;
     double tps_ = 10.0;
     Clock::duration tick_{};
+    Clock::duration baseTick_{}; ///< 1 / --tps; tick_ is this over the watch speed
+    std::size_t speed_ = 0;      ///< index into kSpeeds
+    bool speedChanged_ = false;
+    bool stepOnce_ = false;
     Clock::duration nextMatchDelay_{};
     Clock::duration flashFor_{};
 
@@ -202,6 +214,9 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
         }
         break;
     case Action::Other:
+        if (session_.watching() && handleWatchKey(key, now)) {
+            break;
+        }
         if (key == 'X') {
             confirmReset_ = true;
             session_.keyboard().clear();
@@ -216,6 +231,46 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
         break;
     }
     return KeyResult::Continue;
+}
+
+bool Loop::handleWatchKey(int key, Clock::time_point now) {
+    if (key == '<' || key == '>') {
+        if (key == '>' && speed_ + 1 < kSpeeds.size()) {
+            ++speed_;
+        } else if (key == '<' && speed_ > 0) {
+            --speed_;
+        }
+        const int k = kSpeeds[speed_];
+        tick_ = k == 0 ? Clock::duration::zero() : baseTick_ / k;
+        speedChanged_ = true;
+        flash(k == 0 ? std::string("watch speed: as fast as the terminal draws")
+                     : "watch speed: " + std::to_string(k) + "x",
+              now);
+        return true;
+    }
+    if (key == 'o') {
+        if (!paused_) {
+            flash("o steps one tick while paused: p pauses", now);
+        } else {
+            stepOnce_ = true;
+        }
+        return true;
+    }
+    return false;
+}
+
+void Loop::tickOnce(Clock::time_point now) {
+    const bool trained = session_.npc()->hasPolicy();
+    session_.tick();
+    if (std::optional<std::string> msg = session_.takeFlash()) {
+        flash(std::move(*msg), now);
+    }
+    if (!trained && session_.npc()->hasPolicy()) {
+        // The moment training ends must be seen: a banner that stays three times as long.
+        flash("TRAINING OVER: the NPC now plays what it learned (" + session_.modeName() + ")",
+              now);
+        flashUntil_ = now + 3 * flashFor_;
+    }
 }
 
 bool Loop::handlePaneKey(int key, Clock::time_point now) {
@@ -375,6 +430,15 @@ void Loop::draw(Clock::time_point now) {
             hud.sessionKeys.push_back(k);
         }
     }
+    if (session_.watching()) {
+        const int k = kSpeeds[speed_];
+        hud.items.insert(hud.items.begin(),
+                         k == 0 ? std::string("watch max") : "watch " + std::to_string(k) + "x");
+        if (help_) {
+            hud.sessionKeys.push_back({"< >", "watch: slower / faster (1x .. max)"});
+            hud.sessionKeys.push_back({"o", "watch: one tick while paused"});
+        }
+    }
     hud.flash = flash_;
     hud.tps = tps_;
     hud.paused = paused_;
@@ -437,19 +501,16 @@ PlayResult Loop::run() {
             next = now + tick_; // after a pause: no burst of catch-up ticks
         }
         wasRunning = running;
+        if (speedChanged_) {
+            next = now + tick_;
+            speedChanged_ = false;
+        }
+        if (stepOnce_ && paused_ && !world.matchOver) {
+            tickOnce(now); // watch mode, paused: o plays exactly one tick
+        }
+        stepOnce_ = false;
         if (running && now >= next) {
-            const bool trained = session_.npc()->hasPolicy();
-            session_.tick();
-            if (std::optional<std::string> msg = session_.takeFlash()) {
-                flash(std::move(*msg), now);
-            }
-            if (!trained && session_.npc()->hasPolicy()) {
-                // The moment training ends must be seen: a banner that stays three times as long.
-                flash("TRAINING OVER: the NPC now plays what it learned (" + session_.modeName() +
-                          ")",
-                      now);
-                flashUntil_ = now + 3 * flashFor_;
-            }
+            tickOnce(now);
             next += tick_;
             if (next <= now) {
                 next = now + tick_; // fell behind (slow machine, suspend): drop missed ticks

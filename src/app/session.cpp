@@ -5,6 +5,8 @@
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/app/recorder.hpp"
 #include "dodge/app/save_session.hpp"
+#include "dodge/app/trace.hpp"
+#include "dodge/control/external_controller.hpp"
 
 #include <fmt/format.h>
 
@@ -48,8 +50,9 @@ core::TickEvents Session::tick() {
     if (solver_ && solver_->install()) {
         lastSolveTick_ = world_.tick; // a finished background solve, swapped in between ticks
     }
-    const std::array<core::Command, 2> cmds{keyboard_.decide(world_, core::kPlayer),
-                                            npc_->decide(world_, core::kNpc)};
+    const std::array<core::Command, 2> cmds{
+        watching_ ? botDecide(player_, core::kPlayer) : keyboard_.decide(world_, core::kPlayer),
+        hasNpcDriver_ ? botDecide(npcDriver_, core::kNpc) : npc_->decide(world_, core::kNpc)};
     npc_->beginTick(world_);
     const core::TickEvents ev = core::step(world_, cmds);
     npc_->endTick(world_, cmds, ev);
@@ -77,6 +80,9 @@ core::TickEvents Session::tick() {
         }
     } else {
         online();
+    }
+    if (tracer_ != nullptr) {
+        tracer_->add(world_, cmds, *npc_);
     }
     if (saves_ != nullptr) {
         if (saves_->autosaveIfDue(*npc_, world_.tick)) {
@@ -125,6 +131,39 @@ void Session::solve() {
 void Session::startNextMatch() {
     core::startNextMatch(world_);
     npc_->reset();
+    if (player_) {
+        player_->reset();
+    }
+    if (npcDriver_) {
+        npcDriver_->reset();
+    }
+}
+
+void Session::setPlayer(std::unique_ptr<control::Controller> player) {
+    player_ = std::move(player);
+    watching_ = player_ != nullptr;
+}
+
+void Session::setNpcDriver(std::unique_ptr<control::Controller> npc) {
+    npcDriver_ = std::move(npc);
+    hasNpcDriver_ = npcDriver_ != nullptr;
+}
+
+core::Command Session::botDecide(std::unique_ptr<control::Controller>& bot, int side) {
+    if (!bot) {
+        return {}; // a bot that failed: its side stands still
+    }
+    try {
+        return bot->decide(world_, side);
+    } catch (const control::BotError& e) {
+        botError_ = e.what();
+        flash_ = fmt::format("{} stands still: its bot failed at tick {}: {}",
+                             side == core::kPlayer ? "the player" : "the NPC",
+                             e.tick(),
+                             e.detail());
+        bot.reset(); // ends its process group now
+        return {};
+    }
 }
 
 std::string Session::modeName() const {

@@ -38,7 +38,11 @@ struct ExperimentOptions {
     agent::AgentConfig agent; ///< the learner (agent.state is set per run from `states`)
     std::vector<agent::StateKind> states{agent::StateKind::Paper, agent::StateKind::Ego};
     std::vector<Condition> conditions;
-    std::vector<std::string> demonstrators;
+    std::vector<std::string> demonstrators; ///< names, as shown in tables
+    /** Per demonstrator, what makePlayer() gets: the name, or a cmd: spec (empty: the name). */
+    std::vector<std::string> demonstratorSpecs;
+    double botTimeout = 1.0;                  ///< cmd: bots: seconds per exchange
+    std::string botLog = "dodgeball-bot.log"; ///< cmd: bots: their stderr
     int seeds = 10;
     std::int64_t trainTicks = 20000;
     std::int64_t evalTicks = 20000;

@@ -12,8 +12,12 @@ namespace dodge::app {
 struct HeadlessOptions {
     std::string script;                ///< script file, "-" for stdin, "" for none
     std::optional<std::int64_t> ticks; ///< run length; default: until the first match ends
-    std::string player = "";           ///< a demonstrator driving the player instead of a script
-    std::string record;                ///< --record FILE
+    std::string player = "";           ///< a demonstrator or cmd: bot driving the player
+    std::string npc = "";              ///< --npc: a demonstrator or cmd: bot driving the NPC
+    double botTimeout = 1.0;           ///< --bot-timeout seconds per exchange with a cmd: bot
+    std::string botLog = "dodgeball-bot.log"; ///< --bot-log: where the bots' stderr goes
+    std::string record;                       ///< --record FILE
+    std::string trace;                        ///< --trace FILE: one JSON line per tick
     std::string save;     ///< --save PATH: load it (or start fresh), write it at the end
     bool fresh = false;   ///< --new
     double autosave = 60; ///< --autosave seconds (0 = only at the end), with --save

@@ -20,6 +20,7 @@ namespace dodge::app {
 
 class Recorder;
 class SaveSession;
+class Tracer;
 
 /** One line of the help overlay: the keys and what they do. */
 struct KeyHelp {
@@ -68,6 +69,16 @@ public:
     const core::World& world() const { return world_; }
     control::KeyboardController& keyboard() { return keyboard_; }
 
+    /** Watch mode: `player` (a demonstrator or a cmd: bot) plays the player's side instead of
+     *  the keyboard; the NPC learns from it as from a human. */
+    void setPlayer(std::unique_ptr<control::Controller> player);
+    /** A demonstrator or cmd: bot drives the NPC; the learner still watches both sides. */
+    void setNpcDriver(std::unique_ptr<control::Controller> npc);
+    /** True when a bot plays the player's side (the keyboard does not move it). */
+    bool watching() const { return watching_; }
+    /** The error that stopped a bot (its side then stands still), or "" while all is well. */
+    const std::string& botError() const { return botError_; }
+
     /** One tick: the keyboard drives the player, the NPC decides, the learner observes. */
     core::TickEvents tick();
     /** After a match ended: reset positions and scores, keep what was learned. */
@@ -111,6 +122,8 @@ public:
 
     /** Record every tick's commands to a script (see control/script.hpp). */
     void setRecorder(Recorder* recorder) { recorder_ = recorder; }
+    /** Write one trace line per tick (see trace.hpp). */
+    void setTracer(Tracer* tracer) { tracer_ = tracer; }
     /** Autosave through `saves` (checked every tick, written on a background thread); a failed
      *  write is flashed on the status line. Quitting then loses nothing: the caller saves. */
     void setSaves(SaveSession* saves) { saves_ = saves; }
@@ -123,8 +136,15 @@ private:
     Options options_;
     core::World world_;
     control::KeyboardController keyboard_;
+    std::unique_ptr<control::Controller> player_;    ///< watch mode: a bot instead of the keys
+    std::unique_ptr<control::Controller> npcDriver_; ///< a bot driving the NPC
+    bool watching_ = false;
+    bool hasNpcDriver_ = false;
+    std::string botError_;
+    core::Command botDecide(std::unique_ptr<control::Controller>& bot, int side);
     std::unique_ptr<agent::LearningNpc> npc_;
     Recorder* recorder_ = nullptr;
+    Tracer* tracer_ = nullptr;
     SaveSession* saves_ = nullptr;
     void online();
 

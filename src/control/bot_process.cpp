@@ -1,0 +1,314 @@
+// The external bot's process: posix_spawn in its own process group, line I/O over pipes.
+#include "dodge/control/bot_process.hpp"
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <fcntl.h>
+#include <poll.h>
+#include <pthread.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace dodge::control {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/** An fd number above 2 with close-on-exec (so a spawn never hands it to another child). */
+int highCloexec(int fd) {
+    if (fd < 0 || fd > 2) {
+        return fd;
+    }
+    const int moved = fcntl(fd, F_DUPFD_CLOEXEC, 3);
+    close(fd);
+    return moved;
+}
+
+void closeFd(int& fd) {
+    if (fd >= 0) {
+        close(fd);
+        fd = -1;
+    }
+}
+
+/** Milliseconds left until `deadline` for poll (rounded up; at least 0). */
+int msLeft(Clock::time_point deadline) {
+    const auto left = deadline - Clock::now();
+    if (left <= Clock::duration::zero()) {
+        return 0;
+    }
+    return static_cast<int>(std::chrono::ceil<std::chrono::milliseconds>(left).count());
+}
+
+Clock::time_point deadlineIn(double seconds) {
+    return Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(std::max(0.0, seconds)));
+}
+
+/** Blocks SIGPIPE in this thread while alive; a SIGPIPE raised meanwhile is discarded. */
+class NoSigpipe {
+public:
+    NoSigpipe() {
+        sigemptyset(&set_);
+        sigaddset(&set_, SIGPIPE);
+        // Nothing was pending before: an unblocked SIGPIPE is delivered at once.
+        pthread_sigmask(SIG_BLOCK, &set_, &old_);
+    }
+    ~NoSigpipe() {
+        if (raised_) {
+            const timespec zero{};
+            while (sigtimedwait(&set_, nullptr, &zero) == -1 && errno == EINTR) {
+            }
+        }
+        pthread_sigmask(SIG_SETMASK, &old_, nullptr);
+    }
+    NoSigpipe(const NoSigpipe&) = delete;
+    NoSigpipe& operator=(const NoSigpipe&) = delete;
+    void raised() { raised_ = true; }
+
+private:
+    sigset_t set_{};
+    sigset_t old_{};
+    bool raised_ = false;
+};
+
+} // namespace
+
+std::unique_ptr<BotProcess>
+BotProcess::start(const std::string& command, const std::string& logPath, std::string& error) {
+    std::unique_ptr<BotProcess> p(new BotProcess());
+    p->logPath_ = logPath;
+    int in[2] = {-1, -1};  // the child's stdin: we write in[1]
+    int out[2] = {-1, -1}; // the child's stdout: we read out[0]
+    if (pipe2(in, O_CLOEXEC) != 0 || pipe2(out, O_CLOEXEC) != 0) {
+        error = std::string("cannot create a pipe: ") + std::strerror(errno);
+        closeFd(in[0]);
+        closeFd(in[1]);
+        return nullptr;
+    }
+    for (int* fd : {&in[0], &in[1], &out[0], &out[1]}) {
+        *fd = highCloexec(*fd);
+    }
+    int log = open(logPath.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (log < 0) {
+        error = "cannot open the bot log '" + logPath + "': " + std::strerror(errno);
+        for (int* fd : {&in[0], &in[1], &out[0], &out[1]}) {
+            closeFd(*fd);
+        }
+        return nullptr;
+    }
+    log = highCloexec(log);
+
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, in[0], 0); // dup2 clears close-on-exec
+    posix_spawn_file_actions_adddup2(&actions, out[1], 1);
+    posix_spawn_file_actions_adddup2(&actions, log, 2);
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    posix_spawnattr_setpgroup(&attr, 0); // its own process group, ended as a whole
+    sigset_t none;
+    sigemptyset(&none);
+    posix_spawnattr_setsigmask(&attr, &none);
+    sigset_t defaults;
+    sigemptyset(&defaults);
+    for (int s : {SIGPIPE, SIGINT, SIGTERM, SIGHUP, SIGQUIT}) {
+        sigaddset(&defaults, s);
+    }
+    posix_spawnattr_setsigdefault(&attr, &defaults);
+    posix_spawnattr_setflags(
+        &attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+    std::string shell = "/bin/sh";
+    std::string dashC = "-c";
+    std::string cmd = command;
+    char* argv[] = {shell.data(), dashC.data(), cmd.data(), nullptr};
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, "/bin/sh", &actions, &attr, argv, environ);
+    posix_spawn_file_actions_destroy(&actions);
+    posix_spawnattr_destroy(&attr);
+    closeFd(in[0]);
+    closeFd(out[1]);
+    closeFd(log);
+    if (rc != 0) {
+        error = std::string("cannot start /bin/sh: ") + std::strerror(rc);
+        closeFd(in[1]);
+        closeFd(out[0]);
+        return nullptr;
+    }
+    p->pid_ = pid;
+    p->toChild_ = in[1];
+    p->fromChild_ = out[0];
+    fcntl(p->toChild_, F_SETFL, fcntl(p->toChild_, F_GETFL) | O_NONBLOCK);
+    fcntl(p->fromChild_, F_SETFL, fcntl(p->fromChild_, F_GETFL) | O_NONBLOCK);
+    return p;
+}
+
+BotProcess::~BotProcess() {
+    stop();
+}
+
+BotProcess::Status BotProcess::writeLine(std::string_view line, double timeoutSeconds) {
+    if (toChild_ < 0) {
+        return Status::Closed;
+    }
+    std::string data(line);
+    data.push_back('\n');
+    const auto deadline = deadlineIn(timeoutSeconds);
+    NoSigpipe guard;
+    std::size_t done = 0;
+    while (done < data.size()) {
+        const ssize_t n = ::write(toChild_, data.data() + done, data.size() - done);
+        if (n > 0) {
+            done += static_cast<std::size_t>(n);
+            continue;
+        }
+        if (n < 0 && errno == EINTR) {
+            continue;
+        }
+        if (n < 0 && errno == EPIPE) {
+            guard.raised();
+            return Status::Closed;
+        }
+        if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK) {
+            return Status::Error;
+        }
+        pollfd pfd{toChild_, POLLOUT, 0};
+        const int ready = poll(&pfd, 1, msLeft(deadline));
+        if (ready == 0) {
+            return Status::Timeout;
+        }
+        if (ready < 0 && errno != EINTR) {
+            return Status::Error;
+        }
+    }
+    return Status::Ok;
+}
+
+BotProcess::Status BotProcess::readLine(std::string& line, double timeoutSeconds) {
+    const auto deadline = deadlineIn(timeoutSeconds);
+    for (;;) {
+        const std::size_t nl = buffer_.find('\n', scanned_);
+        if (nl != std::string::npos) {
+            line.assign(buffer_, 0, nl);
+            if (!line.empty() && line.back() == '\r') {
+                line.pop_back();
+            }
+            buffer_.erase(0, nl + 1);
+            scanned_ = 0;
+            return line.size() > kMaxLine ? Status::TooLong : Status::Ok;
+        }
+        scanned_ = buffer_.size();
+        if (buffer_.size() > kMaxLine) {
+            return Status::TooLong;
+        }
+        if (fromChild_ < 0) {
+            return Status::Closed;
+        }
+        // Wait first: right after a message the answer is never there yet (saves a read).
+        pollfd pfd{fromChild_, POLLIN, 0};
+        const int ready = poll(&pfd, 1, msLeft(deadline));
+        if (ready == 0) {
+            return Status::Timeout;
+        }
+        if (ready < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            return Status::Error;
+        }
+        char chunk[8192];
+        const ssize_t n = ::read(fromChild_, chunk, sizeof chunk);
+        if (n > 0) {
+            buffer_.append(chunk, static_cast<std::size_t>(n));
+            continue;
+        }
+        if (n == 0) {
+            closeFd(fromChild_);
+            return Status::Closed;
+        }
+        if (errno != EINTR && errno != EAGAIN && errno != EWOULDBLOCK) {
+            return Status::Error;
+        }
+    }
+}
+
+bool BotProcess::tryReap(double seconds) {
+    if (reaped_ || pid_ < 0) {
+        return reaped_;
+    }
+    const auto deadline = deadlineIn(seconds);
+    for (;;) {
+        siginfo_t info{};
+        // Look without reaping: the group must stay addressable until it is killed.
+        if (waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+            info.si_pid == pid_) {
+            return true;
+        }
+        if (Clock::now() >= deadline) {
+            return false;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+}
+
+std::string BotProcess::describeExit(double graceSeconds) {
+    if (!tryReap(graceSeconds)) {
+        return "closed its output";
+    }
+    if (!reaped_) {
+        int st = 0;
+        while (waitpid(pid_, &st, WNOHANG) == -1 && errno == EINTR) {
+        }
+        // Leave the group id valid for stop(): nothing else of ours can take this pid while the
+        // rest of the group lives, and killing an empty group is harmless.
+        status_ = st;
+        reaped_ = true;
+    }
+    if (WIFEXITED(status_)) {
+        const int code = WEXITSTATUS(status_);
+        std::string why;
+        if (code == 127) {
+            why = " (command not found?)";
+        } else if (code > 128 && code < 128 + 65) {
+            // The shell's report of a command it ran that a signal ended.
+            const char* name = sigabbrev_np(code - 128);
+            why = " (its command was killed by signal " + std::to_string(code - 128) +
+                  (name != nullptr ? std::string(", SIG") + name : std::string()) + ")";
+        }
+        return "exited with status " + std::to_string(code) + why;
+    }
+    if (WIFSIGNALED(status_)) {
+        const int sig = WTERMSIG(status_);
+        const char* name = sigabbrev_np(sig);
+        return "was killed by signal " + std::to_string(sig) +
+               (name != nullptr ? std::string(" (SIG") + name + ")" : std::string());
+    }
+    return "ended";
+}
+
+void BotProcess::stop() {
+    if (pid_ < 0) {
+        return;
+    }
+    closeFd(toChild_); // end of input: a well-behaved bot exits now
+    closeFd(fromChild_);
+    tryReap(0.05);
+    kill(-pid_, SIGKILL); // the whole group, grandchildren included
+    if (!reaped_) {
+        int st = 0;
+        while (waitpid(pid_, &st, 0) == -1 && errno == EINTR) {
+        }
+        status_ = st;
+        reaped_ = true;
+    }
+    pid_ = -1;
+}
+
+} // namespace dodge::control
