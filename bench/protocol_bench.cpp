@@ -72,9 +72,8 @@ void botBenchmark(benchmark::State& state, const std::string& command) {
     }
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     state.SetItemsProcessed(ticks);
-    state.PauseTiming();
+    // After the timed loop: the built-in demonstrator for as many ticks, in the same run.
     state.counters["vs_builtin"] = (static_cast<double>(ticks) / s) / builtinTicksPerSecond(ticks);
-    state.ResumeTiming();
 }
 
 void BM_ProtocolCppBot(benchmark::State& state) {
@@ -87,6 +86,6 @@ void BM_ProtocolPythonBot(benchmark::State& state) {
 
 } // namespace
 
-BENCHMARK(BM_ProtocolBuiltin)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ProtocolCppBot)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ProtocolPythonBot)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProtocolBuiltin)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ProtocolCppBot)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ProtocolPythonBot)->Unit(benchmark::kMillisecond)->UseRealTime();
