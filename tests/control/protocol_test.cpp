@@ -310,7 +310,7 @@ TEST_CASE("protocol: an unwritable bot log is refused before anything runs") {
                          control::BotError);
 }
 
-TEST_CASE("protocol: the example bots play; the same seed gives the same game") {
+TEST_CASE("protocol: the example bots play, and the same seed gives the same game") {
     TempDir dir;
     for (const std::string& cmd :
          {std::string(DODGE_EXAMPLE_BOT), "python3 " + kSource + "/examples/bot.py"}) {
