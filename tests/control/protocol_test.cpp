@@ -394,4 +394,5 @@ TEST_CASE("protocol: headless --player and --npc bots, and an experiment with th
                                   dir.file("exp2") + "' --bot-log '" + dir.file("bot.log") + "'");
     CHECK(bad.code == 2);
     CHECK(bad.err.find("bot 'bad' (player side), tick 10: malformed JSON") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir.file("exp2"))); // no partial results
 }
