@@ -241,10 +241,11 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
 }
 
 bool Loop::handleWatchKey(int key, Clock::time_point now) {
-    if (key == '<' || key == '>') {
-        if (key == '>' && speed_ + 1 < kSpeeds.size()) {
+    const ui::WatchCommand command = ui::watchCommand(key);
+    if (command == ui::WatchCommand::Faster || command == ui::WatchCommand::Slower) {
+        if (command == ui::WatchCommand::Faster && speed_ + 1 < kSpeeds.size()) {
             ++speed_;
-        } else if (key == '<' && speed_ > 0) {
+        } else if (command == ui::WatchCommand::Slower && speed_ > 0) {
             --speed_;
         }
         const int k = kSpeeds[speed_];
@@ -255,7 +256,7 @@ bool Loop::handleWatchKey(int key, Clock::time_point now) {
               now);
         return true;
     }
-    if (key == 'o') {
+    if (command == ui::WatchCommand::Step) {
         if (!paused_) {
             flash("o steps one tick while paused: p pauses", now);
         } else {

@@ -277,6 +277,11 @@ std::vector<KeyHelp> Session::keyHelp() const {
     for (const ui::HelpLine& h : ui::keyHelp(ui::KeyContext::Session)) {
         out.push_back({h.keys, h.what});
     }
+    if (watching()) {
+        for (const ui::HelpLine& h : ui::keyHelp(ui::KeyContext::Watch)) {
+            out.push_back({h.keys, h.what});
+        }
+    }
     return out;
 }
 

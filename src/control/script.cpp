@@ -139,23 +139,9 @@ std::string hexByte(unsigned char b) {
     return s;
 }
 
-/** Decimal digits only (no sign, no spaces), at most `max`. */
-bool parseUnsigned(std::string_view s, std::uint64_t max, std::uint64_t& out) {
-    if (s.empty()) {
-        return false;
-    }
-    std::uint64_t v = 0;
-    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc{} || ptr != s.data() + s.size() || v > max) {
-        return false;
-    }
-    out = v;
-    return true;
-}
-
 bool parseIntIn(std::string_view s, int lo, int hi, int& out) {
     std::uint64_t v = 0;
-    if (!parseUnsigned(s, static_cast<std::uint64_t>(hi), v) ||
+    if (!core::parseDigits(s, static_cast<std::uint64_t>(hi), v) ||
         v < static_cast<std::uint64_t>(lo)) {
         return false;
     }
@@ -340,7 +326,7 @@ private:
             return true;
         }
         std::uint64_t v = 0;
-        if (tokens_.size() < 3 || !parseUnsigned(tokens_[2], kIntMax, v)) {
+        if (tokens_.size() < 3 || !core::parseDigits(tokens_[2], kIntMax, v)) {
             return fail(line,
                         "expected a version number after '# dodgeball script'" +
                             (tokens_.size() < 3 ? std::string{} : ", got " + quote(tokens_[2])));
@@ -453,7 +439,7 @@ private:
 
     bool wait(int line) {
         std::uint64_t count = 0;
-        if (tokens_.size() < 2 || !parseUnsigned(tokens_[1], kMaxRepeat, count) || count == 0) {
+        if (tokens_.size() < 2 || !core::parseDigits(tokens_[1], kMaxRepeat, count) || count == 0) {
             return fail(line,
                         "expected a tick count 1.." + std::to_string(kMaxRepeat) + " after 'wait'" +
                             (tokens_.size() < 2 ? std::string{} : ", got " + quote(tokens_[1])));
@@ -545,7 +531,7 @@ private:
                                           " before the repeat " + quote(tok));
                 }
                 std::uint64_t count = 0;
-                if (!parseUnsigned(tok.substr(1), kMaxRepeat, count) || count == 0) {
+                if (!core::parseDigits(tok.substr(1), kMaxRepeat, count) || count == 0) {
                     return fail(line,
                                 "expected a repeat count xN with N in 1.." +
                                     std::to_string(kMaxRepeat) + ", got " + quote(tok));

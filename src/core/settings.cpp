@@ -5,9 +5,6 @@
 
 namespace dodge::core {
 
-namespace {
-
-/** Decimal digits only (no sign, no spaces), at most `max`. */
 bool parseDigits(std::string_view s, std::uint64_t max, std::uint64_t& out) {
     if (s.empty() || s[0] < '0' || s[0] > '9') {
         return false;
@@ -20,6 +17,8 @@ bool parseDigits(std::string_view s, std::uint64_t max, std::uint64_t& out) {
     out = v;
     return true;
 }
+
+namespace {
 
 bool parseIn(std::string_view s, std::int64_t lo, std::int64_t hi, int& out) {
     std::uint64_t v = 0;

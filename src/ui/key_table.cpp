@@ -23,6 +23,11 @@ constexpr KeyBinding pane(int k, C c, P p, std::string_view keys = {}, std::stri
     return {k, c, Action::Other, Dir::None, p, S::None, keys, what};
 }
 
+constexpr KeyBinding
+watch(int k, WatchCommand w, std::string_view keys = {}, std::string_view what = {}) {
+    return {k, C::Watch, Action::Other, Dir::None, P::None, S::None, keys, what, w};
+}
+
 constexpr std::array kKeys{
     // The loop's keys: lower case only, so capitals stay free for the session and the pane.
     game(key::kUp, Action::Move, Dir::N, "arrows, w a s d, h j k l", "move one cell"),
@@ -75,6 +80,10 @@ constexpr std::array kKeys{
     pane('.', C::PaneOpen, P::Sweep, ".  G  0", "step: one sweep, to convergence, V = 0"),
     pane('G', C::PaneOpen, P::Converge),
     pane('0', C::PaneOpen, P::ResetValues),
+    // Watch mode's, while a bot plays the player's side.
+    watch('>', WatchCommand::Faster, "> / <", "watch: faster / slower (1x .. as fast as it draws)"),
+    watch('<', WatchCommand::Slower),
+    watch('o', WatchCommand::Step, "o", "watch: one tick while paused"),
 };
 
 } // namespace
@@ -108,6 +117,15 @@ SessionCommand sessionCommand(int k) {
         }
     }
     return S::None;
+}
+
+WatchCommand watchCommand(int k) {
+    for (const KeyBinding& b : kKeys) {
+        if (b.key == k && b.context == C::Watch) {
+            return b.watch;
+        }
+    }
+    return WatchCommand::None;
 }
 
 std::vector<HelpLine> keyHelp(KeyContext context) {

@@ -1,4 +1,6 @@
 // The real binary's --headless runs: JSON summary, determinism, errors, --record and replay.
+#include "support/temp_dir.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <doctest/doctest.h>
@@ -18,26 +20,9 @@ using nlohmann::json;
 const std::string kBinary = DODGE_BINARY;
 const std::string kData = std::string(DODGE_TEST_DATA) + "/headless/";
 
-/** A fresh directory for one test case's files, removed at the end. */
-class TempDir {
-public:
-    TempDir() {
-        static std::atomic<int> counter{0};
-        path_ = fs::temp_directory_path() / ("dodge_headless_test_" + std::to_string(::getpid()) +
-                                             "_" + std::to_string(counter++));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    std::string file(const std::string& name) const { return (path_ / name).string(); }
-
-private:
-    fs::path path_;
+/** Every test's files in a fresh directory of its own. */
+struct TempDir : dodge::test::TempDir {
+    TempDir() : dodge::test::TempDir("headless_test") {}
 };
 
 std::string quote(const std::string& s) {

@@ -4,6 +4,7 @@
 #include "dodge/control/demonstrators.hpp"
 #include "dodge/control/external_controller.hpp"
 #include "dodge/control/simple_controllers.hpp"
+#include "support/temp_dir.hpp"
 
 #include <atomic>
 #include <cerrno>
@@ -31,25 +32,9 @@ const std::string kBinary = DODGE_BINARY;
 const std::string kSource = DODGE_SOURCE_DIR;
 const std::string kFakeBot = kSource + "/tests/protocol/fake_bot.py";
 
-class TempDir {
-public:
-    TempDir() {
-        static std::atomic<int> counter{0};
-        path_ = fs::temp_directory_path() / ("dodge_protocol_test_" + std::to_string(::getpid()) +
-                                             "_" + std::to_string(counter++));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    std::string file(const std::string& name) const { return (path_ / name).string(); }
-
-private:
-    fs::path path_;
+/** Every test's files in a fresh directory of its own. */
+struct TempDir : dodge::test::TempDir {
+    TempDir() : dodge::test::TempDir("protocol_test") {}
 };
 
 std::string readFile(const std::string& path) {
@@ -302,9 +287,10 @@ TEST_CASE("protocol: a command that cannot run says so at the hello") {
 
 TEST_CASE("protocol: an unwritable bot log is refused before anything runs") {
     control::BotConfig cfg;
-    cfg.command = "true";
-    cfg.name = "x";
-    cfg.logPath = "/nonexistent/dir/bot.log";
+    // Move-assigned strings: GCC 12 -O3 warns falsely (-Wrestrict) on assigning these literals.
+    cfg.command = std::string{"true"};
+    cfg.name = std::string{"x"};
+    cfg.logPath = std::string{"/nonexistent/dir/bot.log"};
     CHECK_THROWS_WITH_AS(control::ExternalController(cfg, 1),
                          doctest::Contains("cannot open the bot log"),
                          control::BotError);

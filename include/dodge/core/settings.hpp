@@ -188,4 +188,8 @@ std::string settingInfo(const GameSetting& s, const GameConfig& c);
  *  joined by ", ": true gives the layout ("25x15, 6 obstacles, seed 1"), false the rules. */
 std::string describeSettings(const GameConfig& c, bool countsDepend);
 
+/** Decimal digits only (no sign, no spaces), at most `max`: the parser behind every integer
+ *  setting, shared with the script parser's counts. */
+bool parseDigits(std::string_view s, std::uint64_t max, std::uint64_t& out);
+
 } // namespace dodge::core

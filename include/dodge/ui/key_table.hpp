@@ -2,7 +2,8 @@
  * Every key of the interactive game, once: key -> what it does, in which context, and its line in
  * the `?` help. ui::mapKey (the loop's keys), ui::paneCommand (the debug pane's),
  * app::Session::handleKey (the session's, through sessionCommand) and Renderer::builtinKeys /
- * paneKeyHelp / Session::keyHelp (the help overlay) all read this table, and
+ * paneKeyHelp / Session::keyHelp (the help overlay) and the watch mode's keys (watchCommand)
+ * all read this table, and
  * tests/ui/key_map_test.cpp checks that no key is bound twice where both bindings are live.
  */
 #pragma once
@@ -24,6 +25,7 @@ enum class KeyContext : std::uint8_t {
     Session,  ///< the NPC: modes, solve, reset, difficulty (Session::handleKey; X: the loop asks)
     Pane,     ///< the debug pane, always: v, S
     PaneOpen, ///< the debug pane, while open
+    Watch,    ///< watch mode (a bot plays the player's side): speed and single steps
 };
 
 /** What a session key does (Session::handleKey). */
@@ -40,6 +42,9 @@ enum class SessionCommand : std::uint8_t {
     Harder,
 };
 
+/** What a watch-mode key does (the play loop, while a bot plays the player's side). */
+enum class WatchCommand : std::uint8_t { None, Slower, Faster, Step };
+
 struct KeyBinding {
     int key = 0;
     KeyContext context = KeyContext::Game;
@@ -50,6 +55,7 @@ struct KeyBinding {
     /** The help line this key starts ("" = it shares the line of a key above it). */
     std::string_view helpKeys;
     std::string_view helpWhat;
+    WatchCommand watch = WatchCommand::None; ///< Watch
 };
 
 /** The table, in help order. */
@@ -57,6 +63,9 @@ std::span<const KeyBinding> keyTable();
 
 /** The session's command for `key` (None when it is not a session key). */
 SessionCommand sessionCommand(int key);
+
+/** The watch-mode command for `key` (None when it is not a watch key). */
+WatchCommand watchCommand(int key);
 
 /** The help lines of one context, in table order. */
 std::vector<HelpLine> keyHelp(KeyContext context);
