@@ -85,8 +85,8 @@ std::vector<double> hitRates(agent::AgentConfig cfg, std::optional<agent::Mode> 
 // Measured (5 seeds, 20 000 training + 10 000 evaluation ticks, sidestepper, default rules; the
 // MESSAGE lines print them; at 4e58332): random 0.433 hits per ball; ego mdp 0.019, ego hybrid
 // 0.026; ego mdp learned from the human's moves alone 0.077. The assertions leave wide margins: the
-// learning issue (<= 0.03 in the best mode), and Welch t < -8 against random (with 5 + 5 seeds,
-// |t| > 4.6 is already p < 0.002).
+// target of the learning issue (<= 0.03 in the best mode), and Welch t < -8 against random (with 5
+// + 5 seeds, |t| > 4.6 is already p < 0.002).
 TEST_CASE("learning: the ego NPC learns to dodge far better than random (statistical)" *
           doctest::test_suite("slow")) {
     const agent::AgentConfig cfg; // defaults: ego state, both sources
