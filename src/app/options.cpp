@@ -166,7 +166,7 @@ void addLearnerFlags(CLI::App& app, GameOptions& o) {
             ->capture_default_str();
     app.add_flag("--ego-opponent",
                  a.egoOpponent,
-                 "Add the opponent's direction and distance band to the ego state (9600 states)");
+                 "Add the opponent's direction and distance band to the ego state (14 208 states)");
     app.add_option("--reward-hit", a.rewards.hit, "Penalty for being hit")
         ->check(kFinite)
         ->check(CLI::Range(-1e6, 1e6))
