@@ -43,6 +43,8 @@ void LearningNpc::reset() {
     goalZone_ = -1;
     goalTimer_ = 0;
     option_ = -1;
+    calmTicks_ = 0;
+    lastCooldown_ = {};
     zone_->breakSegments();
     if (ego_) {
         ego_->breakSegments();
@@ -155,6 +157,31 @@ std::optional<Dir> LearningNpc::keepLineMove(const core::World& world, int self)
     return me.facing == aim || !core::canMove(world, self, aim) ? Dir::None : aim;
 }
 
+bool LearningNpc::holdFire(const core::World& world, int self) const {
+    // Under threat, a throwing chance is kept (standing, facing the opponent) only while standing
+    // is safe until the throw is due and one tick after, for the dodge: every ball that would hit
+    // a standing self arrives later than that. Re-judged every tick.
+    const auto& me = world.chars[static_cast<std::size_t>(self)];
+    if (me.cooldown > 0 || me.hit) {
+        return false;
+    }
+    const Dir aim = control::aimFrom(world, self, me.pos, config_->fsm.throwRange);
+    if (aim == Dir::None || me.facing != aim) {
+        return false;
+    }
+    const int toDue = std::max(0, config_->reactionTicks() - fsm_.chanceTicks());
+    const int speed = std::max(1, world.config.ballSpeed);
+    const int window = (toDue + 2) * speed;
+    const core::Threat ball = core::nearestThreat(world, self, window, 0);
+    if (ball.found && ball.eta <= toDue + 1) {
+        return false;
+    }
+    // A throw the opponent makes later is a flying ball by then, judged above on that tick; one
+    // it makes now must leave a tick to see it and dodge.
+    const core::Threat poised = core::poisedOpponent(world, self, speed);
+    return !(poised.found && poised.offset == 0);
+}
+
 Dir LearningNpc::optionMove(const core::World& world, int self) {
     // The option executor; its end rules are the ones MdpLevel cuts trajectories by.
     const auto& zones = zoneEncoder().zones();
@@ -220,6 +247,9 @@ Dir LearningNpc::learnedMove(const core::World& world, int self) {
     const int local = ego_->encoder().encode(world, self);
     if (ego_->encoder().threatened(local)) {
         option_ = -1; // the takeover ends the zone level's option
+        if (config_->returnFire && holdFire(world, self)) {
+            return Dir::None;
+        }
         const int a = ego_->chooseAction(local, config_->fallback, rng_);
         if (a < 0) {
             ++fallbackMoves_;
@@ -237,12 +267,26 @@ Dir LearningNpc::learnedMove(const core::World& world, int self) {
         if (const std::optional<Dir> keep = keepLineMove(world, self)) {
             return *keep;
         }
+        if (config_->engageTicks > 0 && calmTicks_ > config_->engageTicks) {
+            // Nobody has thrown for a while: the FSM, which closes in and lines up, moves until
+            // someone throws; the option level then chooses afresh.
+            option_ = -1;
+            goalZone_ = -1;
+            ++fallbackMoves_;
+            return fsm_.chooseMove(world, self);
+        }
         return optionMove(world, self);
     }
     return zoneGoalMove(world, self);
 }
 
 core::Command LearningNpc::decide(const core::World& world, int self) {
+    bool threw = false;
+    for (std::size_t i = 0; i < 2; ++i) {
+        threw = threw || world.chars[i].cooldown > lastCooldown_[i];
+        lastCooldown_[i] = world.chars[i].cooldown;
+    }
+    calmTicks_ = threw ? 0 : calmTicks_ + 1;
     const Mode m = effectiveMode();
     Dir move = Dir::None;
     switch (m) {

@@ -14,6 +14,15 @@
 
 namespace dodge::agent {
 
+RewardWeights MdpLevel::levelRewards() const {
+    RewardWeights w = config_->rewards;
+    w.throwRange = config_->fsm.throwRange;
+    if (rule_ != RecordRule::Option) {
+        w.line = 0.0; // the throwing-chance bonus is the option zone level's (RewardWeights::line)
+    }
+    return w;
+}
+
 MdpLevel::MdpLevel(std::unique_ptr<StateEncoder> encoder,
                    RecordRule rule,
                    const AgentConfig& config)
@@ -118,6 +127,7 @@ void MdpLevel::endTick(const core::World& world,
                           {world.chars[0].pos, world.chars[1].pos},
                           world.balls.size(),
                           {-1, -1}};
+    const RewardWeights weights = levelRewards();
     for (int side = 0; side < 2; ++side) {
         const auto i = static_cast<std::size_t>(side);
         if (!observeSide[i] || before_[i] < 0) {
@@ -127,7 +137,7 @@ void MdpLevel::endTick(const core::World& world,
         const core::Dir move = moves[i];
         if (rule_ == RecordRule::Option) {
             double r = 0;
-            after_.state[i] = encoder_->encodeWithReward(world, side, config_->rewards, r);
+            after_.state[i] = encoder_->encodeWithReward(world, side, weights, r);
             recordOptionTick(side, s0, after_.state[i], r, move);
             continue;
         }
@@ -140,13 +150,13 @@ void MdpLevel::endTick(const core::World& world,
             // needed (both are pure functions of the world).
             if (move != core::Dir::None) {
                 double r = 0;
-                after_.state[i] = encoder_->encodeWithReward(world, side, config_->rewards, r);
+                after_.state[i] = encoder_->encodeWithReward(world, side, weights, r);
                 record(s0, core::index(move), after_.state[i], r);
             }
             continue;
         }
         double r = 0;
-        const int s1 = encoder_->encodeWithReward(world, side, config_->rewards, r);
+        const int s1 = encoder_->encodeWithReward(world, side, weights, r);
         after_.state[i] = s1;
         const bool hit = world.chars[i].hit;
         Segment& seg = segments_[i];

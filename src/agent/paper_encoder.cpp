@@ -56,6 +56,9 @@ int PaperEncoder::encodeWithReward(const core::World& after,
     const double d = zones_.cellZoneDistance(me.pos, them.pos);
     const double closeness = std::max(0.0, 1.0 - std::abs(d - w.safeZones) / w.safeZones);
     reward = w.distance * closeness - (ballInZone ? w.near : 0.0) - (me.hit ? w.hit : 0.0);
+    if (w.line != 0.0 && core::throwingChance(after, self, w.throwRange)) {
+        reward += w.line;
+    }
     return compose({myZone,
                     zones_.zoneOf(them.pos),
                     threat_ == Threat::Near ? near : ballIncoming(after, self)});

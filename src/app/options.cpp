@@ -164,6 +164,15 @@ void addLearnerFlags(CLI::App& app, GameOptions& o) {
             ->check(kFinite)
             ->check(CLI::Range(0.0, 1.0))
             ->capture_default_str();
+    app.add_option("--return-fire",
+                   a.returnFire,
+                   "Under threat, keep a throwing chance while standing is safe (true/false)")
+        ->capture_default_str();
+    app.add_option("--engage-after",
+                   a.engageTicks,
+                   "Ticks without a throw after which the FSM seeks a line (0 = never)")
+        ->check(CLI::Range(0, 1000000))
+        ->capture_default_str();
     app.add_flag("--ego-opponent",
                  a.egoOpponent,
                  "Add the opponent's direction and distance band to the ego state (14 208 states)");
@@ -176,6 +185,12 @@ void addLearnerFlags(CLI::App& app, GameOptions& o) {
         ->check(CLI::Range(-1e6, 1e6))
         ->capture_default_str();
     app.add_option("--reward-distance", a.rewards.distance, "Bonus for keeping the safe distance")
+        ->check(kFinite)
+        ->check(CLI::Range(-1e6, 1e6))
+        ->capture_default_str();
+    app.add_option("--reward-line",
+                   a.rewards.line,
+                   "Bonus per tick with a throwing chance (the zone options level's)")
         ->check(kFinite)
         ->check(CLI::Range(-1e6, 1e6))
         ->capture_default_str();

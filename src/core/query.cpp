@@ -123,6 +123,22 @@ Threat poisedOpponent(const World& w, int self, int window) {
     return Threat{true, -1, virtualBall.dir, along, offset, (along + speed - 1) / speed};
 }
 
+bool throwingChance(const World& w, int self, int range) {
+    const Character& me = w.chars[static_cast<std::size_t>(self)];
+    if (me.cooldown > 0) {
+        return false;
+    }
+    int inFlight = 0;
+    for (const Ball& b : w.balls) {
+        inFlight += b.owner == self ? 1 : 0;
+    }
+    if (inFlight >= std::min(w.config.maxBallsPerSide, kMaxBallsPerSide)) {
+        return false;
+    }
+    const Vec2 them = w.chars[static_cast<std::size_t>(other(self))].pos;
+    return manhattan(me.pos, them) <= range && inLine(w.arena, me.pos, them);
+}
+
 bool inBallPath(const World& w, int self, Vec2 cell, int horizon) {
     const int reach = horizon * w.config.ballSpeed;
     for (const Ball& b : w.balls) {

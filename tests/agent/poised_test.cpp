@@ -152,3 +152,73 @@ TEST_CASE("option executor: a throwing chance keeps the line until the throw") {
     }
     CHECK(thrownAt == npc.config().reactionTicks()); // after the reaction delay, not before
 }
+
+TEST_CASE("return fire: under threat, a ripening chance is kept only while standing is safe") {
+    agent::AgentConfig cfg; // ego, option zone level
+    cfg.mistakes = 0;
+    test::BoardOptions opts;
+    opts.ballOwner = core::kPlayer;
+    // A ball on the row beside, coming: the ego level takes over, but it cannot hit a standing
+    // NPC, which faces the player in line 8 cells away (default facing: west).
+    const core::World beside = test::worldFromAscii(
+        {"............", "..>.........", ".@.......N..", "............", "............"}, opts);
+    // The same ball on the NPC's own row: it arrives (eta 4) before the throw is due (3 ticks)
+    // with a tick left to dodge, so the NPC leaves the line.
+    const core::World onRow = test::worldFromAscii(
+        {"............", "............", ".@>......N..", "............", "............"}, opts);
+    agent::EgoEncoder ego;
+    REQUIRE(ego.threatened(ego.encode(beside, core::kNpc)));
+    REQUIRE(ego.threatened(ego.encode(onRow, core::kNpc)));
+    for (const bool returnFire : {true, false}) {
+        CAPTURE(returnFire);
+        cfg.returnFire = returnFire;
+        agent::LearningNpc npc(cfg, beside.arena, 5);
+        npc.computePolicy(0);
+        npc.setMode(agent::Mode::Mdp);
+        const core::Command keep = npc.decide(beside, core::kNpc);
+        if (returnFire) {
+            CHECK(keep.move == Dir::None);
+        } else {
+            CHECK(keep.move != Dir::None); // the takeover's dodge, as before
+        }
+        agent::LearningNpc npc2(cfg, onRow.arena, 5);
+        npc2.computePolicy(0);
+        npc2.setMode(agent::Mode::Mdp);
+        CHECK(npc2.decide(onRow, core::kNpc).move != Dir::None);
+    }
+}
+
+TEST_CASE("engagement: after engageTicks without a throw the FSM moves, until someone throws") {
+    agent::AgentConfig cfg;
+    cfg.mistakes = 0;
+    cfg.fallback = false; // every calm move is the option level's: the FSM moves only to engage
+    cfg.engageTicks = 10;
+    // A wall between them: nobody can throw.
+    core::World w = test::worldFromAscii(
+        {"@....#......", ".....#......", ".....#......", ".....#......", ".....#.....N"});
+    agent::LearningNpc npc(cfg, w.arena, 5);
+    npc.computePolicy(0);
+    npc.setMode(agent::Mode::Mdp);
+    for (int t = 0; t < cfg.engageTicks; ++t) {
+        core::step(w, {core::Command{}, npc.decide(w, core::kNpc)});
+    }
+    CHECK(npc.fallbackMoves() == 0);
+    core::step(w, {core::Command{}, npc.decide(w, core::kNpc)});
+    CHECK(npc.fallbackMoves() == 1); // calm for engageTicks: the FSM seeks a line
+    // A throw (the player's cooldown rising) ends it: the options move again.
+    w.chars[core::kPlayer].cooldown = w.config.throwCooldown;
+    const std::int64_t before = npc.fallbackMoves();
+    for (int t = 0; t < 3; ++t) {
+        core::step(w, {core::Command{}, npc.decide(w, core::kNpc)});
+    }
+    CHECK(npc.fallbackMoves() == before);
+
+    cfg.engageTicks = 0; // never
+    agent::LearningNpc never(cfg, w.arena, 5);
+    never.computePolicy(0);
+    never.setMode(agent::Mode::Mdp);
+    for (int t = 0; t < 50; ++t) {
+        core::step(w, {core::Command{}, never.decide(w, core::kNpc)});
+    }
+    CHECK(never.fallbackMoves() == 0);
+}

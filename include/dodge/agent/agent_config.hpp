@@ -65,6 +65,12 @@ struct AgentConfig {
     int holdTicks = 8; ///< option zone level: a hold (and a takeover segment) lasts at most this
     double halfLife = 0.0; ///< ticks; 0 = never fade old observations
     bool fallback = true;  ///< use the FSM in states the policy has barely seen
+    /** Under the ego level's takeover, keep a ripening throwing chance while standing is safe
+     *  (LearningNpc::holdFire); does not change what is learned. */
+    bool returnFire = true;
+    /** Ticks without a throw by either side after which the option level hands calm movement
+     *  to the FSM (which seeks a throwing line) until someone throws: no stalemates. 0 = never. */
+    int engageTicks = 60;
     int confidence = 3;    ///< visits of a state before its policy is trusted
     int replan = 20;       ///< ticks between zone goals (mdp-fsm, and ego's zone level)
     double mdpShare = 0.9; ///< hybrid: share of ticks the MDP steers

@@ -78,6 +78,9 @@ private:
     /** The option zone level's executor (config.zoneOptions()). */
     core::Dir optionMove(const core::World& world, int self);
     std::optional<core::Dir> keepLineMove(const core::World& world, int self) const;
+    /** Under threat: keep a throwing chance (stand, facing the opponent) while standing stays
+     *  safe until the throw is due and one tick after (AgentConfig::returnFire). */
+    bool holdFire(const core::World& world, int self) const;
     core::Dir holdMove(const core::World& world, int self, int zone);
     static constexpr int kFsmOption = -2; ///< option_: the FSM moves (fallback) until it ends
 
@@ -93,6 +96,8 @@ private:
     int optionZone_ = -1;
     int optionTicks_ = 0;
     core::Dir lastMove_ = core::Dir::None;
+    int calmTicks_ = 0;                 ///< ticks since either side last threw
+    std::array<int, 2> lastCooldown_{}; ///< cooldowns seen last tick (a rise is a throw)
     std::int64_t ticksObserved_ = 0;
     std::int64_t policyMoves_ = 0;
     std::int64_t fallbackMoves_ = 0;

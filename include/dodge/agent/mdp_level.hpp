@@ -173,6 +173,9 @@ public:
     MdpLevel(std::unique_ptr<StateEncoder> encoder, RecordRule rule, const AgentConfig& config);
 
     const StateEncoder& encoder() const { return *encoder_; }
+    /** The reward weights this level records with: the configuration's, the throwing-chance
+     *  bonus only at the option zone level. */
+    RewardWeights levelRewards() const;
     int numStates() const { return encoder_->numStates(); }
     /** 5 for the option zone level (kOptionActions), else 4. */
     int numActions() const { return rule_ == RecordRule::Option ? kOptionActions : kActions; }

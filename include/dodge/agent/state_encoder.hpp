@@ -19,6 +19,11 @@ struct RewardWeights {
     double distance = 0.5;
     double safeCells = 8.0; ///< safe distance in cells (Manhattan) for cell-level encoders
     double safeZones = 2.0; ///< safe distance in zones (Manhattan) for the paper's encoder
+    /** Bonus per tick with a throwing chance (core::throwingChance within throwRange): the
+     *  option zone level's only; the ego level acts under threat, the paper's level keeps the
+     *  paper's reward (MdpLevel::rewards()). */
+    double line = 1.0;
+    int throwRange = 12; ///< the throwing rule's range (AgentConfig::fsm.throwRange)
     friend bool operator==(const RewardWeights&, const RewardWeights&) = default;
 };
 

@@ -33,6 +33,13 @@ Threat nearestThreat(const World& world, int self, int window, int lateral = 1);
  */
 Threat poisedOpponent(const World& world, int self, int window);
 
+/**
+ * A throwing chance for `self`: it can throw now (cooldown 0, a ball left to throw) and the
+ * opponent is on its row or column, at most `range` cells away, with a clear path: what the
+ * throwing rule waits for (facing aside).
+ */
+bool throwingChance(const World& world, int self, int range);
+
 /** True when no obstacle lies strictly between two cells of one row or column. */
 bool clearLine(const Arena& arena, Vec2 a, Vec2 b);
 
