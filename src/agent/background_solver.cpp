@@ -86,15 +86,24 @@ bool BackgroundSolver::submit(bool solve, std::int64_t tick) {
 }
 
 bool BackgroundSolver::install() {
-    std::array<std::optional<SolvedPolicy>, 2> done;
-    {
-        std::lock_guard lock(mutex_);
-        if (!hasDone_) {
-            return false;
-        }
-        done = std::move(done_);
-        hasDone_ = false;
+    std::optional<Result> done = take();
+    if (!done) {
+        return false;
     }
+    install(std::move(*done));
+    return true;
+}
+
+std::optional<BackgroundSolver::Result> BackgroundSolver::take() {
+    std::lock_guard lock(mutex_);
+    if (!hasDone_) {
+        return std::nullopt;
+    }
+    hasDone_ = false;
+    return std::move(done_);
+}
+
+void BackgroundSolver::install(Result done) {
     const auto levels = levelsOf(npc_);
     for (std::size_t i = 0; i < levels.size(); ++i) {
         if (done[i]) {
@@ -103,7 +112,11 @@ bool BackgroundSolver::install() {
         }
     }
     ++solves_;
-    return true;
+}
+
+void BackgroundSolver::waitIdle() {
+    std::unique_lock lock(mutex_);
+    idle_.wait(lock, [&] { return !busy_ && !solveRequested_; });
 }
 
 bool BackgroundSolver::solving() const {
@@ -182,10 +195,13 @@ void BackgroundSolver::run() {
             result[i]->solveMs += modelMs;
             l.warm = result[i]->values;
         }
-        std::lock_guard lock(mutex_);
-        done_ = std::move(result);
-        hasDone_ = true;
-        busy_ = false;
+        {
+            std::lock_guard lock(mutex_);
+            done_ = std::move(result);
+            hasDone_ = true;
+            busy_ = false;
+        }
+        idle_.notify_all();
     }
 }
 

@@ -8,6 +8,7 @@
 #include "dodge/app/options.hpp"
 #include "dodge/app/play.hpp"
 #include "dodge/app/recorder.hpp"
+#include "dodge/app/replay.hpp"
 #include "dodge/app/save_session.hpp"
 #include "dodge/app/session.hpp"
 #include "dodge/app/trace.hpp"
@@ -127,6 +128,12 @@ int play(GameOptions& o,
             return 2;
         }
         session.setRecorder(recorder.get());
+        // The learner's start and what shapes it, for `dodgeball replay` (replay.hpp).
+        if (auto e = beginReplayRecording(
+                *recorder, record, session, botFlags.npc.empty(), saves.session->path())) {
+            std::cerr << "dodgeball: " << *e << "\n";
+            return 2;
+        }
     }
     std::unique_ptr<Tracer> tracer;
     if (!botFlags.trace.empty()) {
@@ -277,6 +284,7 @@ int runCliUnguarded(int argc, char** argv) {
     addMdpCommands(app, ctx);
     addSaveCommands(app, ctx);
     addExperimentCommand(app, ctx);
+    addReplayCommand(app, ctx);
 
     try {
         app.parse(argc, argv);

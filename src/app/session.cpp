@@ -4,6 +4,7 @@
 #include "dodge/agent/background_solver.hpp"
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/app/recorder.hpp"
+#include "dodge/app/replay.hpp"
 #include "dodge/app/save_session.hpp"
 #include "dodge/app/trace.hpp"
 #include "dodge/control/external_controller.hpp"
@@ -48,9 +49,7 @@ core::TickEvents Session::tick() {
     if (world_.matchOver) {
         return {};
     }
-    if (solver_ && solver_->install()) {
-        lastSolveTick_ = world_.tick; // a finished background solve, swapped in between ticks
-    }
+    installSolve();
     const std::array<core::Command, 2> cmds{
         watching_ ? botDecide(player_, core::kPlayer) : keyboard_.decide(world_, core::kPlayer),
         hasNpcDriver_ ? botDecide(npcDriver_, core::kNpc) : npc_->decide(world_, core::kNpc)};
@@ -96,6 +95,33 @@ core::TickEvents Session::tick() {
     return ev;
 }
 
+void Session::installSolve() {
+    if (!solver_) {
+        return;
+    }
+    if (schedule_ != nullptr) {
+        if (const std::optional<std::int64_t> request = schedule_->installAt(world_.tick)) {
+            solver_->install(schedule_->takeHeld(*request));
+            lastSolveTick_ = world_.tick;
+        }
+        return;
+    }
+    std::optional<agent::BackgroundSolver::Result> done = solver_->take();
+    if (!done) {
+        return;
+    }
+    const std::int64_t request = (*done)[0] ? (*done)[0]->tickAtSolve : -1;
+    solver_->install(std::move(*done));
+    lastSolveTick_ = world_.tick; // a finished background solve, swapped in between ticks
+    note(fmt::format("install {}", request));
+}
+
+void Session::note(std::string_view what) {
+    if (recorder_ != nullptr && schedule_ == nullptr) {
+        recorder_->event(fmt::format("{} {}", world_.tick, what));
+    }
+}
+
 void Session::online() {
     if (!solver_) {
         return;
@@ -106,11 +132,24 @@ void Session::online() {
         if (npc_->egoLevel() != nullptr) {
             divergence_ = std::max(divergence_, npc_->egoLevel()->divergence());
         }
-        const bool due = divergence_ >= options_.klThreshold &&
-                         world_.tick - lastSubmitTick_ >= options_.minSolveInterval;
+        bool due = divergence_ >= options_.klThreshold &&
+                   world_.tick - lastSubmitTick_ >= options_.minSolveInterval;
+        if (schedule_ != nullptr) {
+            due = schedule_->submitAt(world_.tick); // as recorded, after the previous one ended
+            if (due) {
+                solver_->waitIdle();
+            }
+        }
         if (due && solver_->submit(true, world_.tick)) {
             lastSubmitTick_ = world_.tick;
             divergence_ = 0;
+            note("submit");
+            if (schedule_ != nullptr) {
+                solver_->waitIdle(); // held until the recorded install tick
+                if (std::optional<agent::BackgroundSolver::Result> done = solver_->take()) {
+                    schedule_->hold(world_.tick, std::move(*done));
+                }
+            }
         } else if (world_.tick % 100 == 0) {
             solver_->submit(false, world_.tick); // keep the worker's copy (and the journal) short
         }
@@ -130,6 +169,7 @@ void Session::solve() {
 }
 
 void Session::startNextMatch() {
+    note("restart");
     core::startNextMatch(world_);
     npc_->reset();
     if (player_) {
@@ -210,6 +250,7 @@ std::optional<std::string> Session::takeFlash() {
 std::optional<std::string> Session::handleKey(int key) {
     auto setMode = [&](agent::Mode m) -> std::string {
         npc_->setMode(m);
+        note(fmt::format("mode {}", agent::modeName(m)));
         if (!npc_->hasPolicy()) {
             return fmt::format("mode {} (no policy yet: the FSM plays; press c to compute one)",
                                agent::modeName(m));
@@ -231,12 +272,14 @@ std::optional<std::string> Session::handleKey(int key) {
     }
     case ui::SessionCommand::Solve:
         solve();
+        note("solve");
         return fmt::format("policy computed from {} observations", npc_->observations());
     case ui::SessionCommand::Easier:
     case ui::SessionCommand::Harder: {
         const bool easier = ui::sessionCommand(key) == ui::SessionCommand::Easier;
         double& m = npc_->mutableConfig().mistakes;
         m = std::clamp(m + (easier ? 0.05 : -0.05), 0.0, 1.0);
+        note(fmt::format("mistakes {}", m)); // fmt's shortest form reads back exactly
         return fmt::format("NPC mistakes {:.0f}% ({})", m * 100, easier ? "easier" : "harder");
     }
     case ui::SessionCommand::Reset: // the loop asks first, then calls resetLearning()
@@ -256,6 +299,7 @@ std::string Session::resetLearning() {
         kept = "; the old learning is kept in " + b.file;
     }
     npc_->clearLearning();
+    note("reset");
     unsavedTicks_ = 1;
     return "learning cleared: the FSM trains again" + kept;
 }

@@ -37,6 +37,15 @@ public:
     bool submit(bool solve, std::int64_t tick);
     /** Game thread: install a finished solve into the npc; returns true when one was installed. */
     bool install();
+    /** One finished solve: a policy per level (the zone level first). */
+    using Result = std::array<std::optional<SolvedPolicy>, 2>;
+    /** Game thread: the finished solve, taken out (not installed); nullopt when none is ready.
+     *  install() is take() then install(result). Replays hold results this way. */
+    std::optional<Result> take();
+    /** Game thread: install a result take() gave. */
+    void install(Result result);
+    /** Block until no solve is requested or running (replays solve synchronously). */
+    void waitIdle();
     bool solving() const;
     std::int64_t solves() const { return solves_; }
     /** Level solves whose model was updated row by row (not rebuilt from the counts). */
@@ -63,6 +72,7 @@ private:
     std::vector<JournalEntry> journal_; // written by the game thread only
     mutable std::mutex mutex_;
     std::condition_variable wake_;
+    std::condition_variable idle_;
     std::vector<JournalEntry> inbox_;                 // guarded by mutex_
     bool solveRequested_ = false;                     // guarded
     bool busy_ = false;                               // guarded

@@ -18,5 +18,7 @@ void addMdpExportCommand(CLI::App& mdp, CommandContext& ctx);
 void addSaveCommands(CLI::App& root, CommandContext& ctx);
 /** `experiment ...` (src/app/cmd_experiment.cpp). */
 void addExperimentCommand(CLI::App& root, CommandContext& ctx);
+/** `replay FILE [--headless] ...` (src/app/cmd_replay.cpp). */
+void addReplayCommand(CLI::App& root, CommandContext& ctx);
 
 } // namespace dodge::app

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace dodge::app {
 
@@ -20,6 +21,14 @@ public:
                                           std::optional<double> tps,
                                           std::string& error);
     void add(core::Command player, core::Command npc) { writer_->add(player, npc); }
+    /** A replay line (`#% TEXT`, a comment to the script parser, see replay.hpp) after the ticks
+     *  added so far. */
+    void event(std::string_view text) {
+        writer_->finish();
+        out_ << "#% " << text << '\n';
+    }
+    /** Ticks added so far. */
+    std::int64_t ticks() const { return writer_->ticks(); }
     /** Write the pending run and flush; false when anything written so far failed (a full
      *  disk, an I/O error): the recording is then incomplete. */
     [[nodiscard]] bool finish() {

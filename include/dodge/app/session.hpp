@@ -20,6 +20,7 @@ namespace dodge::app {
 
 class Recorder;
 class SaveSession;
+class SolveSchedule;
 class Tracer;
 
 /** One line of the help overlay: the keys and what they do. */
@@ -122,6 +123,9 @@ public:
 
     /** Record every tick's commands to a script (see control/script.hpp). */
     void setRecorder(Recorder* recorder) { recorder_ = recorder; }
+    /** Replay (replay.hpp): the background solves follow `schedule` (submitted and installed at
+     *  the recorded ticks, solved synchronously) instead of the divergence and the clock. */
+    void setSolveSchedule(SolveSchedule* schedule) { schedule_ = schedule; }
     /** Write one trace line per tick (see trace.hpp). */
     void setTracer(Tracer* tracer) { tracer_ = tracer; }
     /** Autosave through `saves` (checked every tick, written on a background thread); a failed
@@ -146,7 +150,11 @@ private:
     Recorder* recorder_ = nullptr;
     Tracer* tracer_ = nullptr;
     SaveSession* saves_ = nullptr;
+    SolveSchedule* schedule_ = nullptr;
     void online();
+    void installSolve();
+    /** A replay event (`#% TICK what`) for the recording, if any. */
+    void note(std::string_view what);
 
     std::unique_ptr<agent::BackgroundSolver> solver_;
     double divergence_ = 0;
