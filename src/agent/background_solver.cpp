@@ -72,6 +72,7 @@ bool BackgroundSolver::submit(bool solve, std::int64_t tick) {
             } else {
                 solveRequested_ = true;
                 requestTick_ = tick;
+                requestEntries_ = inbox_.size(); // the solve sees these, not what comes later
             }
         }
     }
@@ -143,6 +144,13 @@ void BackgroundSolver::run() {
             }
             work.swap(inbox_);
             solve = solveRequested_;
+            if (solve && requestEntries_ < work.size()) {
+                // Entries journaled after the request (a worker that woke late) belong to the
+                // next round: the solve is of the model as of its submit, whatever the timing.
+                inbox_.assign(work.begin() + static_cast<std::ptrdiff_t>(requestEntries_),
+                              work.end());
+                work.erase(work.begin() + static_cast<std::ptrdiff_t>(requestEntries_), work.end());
+            }
             solveRequested_ = false;
             busy_ = solve;
             tick = requestTick_;

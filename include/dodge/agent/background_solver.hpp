@@ -78,6 +78,7 @@ private:
     bool busy_ = false;                               // guarded
     bool stop_ = false;                               // guarded
     std::int64_t requestTick_ = 0;                    // guarded
+    std::size_t requestEntries_ = 0;                  // guarded: inbox_ entries the solve sees
     std::array<std::optional<SolvedPolicy>, 2> done_; // guarded
     bool hasDone_ = false;                            // guarded
     std::vector<Level> levels_;                       // worker thread only, after construction
