@@ -120,6 +120,7 @@ int play(GameOptions& o,
         session.flash(notice);
     }
     std::unique_ptr<Recorder> recorder;
+    std::string replayError;
     if (!record.empty()) {
         std::string error;
         recorder = Recorder::open(record, o.game, o.tps, error);
@@ -128,11 +129,12 @@ int play(GameOptions& o,
             return 2;
         }
         session.setRecorder(recorder.get());
-        // The learner's start and what shapes it, for `dodgeball replay` (replay.hpp).
+        // The learner's start and what shapes it, for `dodgeball replay` (replay.hpp). If that
+        // cannot be written the game still runs; the error is shown and reported at the end.
         if (auto e = beginReplayRecording(
                 *recorder, record, session, botFlags.npc.empty(), saves.session->path())) {
-            std::cerr << "dodgeball: " << *e << "\n";
-            return 2;
+            replayError = *e;
+            session.flash(notice.empty() ? *e : notice + "; " + *e);
         }
     }
     std::unique_ptr<Tracer> tracer;
@@ -158,6 +160,10 @@ int play(GameOptions& o,
     if (recorder && !recorder->finish()) {
         // A full disk must not truncate a recording silently (the save is still written below).
         std::cerr << "dodgeball: --record: writing '" << record << "' failed\n";
+        code = code == 0 ? 1 : code;
+    }
+    if (!replayError.empty()) {
+        std::cerr << "dodgeball: " << replayError << "\n";
         code = code == 0 ? 1 : code;
     }
     for (const auto& note : saves.notes) {

@@ -105,8 +105,10 @@ std::optional<std::string> beginReplayRecording(Recorder& recorder,
         out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
         out.flush();
         if (!out) {
-            return fmt::format(
-                "--record: cannot write the start save '{}': {}", startPath, std::strerror(errno));
+            return fmt::format("--record: cannot write the start save '{}': {} (the recording "
+                               "replays only its commands: --headless --script)",
+                               startPath,
+                               std::strerror(errno));
         }
     }
     const Session::Options& o = session.options();

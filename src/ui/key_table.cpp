@@ -28,6 +28,11 @@ watch(int k, WatchCommand w, std::string_view keys = {}, std::string_view what =
     return {k, C::Watch, Action::Other, Dir::None, P::None, S::None, keys, what, w};
 }
 
+constexpr KeyBinding
+replay(int k, ReplayCommand r, std::string_view keys = {}, std::string_view what = {}) {
+    return {k, C::Replay, Action::Other, Dir::None, P::None, S::None, keys, what, {}, r};
+}
+
 constexpr std::array kKeys{
     // The loop's keys: lower case only, so capitals stay free for the session and the pane.
     game(key::kUp, Action::Move, Dir::N, "arrows, w a s d, h j k l", "move one cell"),
@@ -84,6 +89,10 @@ constexpr std::array kKeys{
     watch('>', WatchCommand::Faster, "> / <", "watch: faster / slower (1x .. as fast as it draws)"),
     watch('<', WatchCommand::Slower),
     watch('o', WatchCommand::Step, "o", "watch: one tick while paused"),
+    // The replay's (dodgeball replay), with the watch keys above.
+    replay('g', ReplayCommand::Seek, "g", "replay: seek to a tick (type it, Enter)"),
+    replay('[', ReplayCommand::Back, "[ / ]", "replay: 100 ticks back / forward"),
+    replay(']', ReplayCommand::Forward),
 };
 
 } // namespace
@@ -126,6 +135,15 @@ WatchCommand watchCommand(int k) {
         }
     }
     return WatchCommand::None;
+}
+
+ReplayCommand replayCommand(int k) {
+    for (const KeyBinding& b : kKeys) {
+        if (b.key == k && b.context == C::Replay) {
+            return b.replay;
+        }
+    }
+    return ReplayCommand::None;
 }
 
 std::vector<HelpLine> keyHelp(KeyContext context) {

@@ -109,14 +109,25 @@ TEST_CASE("key table: every lookup and every help line comes from it") {
             CHECK(dodge::ui::sessionCommand(b.key) == dodge::ui::SessionCommand::None);
             CHECK(dodge::ui::paneCommand(b.key, true) == dodge::ui::PaneCommand::None);
             break;
+        case KeyContext::Replay:
+            CHECK(dodge::ui::replayCommand(b.key) == b.replay);
+            CHECK(b.replay != dodge::ui::ReplayCommand::None);
+            CHECK(a.action == dodge::ui::Action::Other);
+            CHECK(dodge::ui::watchCommand(b.key) == dodge::ui::WatchCommand::None);
+            CHECK(dodge::ui::sessionCommand(b.key) == dodge::ui::SessionCommand::None);
+            CHECK(dodge::ui::paneCommand(b.key, true) == dodge::ui::PaneCommand::None);
+            break;
         }
         helpLines += b.helpKeys.empty() ? 0 : 1;
     }
     // The help overlay's three lists are the table's help lines, nothing else.
     CHECK(dodge::ui::Renderer::builtinKeys().size() +
               dodge::ui::keyHelp(KeyContext::Session).size() + dodge::ui::paneKeyHelp().size() +
-              dodge::ui::keyHelp(KeyContext::Watch).size() ==
+              dodge::ui::keyHelp(KeyContext::Watch).size() +
+              dodge::ui::keyHelp(KeyContext::Replay).size() ==
           static_cast<std::size_t>(helpLines));
+    CHECK(dodge::ui::keyHelp(KeyContext::Replay).size() == 2);
+    CHECK(dodge::ui::replayCommand('x') == dodge::ui::ReplayCommand::None);
     CHECK(dodge::ui::keyHelp(KeyContext::Watch).size() == 2);
     CHECK(dodge::ui::mapKey('x').action == dodge::ui::Action::Other); // unbound
     CHECK(dodge::ui::sessionCommand('x') == dodge::ui::SessionCommand::None);

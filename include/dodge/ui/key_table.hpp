@@ -2,8 +2,8 @@
  * Every key of the interactive game, once: key -> what it does, in which context, and its line in
  * the `?` help. ui::mapKey (the loop's keys), ui::paneCommand (the debug pane's),
  * app::Session::handleKey (the session's, through sessionCommand) and Renderer::builtinKeys /
- * paneKeyHelp / Session::keyHelp (the help overlay) and the watch mode's keys (watchCommand)
- * all read this table, and
+ * paneKeyHelp / Session::keyHelp (the help overlay), the watch mode's keys (watchCommand) and
+ * the replay's (replayCommand) all read this table, and
  * tests/ui/key_map_test.cpp checks that no key is bound twice where both bindings are live.
  */
 #pragma once
@@ -26,6 +26,7 @@ enum class KeyContext : std::uint8_t {
     Pane,     ///< the debug pane, always: v, S
     PaneOpen, ///< the debug pane, while open
     Watch,    ///< watch mode (a bot plays the player's side): speed and single steps
+    Replay,   ///< `dodgeball replay`: seeking (with the Watch keys for speed and steps)
 };
 
 /** What a session key does (Session::handleKey). */
@@ -45,6 +46,9 @@ enum class SessionCommand : std::uint8_t {
 /** What a watch-mode key does (the play loop, while a bot plays the player's side). */
 enum class WatchCommand : std::uint8_t { None, Slower, Faster, Step };
 
+/** What a replay key does (`dodgeball replay`; the session's keys are not live there). */
+enum class ReplayCommand : std::uint8_t { None, Seek, Back, Forward };
+
 struct KeyBinding {
     int key = 0;
     KeyContext context = KeyContext::Game;
@@ -55,7 +59,8 @@ struct KeyBinding {
     /** The help line this key starts ("" = it shares the line of a key above it). */
     std::string_view helpKeys;
     std::string_view helpWhat;
-    WatchCommand watch = WatchCommand::None; ///< Watch
+    WatchCommand watch = WatchCommand::None;    ///< Watch
+    ReplayCommand replay = ReplayCommand::None; ///< Replay
 };
 
 /** The table, in help order. */
@@ -66,6 +71,9 @@ SessionCommand sessionCommand(int key);
 
 /** The watch-mode command for `key` (None when it is not a watch key). */
 WatchCommand watchCommand(int key);
+
+/** The replay command for `key` (None when it is not a replay key). */
+ReplayCommand replayCommand(int key);
 
 /** The help lines of one context, in table order. */
 std::vector<HelpLine> keyHelp(KeyContext context);
