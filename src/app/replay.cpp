@@ -277,10 +277,10 @@ Recording loadRecording(const std::string& path, const std::string& startSave) {
             "{}: a recording without the learner's events (format 1, commands only, as "
             "--headless --record and older versions write): replay its commands with "
             "'dodgeball --headless --script {}'; 'dodgeball replay' needs a recording of an "
-            "interactive game made with --record by dodgeball {} or later",
+            "interactive game (dodgeball --record FILE, replay format {})",
             path,
             path,
-            kVersion));
+            kReplayVersion));
     }
     if (!haveSession || !haveStart) {
         throw ReplayError(fmt::format("{}: the '#% session' or '#% start' line is missing", path));
