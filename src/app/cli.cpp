@@ -8,6 +8,7 @@
 #include "dodge/app/options.hpp"
 #include "dodge/app/play.hpp"
 #include "dodge/app/recorder.hpp"
+#include "dodge/app/replay.hpp"
 #include "dodge/app/save_session.hpp"
 #include "dodge/app/session.hpp"
 #include "dodge/app/trace.hpp"
@@ -119,6 +120,7 @@ int play(GameOptions& o,
         session.flash(notice);
     }
     std::unique_ptr<Recorder> recorder;
+    std::string replayError;
     if (!record.empty()) {
         std::string error;
         recorder = Recorder::open(record, o.game, o.tps, error);
@@ -127,6 +129,13 @@ int play(GameOptions& o,
             return 2;
         }
         session.setRecorder(recorder.get());
+        // The learner's start and what shapes it, for `dodgeball replay` (replay.hpp). If that
+        // cannot be written the game still runs; the error is shown and reported at the end.
+        if (auto e = beginReplayRecording(
+                *recorder, record, session, botFlags.npc.empty(), saves.session->path())) {
+            replayError = *e;
+            session.flash(notice.empty() ? *e : notice + "; " + *e);
+        }
     }
     std::unique_ptr<Tracer> tracer;
     if (!botFlags.trace.empty()) {
@@ -151,6 +160,10 @@ int play(GameOptions& o,
     if (recorder && !recorder->finish()) {
         // A full disk must not truncate a recording silently (the save is still written below).
         std::cerr << "dodgeball: --record: writing '" << record << "' failed\n";
+        code = code == 0 ? 1 : code;
+    }
+    if (!replayError.empty()) {
+        std::cerr << "dodgeball: " << replayError << "\n";
         code = code == 0 ? 1 : code;
     }
     for (const auto& note : saves.notes) {
@@ -277,6 +290,7 @@ int runCliUnguarded(int argc, char** argv) {
     addMdpCommands(app, ctx);
     addSaveCommands(app, ctx);
     addExperimentCommand(app, ctx);
+    addReplayCommand(app, ctx);
 
     try {
         app.parse(argc, argv);
