@@ -143,6 +143,7 @@ int play(GameOptions& o,
     po.ascii = ascii;
     // A first start (no save loaded: a new learner) opens on the "how to play" card.
     po.intro = !noIntro && !saves.loaded;
+    po.countdownSeconds = noIntro ? 0.0 : 3.0; // the first key and 3-2-1 (tests skip them)
     po.idlePauseSeconds = idlePause;
     po.color = color == "always"  ? ColorMode::Always
                : color == "never" ? ColorMode::Never
@@ -250,8 +251,10 @@ int runCliUnguarded(int argc, char** argv) {
         ->capture_default_str();
     app.add_flag("--ascii", ascii, "ASCII glyphs even under a UTF-8 locale");
     bool noIntro = false;
-    app.add_flag(
-        "--no-intro", noIntro, "Skip the 'how to play' card a first start (no save yet) opens on");
+    app.add_flag("--no-intro",
+                 noIntro,
+                 "Skip the 'how to play' card a first start (no save yet) opens on, the wait "
+                 "for a first key and the 3-2-1 before each match");
     double idlePause = 60;
     app.add_option("--idle-pause",
                    idlePause,

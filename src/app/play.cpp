@@ -59,6 +59,12 @@ public:
         nextMatchDelay_ = seconds(std::max(0.0, options.nextMatchDelay));
         flashFor_ = seconds(std::max(0.0, options.flashSeconds));
         intro_ = options.intro;
+        if (options.countdownSeconds > 0 && std::isfinite(options.countdownSeconds) &&
+            !session.watching()) {
+            // The keyboard plays: no tick before the player's first key and a 3-2-1 (the intro
+            // card, when shown, is that first key's wait).
+            gate_ = StartGate(seconds(std::min(options.countdownSeconds, 60.0)), !intro_);
+        }
         idlePause_ = options.idlePauseSeconds > 0 && std::isfinite(options.idlePauseSeconds)
                          ? std::optional<Clock::duration>(seconds(options.idlePauseSeconds))
                          : std::nullopt;
@@ -69,10 +75,13 @@ public:
 private:
     enum class KeyResult { Continue, Quit };
 
-    bool blocked() const {
+    /** Something the player sees holds the world (a pause, help, a prompt, a card). */
+    bool held() const {
         return paused_ || help_ || intro_ || confirmQuit_ || confirmReset_ || tooSmall_ ||
                view_.stepping();
     }
+    /** The world must not tick: held, or the start gate (first key, countdown) holds it. */
+    bool blocked() const { return held() || gate_.holding(); }
     KeyResult handleKey(int key, Clock::time_point now);
     /** Watch mode's keys (< > speed, o one tick); false when `key` is not one of them. */
     bool handleWatchKey(int key, Clock::time_point now);
@@ -112,6 +121,7 @@ private:
     std::string quitReason_; ///< why quitting would lose learning (the failed save's error)
     bool confirmReset_ = false;
     bool intro_ = false; ///< the "how to play" card, until a key is pressed
+    StartGate gate_;     ///< the fair start: first key, then 3-2-1 (off in watch mode)
     bool tooSmall_ = false;
     std::string flash_;
     Clock::time_point flashUntil_{};
@@ -155,16 +165,21 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
     if (a.action == Action::Resize) {
         return KeyResult::Continue; // the terminal repaints; the next frame uses the new size
     }
-    if (intro_ && !tooSmall_) {
-        intro_ = false; // any key starts the game (and is not also a move or a throw)
-        session_.keyboard().clear();
-        return KeyResult::Continue;
-    }
     if (confirmQuit_) {
         if (key == 'y' || key == 'Y') {
             return KeyResult::Quit;
         }
         confirmQuit_ = false; // any other key cancels
+        return KeyResult::Continue;
+    }
+    if ((intro_ || gate_.awaitingKey()) && !tooSmall_) {
+        if (a.action == Action::Quit) {
+            return requestQuit(); // the card says "q quit"
+        }
+        // Any other key starts the game (and is not also a move or a throw).
+        intro_ = false;
+        gate_.keyPressed();
+        session_.keyboard().clear();
         return KeyResult::Continue;
     }
     if (confirmReset_) {
@@ -186,7 +201,7 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
     if (a.action == Action::Other && handlePaneKey(key, now)) {
         return KeyResult::Continue;
     }
-    const bool playing = !paused_ && !help_ && !session_.world().matchOver;
+    const bool playing = !paused_ && !help_ && !gate_.holding() && !session_.world().matchOver;
     switch (a.action) {
     case Action::Quit:
         return requestQuit();
@@ -427,6 +442,8 @@ void Loop::draw(Clock::time_point now) {
     hud.mode = session_.modeName();
     hud.items = session_.statusItems();
     hud.intro = intro_;
+    hud.pressKey = gate_.awaitingKey();
+    hud.countdown = gate_.secondsLeft(now);
     if (help_) {
         for (const ui::HelpLine& k : renderer_.legend()) {
             hud.sessionKeys.push_back(k);
@@ -514,6 +531,7 @@ PlayResult Loop::run() {
             flashUntil_ = now + std::chrono::hours(24); // until a key
             idleFlash_ = true;
         }
+        gate_.update(held() || world.matchOver, now);
         const bool running = !blocked() && !world.matchOver;
         if (running && !wasRunning) {
             next = now + tick_; // after a pause: no burst of catch-up ticks
@@ -570,6 +588,9 @@ PlayResult Loop::run() {
         if (!flash_.empty()) {
             earliest(flashUntil_);
         }
+        if (const auto t = gate_.nextChange(now)) {
+            earliest(*t); // the countdown's next number, or its end
+        }
         const int timeout = wake ? msUntil(*wake, Clock::now()) : -1;
         if (term_.wait(timeout, &signals_.waitMask()) == ui::WaitResult::Closed) {
             continue;
@@ -590,6 +611,53 @@ PlayResult Loop::run() {
 }
 
 } // namespace
+
+StartGate::StartGate(Clock::duration countdown, bool awaitKey)
+    : countdown_(std::max(Clock::duration::zero(), countdown)),
+      awaitingKey_(awaitKey && countdown > Clock::duration::zero()) {}
+
+void StartGate::keyPressed() {
+    awaitingKey_ = false;
+    wasHeld_ = true;
+}
+
+void StartGate::update(bool held, Clock::time_point now) {
+    if (!enabled()) {
+        return;
+    }
+    if (held || awaitingKey_) {
+        wasHeld_ = true;
+        end_.reset(); // a pause during the countdown: it counts down again from the top after
+        return;
+    }
+    if (wasHeld_) {
+        end_ = now + countdown_;
+        wasHeld_ = false;
+    }
+    if (end_ && now >= *end_) {
+        end_.reset();
+    }
+}
+
+int StartGate::secondsLeft(Clock::time_point now) const {
+    if (!end_) {
+        return 0;
+    }
+    const auto left = std::chrono::ceil<std::chrono::seconds>(*end_ - now).count();
+    return static_cast<int>(std::max<long long>(1, left));
+}
+
+std::optional<StartGate::Clock::time_point> StartGate::nextChange(Clock::time_point now) const {
+    if (!end_) {
+        return std::nullopt;
+    }
+    const Clock::duration left = *end_ - now;
+    if (left <= Clock::duration::zero()) {
+        return now;
+    }
+    const Clock::duration toNext = left % std::chrono::seconds(1);
+    return toNext > Clock::duration::zero() ? now + toNext : now + std::chrono::seconds(1);
+}
 
 PlayResult playInteractive(Session& session, const PlayOptions& options) {
     ui::SignalGuard signals; // before the terminal, so curses leaves INT/TERM/TSTP to us

@@ -393,6 +393,27 @@ void Renderer::drawPaused(FrameBuffer& buf, Rect around) const {
                 {{"p or ESC resumes, ? help, q quits", "p resumes"}, kTextStyle}});
 }
 
+void Renderer::drawStartGate(FrameBuffer& buf,
+                             Rect around,
+                             const core::World& world,
+                             const Hud& hud) const {
+    const Rect area =
+        intersect(buf.clip(), {0, kStatusRows, buf.width(), buf.height() - kStatusRows});
+    std::vector<BannerLine> lines;
+    if (hud.pressKey) {
+        lines.push_back({{"Press any key to start", "any key starts"}, kBannerStyle});
+        lines.push_back({{"q quits"}, kHintStyle});
+    } else {
+        lines.push_back({{"get ready: " + std::to_string(hud.countdown)}, kBannerStyle});
+    }
+    drawBanner(buf,
+               around,
+               area.empty() ? buf.clip() : area,
+               g_.border,
+               "Match " + std::to_string(world.match),
+               lines);
+}
+
 void Renderer::drawMatchOver(FrameBuffer& buf,
                              Rect around,
                              const core::World& world,
@@ -468,6 +489,8 @@ Layout Renderer::render(FrameBuffer& buf,
         drawMatchOver(buf, layout.arena, world, hud);
     } else if (hud.paused) {
         drawPaused(buf, layout.arena);
+    } else if (hud.pressKey || hud.countdown > 0) {
+        drawStartGate(buf, layout.arena, world, hud);
     }
     return layout;
 }

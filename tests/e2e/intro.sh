@@ -17,6 +17,8 @@ t2=$(screen_text | grep -oE 'tick [0-9]+' | head -n1)
 [[ "$t1" == "$t2" ]] || fail "the game ran behind the card ('$t1' then '$t2')"
 tm send-keys -t e2e x
 wait_gone "How to play" 5 || fail "a key did not close the card"
+# Then 3-2-1 (fair_start.sh checks it), then the game runs.
+wait_gone "get ready:" 6 || fail "the countdown after the card did not end"
 sleep 0.6
 t3=$(screen_text | grep -oE 'tick [0-9]+' | head -n1)
 [[ "$t3" != "$t2" ]] || fail "the game did not start after the card ('$t2' then '$t3')"

@@ -3,6 +3,8 @@
 
 #include "dodge/ui/terminal.hpp"
 
+#include <chrono>
+#include <optional>
 #include <string>
 
 namespace dodge::app {
@@ -21,6 +23,46 @@ struct PlayOptions {
     /** The keyboard plays: pause after this many seconds without a key (an abandoned game, a
      *  hung SSH client, does not play on forever); 0 = never (a driver without a keyboard). */
     double idlePauseSeconds = 60.0;
+    /** The keyboard plays: the first match waits for a key, and the world then (and after every
+     *  match restart, pause, help or prompt) waits this many seconds, counted down 3-2-1 on
+     *  screen, before it ticks. 0 = off (--no-intro; watch mode has it off always). */
+    double countdownSeconds = 3.0;
+};
+
+/**
+ * The fair start (issue 12): the world does not tick under a player who has not pressed a key
+ * yet, nor the moment they return to it. The loop tells it each wake whether something else holds
+ * the world (pause, help, a prompt, the intro card, match over); when that hold ends, or the
+ * first key comes, it counts down before the world may tick again. Time is passed in, so tests
+ * drive it with a fake clock.
+ */
+class StartGate {
+public:
+    using Clock = std::chrono::steady_clock;
+
+    StartGate() = default;
+    /** `awaitKey`: the first match waits for a key (off when an intro card already does). */
+    StartGate(Clock::duration countdown, bool awaitKey);
+
+    bool enabled() const { return countdown_ > Clock::duration::zero(); }
+    /** Waiting for the player's first key ("press any key to start"). */
+    bool awaitingKey() const { return awaitingKey_; }
+    /** The first key: the countdown starts at the next update(). */
+    void keyPressed();
+    /** Once per wake, before deciding to tick: `held` = something else holds the world now. */
+    void update(bool held, Clock::time_point now);
+    /** The gate holds the world: awaiting the first key, or counting down. */
+    bool holding() const { return awaitingKey_ || end_.has_value(); }
+    /** The countdown's number on screen (3, 2, 1), 0 when not counting down. */
+    int secondsLeft(Clock::time_point now) const;
+    /** When the screen next changes (the next number, or the end), if counting down. */
+    std::optional<Clock::time_point> nextChange(Clock::time_point now) const;
+
+private:
+    Clock::duration countdown_{};
+    bool awaitingKey_ = false;
+    bool wasHeld_ = true; ///< the world starts held: the first release counts down
+    std::optional<Clock::time_point> end_;
 };
 
 /** How the interactive game ended. */

@@ -54,6 +54,8 @@ struct Hud {
     bool confirmQuit = false; ///< asking "Quit? y/n"
     std::string prompt;       ///< a question waiting for y/n (quit, X); replaces the flash
     bool intro = false;       ///< the first start's "how to play" card, until a key
+    bool pressKey = false;    ///< the first match waits for a key (a start from a save)
+    int countdown = 0;        ///< 3, 2, 1 before the world ticks (start, next match, resume)
     int nextMatchIn = -1;     ///< seconds until the next match starts by itself
 };
 
@@ -84,6 +86,9 @@ public:
     /** A boxed list of every key, centred on `around`. */
     void drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const;
     void drawPaused(FrameBuffer& buf, Rect around) const;
+    /** "Press any key to start" (hud.pressKey) or the 3-2-1 before the world ticks. */
+    void
+    drawStartGate(FrameBuffer& buf, Rect around, const core::World& world, const Hud& hud) const;
     /** The first start's card: keys, the glyph legend, the throwing rule, what the NPC does. */
     void drawIntro(FrameBuffer& buf, Rect around) const;
     /** The glyph legend (the help overlay and the intro card show it), in this glyph set. */
