@@ -104,6 +104,56 @@ Line line(int priority, std::initializer_list<Span> spans) {
     return {spans, priority};
 }
 
+/**
+ * A line wider than `width` columns as several, broken between items (two spaces) or else words,
+ * never inside a word (only a word wider than the whole column is split); each piece keeps the
+ * spans' styles and the line's priority.
+ */
+std::vector<Line> wrapLine(const Line& l, int width) {
+    std::u32string chars;
+    std::vector<Style> styles;
+    for (const Span& s : l.spans) {
+        for (char32_t c : decodeUtf8(s.text)) {
+            chars.push_back(c);
+            styles.push_back(s.style);
+        }
+    }
+    const auto w = static_cast<std::size_t>(std::max(1, width));
+    if (chars.size() <= w) {
+        return {l};
+    }
+    std::vector<Line> out;
+    std::size_t start = 0;
+    while (start < chars.size()) {
+        std::size_t end = chars.size();
+        if (end - start > w) {
+            // Between two items ("@ z12  threat no live") first, else between two words.
+            const std::size_t gap = chars.rfind(U"  ", start + w);
+            const std::size_t space = chars.rfind(U' ', start + w);
+            end = gap != std::u32string::npos && gap > start       ? gap
+                  : space != std::u32string::npos && space > start ? space
+                                                                   : start + w;
+        }
+        Line piece{{}, l.priority};
+        std::size_t last = end;
+        while (last > start && chars[last - 1] == U' ') {
+            --last;
+        }
+        for (std::size_t i = start; i < last; ++i) {
+            if (piece.spans.empty() || !(piece.spans.back().style == styles[i])) {
+                piece.spans.push_back({"", styles[i]});
+            }
+            piece.spans.back().text += encodeUtf8(chars[i]);
+        }
+        out.push_back(std::move(piece));
+        start = end;
+        while (start < chars.size() && chars[start] == U' ') {
+            ++start;
+        }
+    }
+    return out;
+}
+
 void drawLine(FrameBuffer& buf, int x, int y, int width, const Line& l) {
     int cx = x;
     for (const Span& s : l.spans) {
@@ -546,7 +596,7 @@ void DebugPane::draw(FrameBuffer& buf,
         } else {
             ball = snap.ball == BallSlice::Live
                        ? std::string("ball ") + (snap.liveBall ? "near" : "none") + " live"
-                   : snap.ball == BallSlice::On ? "ball from E eta 2"
+                   : snap.ball == BallSlice::On ? "ball from E, 2 ticks"
                                                 : "ball none";
         }
         lines.push_back(line(1, {{who + "  ", kText}, {ball, kText}}));
@@ -636,14 +686,23 @@ void DebugPane::draw(FrameBuffer& buf,
         lines.push_back(line(6, {{". sweep  G conv  0 V=0", kDimText}}));
         lines.push_back(line(6, {{"S leave  rev: changed", kDimText}}));
     } else {
-        lines.push_back(line(7, {{"S step  n nums  z level  ? keys", kDimText}}));
+        lines.push_back(line(7, {{"S step  n nums  z level", kDimText}}));
     }
 
     // Flow: the most important lines that fit (one row is kept for the learning curve), in
-    // order, top to bottom, column after column.
+    // order, top to bottom, column after column. A line wider than its column wraps at a space.
     if (info.empty()) {
         buf.setClip(old);
         return;
+    }
+    {
+        std::vector<Line> wrapped;
+        for (const Line& l : lines) {
+            for (Line& piece : wrapLine(l, colW - 1)) {
+                wrapped.push_back(std::move(piece));
+            }
+        }
+        lines = std::move(wrapped);
     }
     const int capacity = info.h * ncols - 1;
     std::vector<std::size_t> order(lines.size());
@@ -691,8 +750,9 @@ void DebugPane::draw(FrameBuffer& buf,
         const std::string now = curve.empty() ? "no balls yet" : format("%.0f", curve.back());
         if (rowsLeft >= 3) {
             std::string label = "hits/100 balls: " + now;
-            if (extras.curveFill > 0) {
-                label += " (" + std::to_string(extras.curveFill) + " in)";
+            const std::string in = " (" + std::to_string(extras.curveFill) + " in)";
+            if (extras.curveFill > 0 && columns(label + in) <= w) {
+                label += in; // only whole: never "(34 i"
             }
             buf.text(x, info.y + row, label, kText, w);
             drawBars(buf, {x, info.y + row + 1, w, rowsLeft - 1}, curve, unicode_);

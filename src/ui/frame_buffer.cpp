@@ -91,6 +91,87 @@ std::string encodeUtf8(char32_t c) {
     return out;
 }
 
+namespace {
+
+std::string encodeAll(const std::u32string& s) {
+    std::string out;
+    for (char32_t c : s) {
+        out += encodeUtf8(c);
+    }
+    return out;
+}
+
+} // namespace
+
+std::vector<std::string> wrapWords(std::string_view text, int width, int maxLines) {
+    std::vector<std::u32string> lines;
+    if (width <= 0) {
+        return {};
+    }
+    const auto w = static_cast<std::size_t>(width);
+    std::vector<std::u32string> words;
+    std::u32string word;
+    for (char32_t c : decodeUtf8(text)) {
+        if (c == U' ' || c == U'\n') {
+            if (!word.empty()) {
+                words.push_back(word);
+                word.clear();
+            }
+        } else {
+            word.push_back(c);
+        }
+    }
+    if (!word.empty()) {
+        words.push_back(word);
+    }
+    std::u32string line;
+    for (std::u32string& wd : words) {
+        while (wd.size() > w) { // only a word wider than a whole line is ever split
+            if (!line.empty()) {
+                lines.push_back(line);
+                line.clear();
+            }
+            lines.push_back(wd.substr(0, w));
+            wd.erase(0, w);
+        }
+        if (wd.empty()) {
+            continue;
+        }
+        if (line.empty()) {
+            line = wd;
+        } else if (line.size() + 1 + wd.size() <= w) {
+            line += U' ';
+            line += wd;
+        } else {
+            lines.push_back(line);
+            line = wd;
+        }
+    }
+    if (!line.empty()) {
+        lines.push_back(line);
+    }
+    if (maxLines > 0 && lines.size() > static_cast<std::size_t>(maxLines)) {
+        lines.resize(static_cast<std::size_t>(maxLines));
+        std::u32string& last = lines.back();
+        while (last.size() + 4 > w && last.find(U' ') != std::u32string::npos) {
+            last.erase(last.rfind(U' ')); // drop whole words until the " ..." fits
+        }
+        if (last.size() + 4 > w) {
+            last.resize(w >= 4 ? w - 4 : 0);
+        }
+        last += U" ...";
+        if (last.size() > w) {
+            last.resize(w);
+        }
+    }
+    std::vector<std::string> out;
+    out.reserve(lines.size());
+    for (const std::u32string& l : lines) {
+        out.push_back(encodeAll(l));
+    }
+    return out;
+}
+
 FrameBuffer::FrameBuffer(int width, int height) {
     reset(width, height);
 }

@@ -136,6 +136,29 @@ std::string fitItems(const std::vector<Item>& items, const std::string& sep, int
     return s;
 }
 
+/** Rows a status message may take: the status line's second row and at most 3 more below it. */
+constexpr int kMessageRows = 4;
+
+/** The status line's message (the y/n prompt, else the flash), wrapped at words to the
+ *  terminal's width: the first line goes on the second status row, the rest just below it. */
+struct Message {
+    std::vector<std::string> lines;
+    bool prompt = false;
+};
+
+Message statusMessage(const Hud& hud, int width) {
+    Message m;
+    if (!hud.prompt.empty() || hud.confirmQuit) {
+        m.prompt = true;
+        const std::string q =
+            hud.prompt.empty() ? "Quit? Unsaved learning will be lost. y/n" : hud.prompt;
+        m.lines = wrapWords(q, width - 4, kMessageRows); // " text " in reverse video
+    } else if (!hud.flash.empty()) {
+        m.lines = wrapWords(hud.flash, width - 2, kMessageRows);
+    }
+    return m;
+}
+
 } // namespace
 
 Glyphs Glyphs::makeUnicode() {
@@ -221,16 +244,8 @@ void Renderer::drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::Wo
                 mine ? g_.playerBall : g_.npcBall,
                 mine ? kPlayerBallStyle : kNpcBallStyle);
     }
-    // Characters last, with their facing: the second column of the cell when cells are two
-    // columns wide, otherwise a marker on the free floor cell they face.
-    auto occupied = [&](Vec2 p) {
-        if (p == world.chars[kPlayer].pos || p == world.chars[kNpc].pos) {
-            return true;
-        }
-        return std::any_of(world.balls.begin(), world.balls.end(), [&](const core::Ball& b) {
-            return b.pos == p;
-        });
-    };
+    // Characters last, with their facing in the second column of the cell when cells are two
+    // columns wide.
     for (int who : {kNpc, kPlayer}) {
         const core::Character& c = world.chars[static_cast<std::size_t>(who)];
         const Style st = who == kPlayer ? kPlayerStyle : kNpcStyle;
@@ -243,20 +258,29 @@ void Renderer::drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::Wo
         if (cw > 1) {
             putCell(c.pos, glyph, arrow, st, arrowStyle);
         } else {
+            // One column per cell has no room for the arrow: a neighbouring cell is not the
+            // arrow's to take (it reads as something standing there), so the status line shows
+            // the facing instead (drawStatus, facingInStatus).
             buf.put(sx(c.pos.x), sy(c.pos.y), glyph, st);
-            const Vec2 ahead = core::stepFrom(c.pos, c.facing);
-            if (c.facing != Dir::None && arena.free(ahead) && !occupied(ahead)) {
-                buf.put(sx(ahead.x), sy(ahead.y), arrow, arrowStyle);
-            }
         }
     }
     buf.setClip(old);
 }
 
-void Renderer::drawStatus(FrameBuffer& buf,
-                          Rect r,
-                          const core::World& world,
-                          const Hud& hud) const {
+std::string Renderer::facingText(const core::World& world) const {
+    std::string s = "facing";
+    for (int who : {kPlayer, kNpc}) {
+        const core::Character& c = world.chars[static_cast<std::size_t>(who)];
+        s += " " + encodeUtf8(who == kPlayer ? g_.player : g_.npc);
+        if (c.facing != Dir::None) {
+            s += encodeUtf8(g_.facing[static_cast<std::size_t>(core::index(c.facing))]);
+        }
+    }
+    return s;
+}
+
+void Renderer::drawStatus(
+    FrameBuffer& buf, Rect r, const core::World& world, const Hud& hud, bool facingInStatus) const {
     if (r.empty()) {
         return;
     }
@@ -271,6 +295,7 @@ void Renderer::drawStatus(FrameBuffer& buf,
         {left.empty() ? "" : left + " left", 1},
         {"tick " + std::to_string(world.tick), 4},
         {hud.mode.empty() ? "" : "NPC: " + hud.mode, 2},
+        {facingInStatus ? facingText(world) : "", 0},
     };
     const std::string line1 = fitItems(items, " | ", std::max(0, r.w - 2));
     buf.text(r.x + 1, r.y, line1, kBarBold, r.w - 1);
@@ -281,14 +306,15 @@ void Renderer::drawStatus(FrameBuffer& buf,
         std::string hint =
             hud.paused || hud.help ? "p resume  ? help  q quit" : "p pause  ? help  q quit";
         int x = r.x + 1;
-        if (!hud.prompt.empty() || hud.confirmQuit) {
-            const std::string q =
-                hud.prompt.empty() ? "Quit? Unsaved learning will be lost. y/n" : hud.prompt;
-            x += buf.text(x, y, " " + q + " ", kPromptStyle, r.w - 1);
+        // Never cut inside a word: a message wider than the row wraps onto rows below it
+        // (drawMessageRest), and the learner's items wait until it is gone.
+        const Message msg = statusMessage(hud, r.w);
+        if (msg.prompt) {
+            x += buf.text(x, y, " " + msg.lines.front() + " ", kPromptStyle, r.w - 1);
         } else {
-            if (!hud.flash.empty()) {
-                x += buf.text(x, y, hud.flash, kFlashStyle, r.right() - x);
-                x += 2;
+            if (!msg.lines.empty()) {
+                x += buf.text(x, y, msg.lines.front(), kFlashStyle, r.right() - x);
+                x = msg.lines.size() > 1 ? r.right() : x + 2;
             }
             std::vector<Item> learner;
             for (std::size_t i = 0; i < hud.items.size(); ++i) {
@@ -309,6 +335,20 @@ void Renderer::drawStatus(FrameBuffer& buf,
         }
     }
     buf.setClip(old);
+}
+
+void Renderer::drawMessageRest(FrameBuffer& buf, Rect status, const Hud& hud) const {
+    const Message msg = statusMessage(hud, status.w);
+    const Style style = msg.prompt ? kPromptStyle : kFlashStyle;
+    for (std::size_t i = 1; i < msg.lines.size(); ++i) {
+        const int y = status.y + kStatusRows - 1 + static_cast<int>(i);
+        if (y >= buf.height()) {
+            break;
+        }
+        buf.fill({status.x, y, status.w, 1}, U' ', kTextStyle);
+        const std::string text = msg.prompt ? " " + msg.lines[i] + " " : msg.lines[i];
+        buf.text(status.x + 1, y, text, style, status.w - 1);
+    }
 }
 
 void Renderer::drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const {
@@ -476,7 +516,7 @@ Layout Renderer::render(FrameBuffer& buf,
         drawTooSmall(buf, layout, hud);
         return layout;
     }
-    drawStatus(buf, layout.status, world, hud);
+    drawStatus(buf, layout.status, world, hud, layout.cellWidth < 2);
     drawArena(buf, layout.arena, layout.cellWidth, world);
     if (pane) {
         pane(buf, layout);
@@ -492,6 +532,7 @@ Layout Renderer::render(FrameBuffer& buf,
     } else if (hud.pressKey || hud.countdown > 0) {
         drawStartGate(buf, layout.arena, world, hud);
     }
+    drawMessageRest(buf, layout.status, hud);
     return layout;
 }
 

@@ -51,14 +51,15 @@ bool contains(const FrameBuffer& b, const std::string& needle) {
 
 } // namespace
 
-TEST_CASE("Arena with one column per cell: walls, obstacle, characters, facing, balls") {
+TEST_CASE("Arena with one column per cell: walls, obstacle, characters, balls; no facing") {
     const World w = smallWorld();
     FrameBuffer b(8, 5);
     Renderer().drawArena(b, b.bounds(), 1, w);
+    // The facing is on the status line in this layout (text_fit_test): no arrow takes a cell.
     CHECK(b.toText() == Rows{
                             "########",
                             "#..%...#",
-                            "#@>..<N#",
+                            "#@....N#",
                             "#..o.*.#",
                             "########",
                         });
@@ -90,7 +91,7 @@ TEST_CASE("Arena drawn at an offset stays inside its rectangle") {
                             "~~~~~~~~~~~~",
                             "~~########~~",
                             "~~#..%...#~~",
-                            "~~#@>..<N#~~",
+                            "~~#@....N#~~",
                             "~~#..o.*.#~~",
                             "~~########~~",
                             "~~~~~~~~~~~~",
@@ -104,7 +105,7 @@ TEST_CASE("Unicode glyphs: box-drawn walls, shaded obstacles; characters stay AS
     CHECK(b.toText() == Rows{
                             "┌──────┐",
                             "│··▒···│",
-                            "│@>··<N│",
+                            "│@····N│",
                             "│··o·*·│",
                             "└──────┘",
                         });

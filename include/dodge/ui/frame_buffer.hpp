@@ -60,6 +60,12 @@ Rect intersect(Rect a, Rect b);
 std::u32string decodeUtf8(std::string_view text);
 /** Encode one code point as UTF-8. */
 std::string encodeUtf8(char32_t c);
+/**
+ * Break `text` into lines of at most `width` columns at spaces, never inside a word; a single
+ * word wider than `width` is the only thing ever split. `maxLines` > 0 caps the count: the last
+ * line then ends in " ..." where words were left out. Empty text gives no lines.
+ */
+std::vector<std::string> wrapWords(std::string_view text, int width, int maxLines = 0);
 
 /** The glyphs of a box border. */
 struct BoxGlyphs {

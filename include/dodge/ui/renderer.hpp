@@ -81,8 +81,19 @@ public:
 
     /** The arena with its walls in r ((w + 2) * cellWidth by h + 2), facing shown per character. */
     void drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::World& world) const;
-    /** Two rows: score, match, clock, tick and mode; then the flash, prompt and learner items. */
-    void drawStatus(FrameBuffer& buf, Rect r, const core::World& world, const Hud& hud) const;
+    /** Two rows: score, match, clock, tick and mode; then the flash, prompt and learner items.
+     *  `facingInStatus` (the compact layout, one column per cell: no room for an arrow beside a
+     *  character) adds "facing @> N<" to the first row. */
+    void drawStatus(FrameBuffer& buf,
+                    Rect r,
+                    const core::World& world,
+                    const Hud& hud,
+                    bool facingInStatus = false) const;
+    /** "facing @> N<": both characters' facing, in this glyph set. */
+    std::string facingText(const core::World& world) const;
+    /** A status message wider than the terminal, wrapped at words: its lines after the first
+     *  (which drawStatus puts on the second row), on the rows just below the status line. */
+    void drawMessageRest(FrameBuffer& buf, Rect status, const Hud& hud) const;
     /** A boxed list of every key, centred on `around`. */
     void drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const;
     void drawPaused(FrameBuffer& buf, Rect around) const;
