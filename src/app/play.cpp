@@ -440,6 +440,7 @@ void Loop::draw(Clock::time_point now) {
     }
     ui::Hud hud;
     hud.mode = session_.modeName();
+    hud.npcFsm = !session_.npc()->hasPolicy() || session_.npc()->mode() == agent::Mode::Fsm;
     hud.items = session_.statusItems();
     hud.intro = intro_;
     hud.pressKey = gate_.awaitingKey();

@@ -22,6 +22,9 @@ constexpr Style kObstacleStyle{Color::Yellow, Color::Default, kPlain};
 constexpr Style kFloorStyle{Color::Default, Color::Default, kDim};
 constexpr Style kPlayerStyle{Color::Green, Color::Default, kBold};
 constexpr Style kNpcStyle{Color::Red, Color::Default, kBold};
+/** The NPC while the FSM plays it (training, or mode fsm): its look changes when it starts to
+ *  play what it learned, so the moment training ends is seen on the NPC itself. */
+constexpr Style kNpcFsmStyle{Color::Yellow, Color::Default, kPlain};
 constexpr Style kPlayerBallStyle{Color::Green, Color::Default, kBold};
 constexpr Style kNpcBallStyle{Color::Magenta, Color::Default, kBold};
 constexpr Style kFacingStyle{Color::Default, Color::Default, kPlain};
@@ -194,7 +197,8 @@ std::string Renderer::scoreText(const core::World& world) {
            std::to_string(world.chars[kNpc].score) + " NPC";
 }
 
-void Renderer::drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::World& world) const {
+void Renderer::drawArena(
+    FrameBuffer& buf, Rect r, int cellWidth, const core::World& world, bool npcFsm) const {
     const core::Arena& arena = world.arena;
     const int cw = std::max(1, cellWidth);
     const Rect old = buf.clip();
@@ -248,7 +252,7 @@ void Renderer::drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::Wo
     // columns wide.
     for (int who : {kNpc, kPlayer}) {
         const core::Character& c = world.chars[static_cast<std::size_t>(who)];
-        const Style st = who == kPlayer ? kPlayerStyle : kNpcStyle;
+        const Style st = who == kPlayer ? kPlayerStyle : npcFsm ? kNpcFsmStyle : kNpcStyle;
         const char32_t glyph = who == kPlayer ? g_.player : g_.npc;
         const char32_t arrow = c.facing == Dir::None
                                    ? U' '
@@ -387,6 +391,7 @@ std::vector<HelpLine> Renderer::legend() const {
     return {
         {glyph(g_.player) + " " + glyph(g_.npc),
          "you, the NPC; the arrow beside one is its facing"},
+        {glyph(g_.npc), "yellow while it trains (FSM), then bold red: what it learned"},
         {glyph(g_.playerBall) + " " + glyph(g_.npcBall), "your ball, the NPC's ball"},
         g_.unicode
             ? HelpLine{encodeUtf8(g_.obstacle), "obstacle (the frame is the wall)"}
@@ -517,7 +522,7 @@ Layout Renderer::render(FrameBuffer& buf,
         return layout;
     }
     drawStatus(buf, layout.status, world, hud, layout.cellWidth < 2);
-    drawArena(buf, layout.arena, layout.cellWidth, world);
+    drawArena(buf, layout.arena, layout.cellWidth, world, hud.npcFsm);
     if (pane) {
         pane(buf, layout);
     }

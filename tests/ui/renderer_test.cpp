@@ -264,3 +264,38 @@ TEST_CASE("Too small: the message names both sizes, and absurd sizes are safe") 
     Renderer().render(one, w, Hud{});
     CHECK(one.toText() == Rows{"t"});
 }
+
+TEST_CASE("The NPC looks different while the FSM plays it (training) and after (issue 12)") {
+    const World w = smallWorld();
+    FrameBuffer b(8, 5);
+    const Renderer r;
+    r.drawArena(b, b.bounds(), 1, w, true);
+    const dodge::ui::Cell training = b.at(6, 2);
+    r.drawArena(b, b.bounds(), 1, w, false);
+    const dodge::ui::Cell learned = b.at(6, 2);
+    REQUIRE(training.glyph == U'N');
+    REQUIRE(learned.glyph == U'N');
+    CHECK(training.style != learned.style);
+    // Monochrome still tells them apart: bold only once it plays what it learned.
+    CHECK((learned.style.attrs & dodge::ui::kBold) != 0);
+    CHECK((training.style.attrs & dodge::ui::kBold) == 0);
+    // The screen follows the Hud, and the legend (intro card, ?) explains it.
+    Hud hud;
+    hud.npcFsm = true;
+    FrameBuffer screen(80, 24);
+    const dodge::ui::Layout layout = r.render(screen, w, hud);
+    const int nx = layout.arena.x + layout.cellWidth * (w.chars[kNpc].pos.x + 1);
+    const int ny = layout.arena.y + w.chars[kNpc].pos.y + 1;
+    CHECK(screen.at(nx, ny).style == training.style);
+    bool explained = false;
+    for (const dodge::ui::HelpLine& l : r.legend()) {
+        explained = explained || (l.keys == "N" && l.what.find("trains") != std::string::npos);
+    }
+    CHECK(explained);
+    // The intro card at 80x24 shows that line in full.
+    Hud intro;
+    intro.intro = true;
+    FrameBuffer card(80, 24);
+    r.render(card, w, intro);
+    CHECK(contains(card, "yellow while it trains (FSM), then bold red: what it learned"));
+}

@@ -55,6 +55,7 @@ struct Hud {
     std::string prompt;       ///< a question waiting for y/n (quit, X); replaces the flash
     bool intro = false;       ///< the first start's "how to play" card, until a key
     bool pressKey = false;    ///< the first match waits for a key (a start from a save)
+    bool npcFsm = false;      ///< the FSM plays the NPC (training or mode fsm): its look differs
     int countdown = 0;        ///< 3, 2, 1 before the world ticks (start, next match, resume)
     int nextMatchIn = -1;     ///< seconds until the next match starts by itself
 };
@@ -79,8 +80,13 @@ public:
                   bool paneWanted = false,
                   const PaneDrawer& pane = {}) const;
 
-    /** The arena with its walls in r ((w + 2) * cellWidth by h + 2), facing shown per character. */
-    void drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::World& world) const;
+    /** The arena with its walls in r ((w + 2) * cellWidth by h + 2), facing shown per character;
+     *  `npcFsm`: the FSM plays the NPC (training), which then looks plain yellow, not bold red. */
+    void drawArena(FrameBuffer& buf,
+                   Rect r,
+                   int cellWidth,
+                   const core::World& world,
+                   bool npcFsm = false) const;
     /** Two rows: score, match, clock, tick and mode; then the flash, prompt and learner items.
      *  `facingInStatus` (the compact layout, one column per cell: no room for an arrow beside a
      *  character) adds "facing @> N<" to the first row. */
