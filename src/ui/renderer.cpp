@@ -275,7 +275,8 @@ std::string Renderer::facingText(const core::World& world) const {
     std::string s = "facing";
     for (int who : {kPlayer, kNpc}) {
         const core::Character& c = world.chars[static_cast<std::size_t>(who)];
-        s += " " + encodeUtf8(who == kPlayer ? g_.player : g_.npc);
+        s += ' '; // (not " " + string: GCC 12's -O3 -Wrestrict false positive)
+        s += encodeUtf8(who == kPlayer ? g_.player : g_.npc);
         if (c.facing != Dir::None) {
             s += encodeUtf8(g_.facing[static_cast<std::size_t>(core::index(c.facing))]);
         }
