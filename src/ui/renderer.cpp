@@ -392,7 +392,7 @@ std::vector<HelpLine> Renderer::legend() const {
     return {
         {glyph(g_.player) + " " + glyph(g_.npc),
          "you, the NPC; the arrow beside one is its facing"},
-        {glyph(g_.npc), "yellow while it trains (FSM), then bold red: what it learned"},
+        {glyph(g_.npc), "yellow while it trains, bold red once learned"},
         {glyph(g_.playerBall) + " " + glyph(g_.npcBall), "your ball, the NPC's ball"},
         g_.unicode
             ? HelpLine{encodeUtf8(g_.obstacle), "obstacle (the frame is the wall)"}

@@ -297,5 +297,5 @@ TEST_CASE("The NPC looks different while the FSM plays it (training) and after (
     intro.intro = true;
     FrameBuffer card(80, 24);
     r.render(card, w, intro);
-    CHECK(contains(card, "yellow while it trains (FSM), then bold red: what it learned"));
+    CHECK(contains(card, "yellow while it trains, bold red once learned"));
 }
