@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <exception>
 #include <optional>
+#include <vector>
 
 namespace dodge::app {
 
@@ -96,6 +97,8 @@ private:
     void startNextMatch();
     void flash(std::string text, Clock::time_point now);
     void draw(Clock::time_point now);
+    /** The help's lines after the loop's own keys: the legend, the session's, the pane's. */
+    std::vector<ui::HelpLine> helpLines() const;
 
     Session& session_;
     const PlayOptions& options_;
@@ -117,6 +120,7 @@ private:
 
     bool paused_ = false;
     bool help_ = false;
+    int helpPage_ = 0; ///< the help's page while help_ (? turns it)
     bool confirmQuit_ = false;
     std::string quitReason_; ///< why quitting would lose learning (the failed save's error)
     bool confirmReset_ = false;
@@ -206,7 +210,17 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
     case Action::Quit:
         return requestQuit();
     case Action::Help:
-        help_ = !help_;
+        if (help_) {
+            // ? turns the page while there is one (80x24 does not hold every key), then closes.
+            ui::Hud h;
+            h.sessionKeys = helpLines();
+            if (++helpPage_ >= ui::Renderer::helpPageCount(frame_, h)) {
+                help_ = false;
+            }
+        } else {
+            help_ = true;
+            helpPage_ = 0;
+        }
         session_.keyboard().clear();
         break;
     case Action::Pause:
@@ -432,6 +446,21 @@ void Loop::drawPane(ui::FrameBuffer& buf, const ui::Layout& layout) {
     pane_.draw(buf, r, view_.snapshot(npc, session_.world()), extras);
 }
 
+std::vector<ui::HelpLine> Loop::helpLines() const {
+    std::vector<ui::HelpLine> lines = renderer_.legend();
+    for (const KeyHelp& k : session_.keyHelp()) {
+        lines.push_back({k.keys, k.what});
+    }
+    for (const ui::HelpLine& k : ui::paneKeyHelp()) {
+        lines.push_back(k);
+    }
+    if (session_.watching()) {
+        lines.push_back({"< >", "watch: slower / faster (1x .. max)"});
+        lines.push_back({"o", "watch: one tick while paused"});
+    }
+    return lines;
+}
+
 void Loop::draw(Clock::time_point now) {
     const int w = std::clamp(term_.width(), 0, kMaxFrameSide);
     const int h = std::clamp(term_.height(), 0, kMaxFrameSide);
@@ -446,24 +475,13 @@ void Loop::draw(Clock::time_point now) {
     hud.pressKey = gate_.awaitingKey();
     hud.countdown = gate_.secondsLeft(now);
     if (help_) {
-        for (const ui::HelpLine& k : renderer_.legend()) {
-            hud.sessionKeys.push_back(k);
-        }
-        for (const KeyHelp& k : session_.keyHelp()) {
-            hud.sessionKeys.push_back({k.keys, k.what});
-        }
-        for (const ui::HelpLine& k : ui::paneKeyHelp()) {
-            hud.sessionKeys.push_back(k);
-        }
+        hud.sessionKeys = helpLines();
+        hud.helpPage = helpPage_;
     }
     if (session_.watching()) {
         const int k = kSpeeds[speed_];
         hud.items.insert(hud.items.begin(),
                          k == 0 ? std::string("watch max") : "watch " + std::to_string(k) + "x");
-        if (help_) {
-            hud.sessionKeys.push_back({"< >", "watch: slower / faster (1x .. max)"});
-            hud.sessionKeys.push_back({"o", "watch: one tick while paused"});
-        }
     }
     hud.flash = flash_;
     hud.tps = tps_;

@@ -356,18 +356,16 @@ void Renderer::drawMessageRest(FrameBuffer& buf, Rect status, const Hud& hud) co
     }
 }
 
-void Renderer::drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const {
-    std::vector<HelpLine> keys = builtinKeys();
-    keys.insert(keys.end(), hud.sessionKeys.begin(), hud.sessionKeys.end());
+namespace {
+
+/** The help overlay's pages: every key's line(s), as many per page as fit `usable`'s height. */
+std::vector<std::vector<BannerLine>> helpPages(const std::vector<HelpLine>& keys, Rect usable) {
     int keyW = 0;
     int whatW = 0;
     for (const HelpLine& k : keys) {
         keyW = std::max(keyW, columns(k.keys));
         whatW = std::max(whatW, columns(k.what));
     }
-    const Rect area =
-        intersect(buf.clip(), {0, kStatusRows, buf.width(), buf.height() - kStatusRows});
-    const Rect usable = area.empty() ? buf.clip() : area;
     std::vector<BannerLine> lines;
     const bool wide = keyW + 2 + whatW + 4 <= usable.w;
     for (const HelpLine& k : keys) {
@@ -382,9 +380,57 @@ void Renderer::drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const {
             lines.push_back({{"  " + k.what}, kTextStyle});
         }
     }
-    lines.push_back({{"", ""}, kTextStyle});
-    lines.push_back({{"? or ESC closes this help", "? closes"}, kHintStyle});
-    drawBanner(buf, around, usable, g_.border, "Keys", lines);
+    // Rows for keys: the box's two borders and the blank line and hint below them are not.
+    int per = std::max(1, usable.h - 4);
+    if (!wide) {
+        per = std::max(2, per - per % 2); // a key and its line stay on one page
+    }
+    std::vector<std::vector<BannerLine>> pages;
+    for (std::size_t at = 0; at < lines.size(); at += static_cast<std::size_t>(per)) {
+        const std::size_t end = std::min(lines.size(), at + static_cast<std::size_t>(per));
+        pages.emplace_back(lines.begin() + static_cast<std::ptrdiff_t>(at),
+                           lines.begin() + static_cast<std::ptrdiff_t>(end));
+    }
+    if (pages.empty()) {
+        pages.emplace_back();
+    }
+    for (std::size_t p = 0; p < pages.size(); ++p) {
+        pages[p].push_back({{"", ""}, kTextStyle});
+        const std::string of =
+            " (" + std::to_string(p + 1) + "/" + std::to_string(pages.size()) + ")";
+        if (p + 1 < pages.size()) {
+            pages[p].push_back({{"? more keys, ESC closes" + of, "? more" + of}, kHintStyle});
+        } else {
+            pages[p].push_back(
+                {{"? or ESC closes this help" + (pages.size() > 1 ? of : ""), "? closes"},
+                 kHintStyle});
+        }
+    }
+    return pages;
+}
+
+Rect overlayArea(const FrameBuffer& buf) {
+    const Rect area =
+        intersect(buf.clip(), {0, kStatusRows, buf.width(), buf.height() - kStatusRows});
+    return area.empty() ? buf.clip() : area;
+}
+
+} // namespace
+
+int Renderer::helpPageCount(const FrameBuffer& buf, const Hud& hud) {
+    std::vector<HelpLine> keys = builtinKeys();
+    keys.insert(keys.end(), hud.sessionKeys.begin(), hud.sessionKeys.end());
+    return static_cast<int>(helpPages(keys, overlayArea(buf)).size());
+}
+
+void Renderer::drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const {
+    std::vector<HelpLine> keys = builtinKeys();
+    keys.insert(keys.end(), hud.sessionKeys.begin(), hud.sessionKeys.end());
+    const Rect usable = overlayArea(buf);
+    const std::vector<std::vector<BannerLine>> pages = helpPages(keys, usable);
+    const auto page =
+        static_cast<std::size_t>(std::clamp(hud.helpPage, 0, static_cast<int>(pages.size()) - 1));
+    drawBanner(buf, around, usable, g_.border, "Keys", pages[page]);
 }
 
 std::vector<HelpLine> Renderer::legend() const {

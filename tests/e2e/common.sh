@@ -145,6 +145,17 @@ quit_game() {
     fail "q neither quit nor asked to confirm"
 }
 
+# close_help: ? until the help is gone (at 80x24 it has two pages; ? turns them, then closes).
+close_help() {
+    local i
+    for ((i = 0; i < 5; ++i)); do
+        tm send-keys -t e2e '?'
+        sleep 0.3
+        screen_text | grep -qF "Keys" || return 0
+    done
+    return 1
+}
+
 # The arena is drawn: a full wall row of '#' (ASCII) or a box top (Unicode).
 arena_drawn() {
     screen_text | grep -qE '#{20,}|┌─{20,}'

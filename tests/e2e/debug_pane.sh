@@ -94,7 +94,13 @@ screen_text | grep -qF "hits/100" || fail "80x24: no learning curve in the pane"
 # The help lists the pane's keys.
 tm send-keys -t e2e '?'
 wait_for "Keys" 5 || fail "? did not show the help"
-for k in "debug pane" "H J K L" "step mode" "one sweep"; do
+for k in "debug pane" "H J K L"; do
+    screen_text | grep -qF -- "$k" || fail "help does not list '$k'"
+done
+# 80x24 holds the keys on two pages: ? turns the page, then closes the help.
+tm send-keys -t e2e '?'
+wait_for "(2/2)" 5 || fail "? did not turn the help's page"
+for k in "step mode" "one sweep"; do
     screen_text | grep -qF -- "$k" || fail "help does not list '$k'"
 done
 tm send-keys -t e2e '?'

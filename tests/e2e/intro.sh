@@ -24,8 +24,7 @@ t3=$(screen_text | grep -oE 'tick [0-9]+' | head -n1)
 [[ "$t3" != "$t2" ]] || fail "the game did not start after the card ('$t2' then '$t3')"
 tm send-keys -t e2e '?'
 wait_for "the NPC's ball" 5 || fail "? does not show the glyph legend"
-tm send-keys -t e2e '?'
-wait_gone "the NPC's ball" 5 || fail "? did not hide the help"
+close_help || fail "? did not hide the help"
 tm send-keys -t e2e X
 wait_for "Forget everything learned?" 5 || fail "X did not ask first"
 tm send-keys -t e2e n

@@ -30,8 +30,7 @@ wait_for "Keys" 5 || fail "? did not show the help"
 for k in "arrows" "w a s d" "h j k l" "space" "p, ESC" "Enter" "quit"; do
     screen_text | grep -qF -- "$k" || fail "help does not list '$k'"
 done
-tm send-keys -t e2e '?'
-wait_gone "show / hide this help" 5 || fail "? did not hide the help"
+close_help || fail "? did not hide the help"
 
 tm send-keys -t e2e p
 wait_for "PAUSED" 5 || fail "p did not pause"

@@ -5,6 +5,7 @@
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/ui/debug_pane.hpp"
 #include "dodge/ui/frame_buffer.hpp"
+#include "dodge/ui/key_table.hpp"
 #include "dodge/ui/layout.hpp"
 #include "dodge/ui/renderer.hpp"
 
@@ -253,4 +254,49 @@ TEST_CASE("Compact layout: facing arrows take no neighbouring cell; the status l
     FrameBuffer wide(80, 24);
     REQUIRE(renderer.render(wide, big, ui::Hud{}).cellWidth == 2);
     CHECK(wide.rowText(0).find("facing") == std::string::npos);
+}
+
+TEST_CASE("80x24: the ? overlay shows every key whole, on as many pages as it needs") {
+    const core::World w = defaultWorld();
+    const ui::Renderer renderer(ui::Glyphs::makeUnicode());
+    ui::Hud hud;
+    hud.help = true;
+    // What the loop lists: the legend, the session's keys, the pane's, the watch keys.
+    hud.sessionKeys = renderer.legend();
+    for (const ui::HelpLine& k : ui::keyHelp(ui::KeyContext::Session)) {
+        hud.sessionKeys.push_back(k);
+    }
+    for (const ui::HelpLine& k : ui::paneKeyHelp()) {
+        hud.sessionKeys.push_back(k);
+    }
+    for (const ui::HelpLine& k : ui::keyHelp(ui::KeyContext::Watch)) {
+        hud.sessionKeys.push_back(k);
+    }
+    FrameBuffer probe(80, 24);
+    const int pages = ui::Renderer::helpPageCount(probe, hud);
+    REQUIRE(pages >= 2); // 80x24 does not hold them all: before, the last keys fell off the box
+    std::string all;
+    for (int p = 0; p < pages; ++p) {
+        hud.helpPage = p;
+        FrameBuffer b(80, 24);
+        renderer.render(b, w, hud);
+        INFO(dump(b));
+        // Each page is a whole box: its hint, the last line, is on the screen.
+        CHECK(whole(
+            b, p + 1 < pages ? "? more keys, ESC closes" : "? or ESC closes this help", 2, 24));
+        all += dump(b);
+    }
+    FrameBuffer joinedPages(80, 24 * pages);
+    {
+        std::istringstream in(all);
+        int y = 0;
+        for (std::string row; std::getline(in, row); ++y) {
+            joinedPages.text(0, y, row);
+        }
+    }
+    std::vector<ui::HelpLine> every = ui::Renderer::builtinKeys();
+    every.insert(every.end(), hud.sessionKeys.begin(), hud.sessionKeys.end());
+    for (const ui::HelpLine& k : every) {
+        CHECK_MESSAGE(whole(joinedPages, k.keys + " " + k.what, 0, 24 * pages), k.what);
+    }
 }

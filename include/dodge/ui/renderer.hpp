@@ -51,6 +51,7 @@ struct Hud {
     double tps = 10.0;                 ///< ticks per second, to show the clock in seconds
     bool paused = false;
     bool help = false;
+    int helpPage = 0;         ///< which page of the help (when it does not fit the screen at once)
     bool confirmQuit = false; ///< asking "Quit? y/n"
     std::string prompt;       ///< a question waiting for y/n (quit, X); replaces the flash
     bool intro = false;       ///< the first start's "how to play" card, until a key
@@ -100,8 +101,11 @@ public:
     /** A status message wider than the terminal, wrapped at words: its lines after the first
      *  (which drawStatus puts on the second row), on the rows just below the status line. */
     void drawMessageRest(FrameBuffer& buf, Rect status, const Hud& hud) const;
-    /** A boxed list of every key, centred on `around`. */
+    /** A boxed list of every key, centred on `around`: page hud.helpPage of as many as the
+     *  screen's height needs (? turns the page, see helpPageCount). */
     void drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const;
+    /** How many pages the help takes on a screen of `buf`'s size (1 when it all fits). */
+    static int helpPageCount(const FrameBuffer& buf, const Hud& hud);
     void drawPaused(FrameBuffer& buf, Rect around) const;
     /** "Press any key to start" (hud.pressKey) or the 3-2-1 before the world ticks. */
     void
