@@ -87,7 +87,7 @@ TEST_CASE("start gate: nothing ticks before the first key, then 3 s counted down
     CHECK_FALSE(d.gate.nextChange(d.now).has_value());
 }
 
-TEST_CASE("start gate: a match restart and a pause count down again; disabled, it never holds") {
+TEST_CASE("start gate: a match restart and a pause count down again, and disabled it never holds") {
     app::Session session(sessionOptions());
     Driver d(session, StartGate(kThree, true));
     d.key();

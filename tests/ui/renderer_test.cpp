@@ -51,7 +51,7 @@ bool contains(const FrameBuffer& b, const std::string& needle) {
 
 } // namespace
 
-TEST_CASE("Arena with one column per cell: walls, obstacle, characters, balls; no facing") {
+TEST_CASE("Arena with one column per cell: walls, obstacle, characters, balls, no facing") {
     const World w = smallWorld();
     FrameBuffer b(8, 5);
     Renderer().drawArena(b, b.bounds(), 1, w);

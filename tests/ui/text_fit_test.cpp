@@ -219,7 +219,7 @@ TEST_CASE("80x24 debug pane: its lines wrap between words, in every slice and le
     }
 }
 
-TEST_CASE("Compact layout: facing arrows take no neighbouring cell; the status line shows them") {
+TEST_CASE("Compact layout: facing arrows take no neighbouring cell, the status line shows them") {
     core::GameConfig g;
     g.width = 6;
     g.height = 3;
