@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <exception>
 #include <optional>
+#include <vector>
 
 namespace dodge::app {
 
@@ -59,6 +60,12 @@ public:
         nextMatchDelay_ = seconds(std::max(0.0, options.nextMatchDelay));
         flashFor_ = seconds(std::max(0.0, options.flashSeconds));
         intro_ = options.intro;
+        if (options.countdownSeconds > 0 && std::isfinite(options.countdownSeconds) &&
+            !session.watching()) {
+            // The keyboard plays: no tick before the player's first key and a 3-2-1 (the intro
+            // card, when shown, is that first key's wait).
+            gate_ = StartGate(seconds(std::min(options.countdownSeconds, 60.0)), !intro_);
+        }
         idlePause_ = options.idlePauseSeconds > 0 && std::isfinite(options.idlePauseSeconds)
                          ? std::optional<Clock::duration>(seconds(options.idlePauseSeconds))
                          : std::nullopt;
@@ -69,10 +76,13 @@ public:
 private:
     enum class KeyResult { Continue, Quit };
 
-    bool blocked() const {
+    /** Something the player sees holds the world (a pause, help, a prompt, a card). */
+    bool held() const {
         return paused_ || help_ || intro_ || confirmQuit_ || confirmReset_ || tooSmall_ ||
                view_.stepping();
     }
+    /** The world must not tick: held, or the start gate (first key, countdown) holds it. */
+    bool blocked() const { return held() || gate_.holding(); }
     KeyResult handleKey(int key, Clock::time_point now);
     /** Watch mode's keys (< > speed, o one tick); false when `key` is not one of them. */
     bool handleWatchKey(int key, Clock::time_point now);
@@ -87,6 +97,8 @@ private:
     void startNextMatch();
     void flash(std::string text, Clock::time_point now);
     void draw(Clock::time_point now);
+    /** The help's lines after the loop's own keys: the legend, the session's, the pane's. */
+    std::vector<ui::HelpLine> helpLines() const;
 
     Session& session_;
     const PlayOptions& options_;
@@ -108,10 +120,12 @@ private:
 
     bool paused_ = false;
     bool help_ = false;
+    int helpPage_ = 0; ///< the help's page while help_ (? turns it)
     bool confirmQuit_ = false;
     std::string quitReason_; ///< why quitting would lose learning (the failed save's error)
     bool confirmReset_ = false;
     bool intro_ = false; ///< the "how to play" card, until a key is pressed
+    StartGate gate_;     ///< the fair start: first key, then 3-2-1 (off in watch mode)
     bool tooSmall_ = false;
     std::string flash_;
     Clock::time_point flashUntil_{};
@@ -155,16 +169,21 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
     if (a.action == Action::Resize) {
         return KeyResult::Continue; // the terminal repaints; the next frame uses the new size
     }
-    if (intro_ && !tooSmall_) {
-        intro_ = false; // any key starts the game (and is not also a move or a throw)
-        session_.keyboard().clear();
-        return KeyResult::Continue;
-    }
     if (confirmQuit_) {
         if (key == 'y' || key == 'Y') {
             return KeyResult::Quit;
         }
         confirmQuit_ = false; // any other key cancels
+        return KeyResult::Continue;
+    }
+    if ((intro_ || gate_.awaitingKey()) && !tooSmall_) {
+        if (a.action == Action::Quit) {
+            return requestQuit(); // the card says "q quit"
+        }
+        // Any other key starts the game (and is not also a move or a throw).
+        intro_ = false;
+        gate_.keyPressed();
+        session_.keyboard().clear();
         return KeyResult::Continue;
     }
     if (confirmReset_) {
@@ -186,12 +205,22 @@ Loop::KeyResult Loop::handleKey(int key, Clock::time_point now) {
     if (a.action == Action::Other && handlePaneKey(key, now)) {
         return KeyResult::Continue;
     }
-    const bool playing = !paused_ && !help_ && !session_.world().matchOver;
+    const bool playing = !paused_ && !help_ && !gate_.holding() && !session_.world().matchOver;
     switch (a.action) {
     case Action::Quit:
         return requestQuit();
     case Action::Help:
-        help_ = !help_;
+        if (help_) {
+            // ? turns the page while there is one (80x24 does not hold every key), then closes.
+            ui::Hud h;
+            h.sessionKeys = helpLines();
+            if (++helpPage_ >= ui::Renderer::helpPageCount(frame_, h)) {
+                help_ = false;
+            }
+        } else {
+            help_ = true;
+            helpPage_ = 0;
+        }
         session_.keyboard().clear();
         break;
     case Action::Pause:
@@ -417,6 +446,21 @@ void Loop::drawPane(ui::FrameBuffer& buf, const ui::Layout& layout) {
     pane_.draw(buf, r, view_.snapshot(npc, session_.world()), extras);
 }
 
+std::vector<ui::HelpLine> Loop::helpLines() const {
+    std::vector<ui::HelpLine> lines = renderer_.legend();
+    for (const KeyHelp& k : session_.keyHelp()) {
+        lines.push_back({k.keys, k.what});
+    }
+    for (const ui::HelpLine& k : ui::paneKeyHelp()) {
+        lines.push_back(k);
+    }
+    if (session_.watching()) {
+        lines.push_back({"< >", "watch: slower / faster (1x .. max)"});
+        lines.push_back({"o", "watch: one tick while paused"});
+    }
+    return lines;
+}
+
 void Loop::draw(Clock::time_point now) {
     const int w = std::clamp(term_.width(), 0, kMaxFrameSide);
     const int h = std::clamp(term_.height(), 0, kMaxFrameSide);
@@ -425,27 +469,19 @@ void Loop::draw(Clock::time_point now) {
     }
     ui::Hud hud;
     hud.mode = session_.modeName();
+    hud.npcFsm = !session_.npc()->hasPolicy() || session_.npc()->mode() == agent::Mode::Fsm;
     hud.items = session_.statusItems();
     hud.intro = intro_;
+    hud.pressKey = gate_.awaitingKey();
+    hud.countdown = gate_.secondsLeft(now);
     if (help_) {
-        for (const ui::HelpLine& k : renderer_.legend()) {
-            hud.sessionKeys.push_back(k);
-        }
-        for (const KeyHelp& k : session_.keyHelp()) {
-            hud.sessionKeys.push_back({k.keys, k.what});
-        }
-        for (const ui::HelpLine& k : ui::paneKeyHelp()) {
-            hud.sessionKeys.push_back(k);
-        }
+        hud.sessionKeys = helpLines();
+        hud.helpPage = helpPage_;
     }
     if (session_.watching()) {
         const int k = kSpeeds[speed_];
         hud.items.insert(hud.items.begin(),
                          k == 0 ? std::string("watch max") : "watch " + std::to_string(k) + "x");
-        if (help_) {
-            hud.sessionKeys.push_back({"< >", "watch: slower / faster (1x .. max)"});
-            hud.sessionKeys.push_back({"o", "watch: one tick while paused"});
-        }
     }
     hud.flash = flash_;
     hud.tps = tps_;
@@ -514,6 +550,7 @@ PlayResult Loop::run() {
             flashUntil_ = now + std::chrono::hours(24); // until a key
             idleFlash_ = true;
         }
+        gate_.update(held() || world.matchOver, now);
         const bool running = !blocked() && !world.matchOver;
         if (running && !wasRunning) {
             next = now + tick_; // after a pause: no burst of catch-up ticks
@@ -570,6 +607,9 @@ PlayResult Loop::run() {
         if (!flash_.empty()) {
             earliest(flashUntil_);
         }
+        if (const auto t = gate_.nextChange(now)) {
+            earliest(*t); // the countdown's next number, or its end
+        }
         const int timeout = wake ? msUntil(*wake, Clock::now()) : -1;
         if (term_.wait(timeout, &signals_.waitMask()) == ui::WaitResult::Closed) {
             continue;
@@ -590,6 +630,53 @@ PlayResult Loop::run() {
 }
 
 } // namespace
+
+StartGate::StartGate(Clock::duration countdown, bool awaitKey)
+    : countdown_(std::max(Clock::duration::zero(), countdown)),
+      awaitingKey_(awaitKey && countdown > Clock::duration::zero()) {}
+
+void StartGate::keyPressed() {
+    awaitingKey_ = false;
+    wasHeld_ = true;
+}
+
+void StartGate::update(bool held, Clock::time_point now) {
+    if (!enabled()) {
+        return;
+    }
+    if (held || awaitingKey_) {
+        wasHeld_ = true;
+        end_.reset(); // a pause during the countdown: it counts down again from the top after
+        return;
+    }
+    if (wasHeld_) {
+        end_ = now + countdown_;
+        wasHeld_ = false;
+    }
+    if (end_ && now >= *end_) {
+        end_.reset();
+    }
+}
+
+int StartGate::secondsLeft(Clock::time_point now) const {
+    if (!end_) {
+        return 0;
+    }
+    const auto left = std::chrono::ceil<std::chrono::seconds>(*end_ - now).count();
+    return static_cast<int>(std::max<long long>(1, left));
+}
+
+std::optional<StartGate::Clock::time_point> StartGate::nextChange(Clock::time_point now) const {
+    if (!end_) {
+        return std::nullopt;
+    }
+    const Clock::duration left = *end_ - now;
+    if (left <= Clock::duration::zero()) {
+        return now;
+    }
+    const Clock::duration toNext = left % std::chrono::seconds(1);
+    return toNext > Clock::duration::zero() ? now + toNext : now + std::chrono::seconds(1);
+}
 
 PlayResult playInteractive(Session& session, const PlayOptions& options) {
     ui::SignalGuard signals; // before the terminal, so curses leaves INT/TERM/TSTP to us

@@ -22,6 +22,9 @@ constexpr Style kObstacleStyle{Color::Yellow, Color::Default, kPlain};
 constexpr Style kFloorStyle{Color::Default, Color::Default, kDim};
 constexpr Style kPlayerStyle{Color::Green, Color::Default, kBold};
 constexpr Style kNpcStyle{Color::Red, Color::Default, kBold};
+/** The NPC while the FSM plays it (training, or mode fsm): its look changes when it starts to
+ *  play what it learned, so the moment training ends is seen on the NPC itself. */
+constexpr Style kNpcFsmStyle{Color::Yellow, Color::Default, kPlain};
 constexpr Style kPlayerBallStyle{Color::Green, Color::Default, kBold};
 constexpr Style kNpcBallStyle{Color::Magenta, Color::Default, kBold};
 constexpr Style kFacingStyle{Color::Default, Color::Default, kPlain};
@@ -136,6 +139,29 @@ std::string fitItems(const std::vector<Item>& items, const std::string& sep, int
     return s;
 }
 
+/** Rows a status message may take: the status line's second row and at most 3 more below it. */
+constexpr int kMessageRows = 4;
+
+/** The status line's message (the y/n prompt, else the flash), wrapped at words to the
+ *  terminal's width: the first line goes on the second status row, the rest just below it. */
+struct Message {
+    std::vector<std::string> lines;
+    bool prompt = false;
+};
+
+Message statusMessage(const Hud& hud, int width) {
+    Message m;
+    if (!hud.prompt.empty() || hud.confirmQuit) {
+        m.prompt = true;
+        const std::string q =
+            hud.prompt.empty() ? "Quit? Unsaved learning will be lost. y/n" : hud.prompt;
+        m.lines = wrapWords(q, width - 4, kMessageRows); // " text " in reverse video
+    } else if (!hud.flash.empty()) {
+        m.lines = wrapWords(hud.flash, width - 2, kMessageRows);
+    }
+    return m;
+}
+
 } // namespace
 
 Glyphs Glyphs::makeUnicode() {
@@ -171,7 +197,8 @@ std::string Renderer::scoreText(const core::World& world) {
            std::to_string(world.chars[kNpc].score) + " NPC";
 }
 
-void Renderer::drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::World& world) const {
+void Renderer::drawArena(
+    FrameBuffer& buf, Rect r, int cellWidth, const core::World& world, bool npcFsm) const {
     const core::Arena& arena = world.arena;
     const int cw = std::max(1, cellWidth);
     const Rect old = buf.clip();
@@ -221,19 +248,11 @@ void Renderer::drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::Wo
                 mine ? g_.playerBall : g_.npcBall,
                 mine ? kPlayerBallStyle : kNpcBallStyle);
     }
-    // Characters last, with their facing: the second column of the cell when cells are two
-    // columns wide, otherwise a marker on the free floor cell they face.
-    auto occupied = [&](Vec2 p) {
-        if (p == world.chars[kPlayer].pos || p == world.chars[kNpc].pos) {
-            return true;
-        }
-        return std::any_of(world.balls.begin(), world.balls.end(), [&](const core::Ball& b) {
-            return b.pos == p;
-        });
-    };
+    // Characters last, with their facing in the second column of the cell when cells are two
+    // columns wide.
     for (int who : {kNpc, kPlayer}) {
         const core::Character& c = world.chars[static_cast<std::size_t>(who)];
-        const Style st = who == kPlayer ? kPlayerStyle : kNpcStyle;
+        const Style st = who == kPlayer ? kPlayerStyle : npcFsm ? kNpcFsmStyle : kNpcStyle;
         const char32_t glyph = who == kPlayer ? g_.player : g_.npc;
         const char32_t arrow = c.facing == Dir::None
                                    ? U' '
@@ -243,20 +262,30 @@ void Renderer::drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::Wo
         if (cw > 1) {
             putCell(c.pos, glyph, arrow, st, arrowStyle);
         } else {
+            // One column per cell has no room for the arrow: a neighbouring cell is not the
+            // arrow's to take (it reads as something standing there), so the status line shows
+            // the facing instead (drawStatus, facingInStatus).
             buf.put(sx(c.pos.x), sy(c.pos.y), glyph, st);
-            const Vec2 ahead = core::stepFrom(c.pos, c.facing);
-            if (c.facing != Dir::None && arena.free(ahead) && !occupied(ahead)) {
-                buf.put(sx(ahead.x), sy(ahead.y), arrow, arrowStyle);
-            }
         }
     }
     buf.setClip(old);
 }
 
-void Renderer::drawStatus(FrameBuffer& buf,
-                          Rect r,
-                          const core::World& world,
-                          const Hud& hud) const {
+std::string Renderer::facingText(const core::World& world) const {
+    std::string s = "facing";
+    for (int who : {kPlayer, kNpc}) {
+        const core::Character& c = world.chars[static_cast<std::size_t>(who)];
+        s += ' '; // (not " " + string: GCC 12's -O3 -Wrestrict false positive)
+        s += encodeUtf8(who == kPlayer ? g_.player : g_.npc);
+        if (c.facing != Dir::None) {
+            s += encodeUtf8(g_.facing[static_cast<std::size_t>(core::index(c.facing))]);
+        }
+    }
+    return s;
+}
+
+void Renderer::drawStatus(
+    FrameBuffer& buf, Rect r, const core::World& world, const Hud& hud, bool facingInStatus) const {
     if (r.empty()) {
         return;
     }
@@ -271,6 +300,7 @@ void Renderer::drawStatus(FrameBuffer& buf,
         {left.empty() ? "" : left + " left", 1},
         {"tick " + std::to_string(world.tick), 4},
         {hud.mode.empty() ? "" : "NPC: " + hud.mode, 2},
+        {facingInStatus ? facingText(world) : "", 0},
     };
     const std::string line1 = fitItems(items, " | ", std::max(0, r.w - 2));
     buf.text(r.x + 1, r.y, line1, kBarBold, r.w - 1);
@@ -281,14 +311,15 @@ void Renderer::drawStatus(FrameBuffer& buf,
         std::string hint =
             hud.paused || hud.help ? "p resume  ? help  q quit" : "p pause  ? help  q quit";
         int x = r.x + 1;
-        if (!hud.prompt.empty() || hud.confirmQuit) {
-            const std::string q =
-                hud.prompt.empty() ? "Quit? Unsaved learning will be lost. y/n" : hud.prompt;
-            x += buf.text(x, y, " " + q + " ", kPromptStyle, r.w - 1);
+        // Never cut inside a word: a message wider than the row wraps onto rows below it
+        // (drawMessageRest), and the learner's items wait until it is gone.
+        const Message msg = statusMessage(hud, r.w);
+        if (msg.prompt) {
+            x += buf.text(x, y, " " + msg.lines.front() + " ", kPromptStyle, r.w - 1);
         } else {
-            if (!hud.flash.empty()) {
-                x += buf.text(x, y, hud.flash, kFlashStyle, r.right() - x);
-                x += 2;
+            if (!msg.lines.empty()) {
+                x += buf.text(x, y, msg.lines.front(), kFlashStyle, r.right() - x);
+                x = msg.lines.size() > 1 ? r.right() : x + 2;
             }
             std::vector<Item> learner;
             for (std::size_t i = 0; i < hud.items.size(); ++i) {
@@ -311,18 +342,30 @@ void Renderer::drawStatus(FrameBuffer& buf,
     buf.setClip(old);
 }
 
-void Renderer::drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const {
-    std::vector<HelpLine> keys = builtinKeys();
-    keys.insert(keys.end(), hud.sessionKeys.begin(), hud.sessionKeys.end());
+void Renderer::drawMessageRest(FrameBuffer& buf, Rect status, const Hud& hud) const {
+    const Message msg = statusMessage(hud, status.w);
+    const Style style = msg.prompt ? kPromptStyle : kFlashStyle;
+    for (std::size_t i = 1; i < msg.lines.size(); ++i) {
+        const int y = status.y + kStatusRows - 1 + static_cast<int>(i);
+        if (y >= buf.height()) {
+            break;
+        }
+        buf.fill({status.x, y, status.w, 1}, U' ', kTextStyle);
+        const std::string text = msg.prompt ? " " + msg.lines[i] + " " : msg.lines[i];
+        buf.text(status.x + 1, y, text, style, status.w - 1);
+    }
+}
+
+namespace {
+
+/** The help overlay's pages: every key's line(s), as many per page as fit `usable`'s height. */
+std::vector<std::vector<BannerLine>> helpPages(const std::vector<HelpLine>& keys, Rect usable) {
     int keyW = 0;
     int whatW = 0;
     for (const HelpLine& k : keys) {
         keyW = std::max(keyW, columns(k.keys));
         whatW = std::max(whatW, columns(k.what));
     }
-    const Rect area =
-        intersect(buf.clip(), {0, kStatusRows, buf.width(), buf.height() - kStatusRows});
-    const Rect usable = area.empty() ? buf.clip() : area;
     std::vector<BannerLine> lines;
     const bool wide = keyW + 2 + whatW + 4 <= usable.w;
     for (const HelpLine& k : keys) {
@@ -337,9 +380,57 @@ void Renderer::drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const {
             lines.push_back({{"  " + k.what}, kTextStyle});
         }
     }
-    lines.push_back({{"", ""}, kTextStyle});
-    lines.push_back({{"? or ESC closes this help", "? closes"}, kHintStyle});
-    drawBanner(buf, around, usable, g_.border, "Keys", lines);
+    // Rows for keys: the box's two borders and the blank line and hint below them are not.
+    int per = std::max(1, usable.h - 4);
+    if (!wide) {
+        per = std::max(2, per - per % 2); // a key and its line stay on one page
+    }
+    std::vector<std::vector<BannerLine>> pages;
+    for (std::size_t at = 0; at < lines.size(); at += static_cast<std::size_t>(per)) {
+        const std::size_t end = std::min(lines.size(), at + static_cast<std::size_t>(per));
+        pages.emplace_back(lines.begin() + static_cast<std::ptrdiff_t>(at),
+                           lines.begin() + static_cast<std::ptrdiff_t>(end));
+    }
+    if (pages.empty()) {
+        pages.emplace_back();
+    }
+    for (std::size_t p = 0; p < pages.size(); ++p) {
+        pages[p].push_back({{"", ""}, kTextStyle});
+        const std::string of =
+            " (" + std::to_string(p + 1) + "/" + std::to_string(pages.size()) + ")";
+        if (p + 1 < pages.size()) {
+            pages[p].push_back({{"? more keys, ESC closes" + of, "? more" + of}, kHintStyle});
+        } else {
+            pages[p].push_back(
+                {{"? or ESC closes this help" + (pages.size() > 1 ? of : ""), "? closes"},
+                 kHintStyle});
+        }
+    }
+    return pages;
+}
+
+Rect overlayArea(const FrameBuffer& buf) {
+    const Rect area =
+        intersect(buf.clip(), {0, kStatusRows, buf.width(), buf.height() - kStatusRows});
+    return area.empty() ? buf.clip() : area;
+}
+
+} // namespace
+
+int Renderer::helpPageCount(const FrameBuffer& buf, const Hud& hud) {
+    std::vector<HelpLine> keys = builtinKeys();
+    keys.insert(keys.end(), hud.sessionKeys.begin(), hud.sessionKeys.end());
+    return static_cast<int>(helpPages(keys, overlayArea(buf)).size());
+}
+
+void Renderer::drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const {
+    std::vector<HelpLine> keys = builtinKeys();
+    keys.insert(keys.end(), hud.sessionKeys.begin(), hud.sessionKeys.end());
+    const Rect usable = overlayArea(buf);
+    const std::vector<std::vector<BannerLine>> pages = helpPages(keys, usable);
+    const auto page =
+        static_cast<std::size_t>(std::clamp(hud.helpPage, 0, static_cast<int>(pages.size()) - 1));
+    drawBanner(buf, around, usable, g_.border, "Keys", pages[page]);
 }
 
 std::vector<HelpLine> Renderer::legend() const {
@@ -347,6 +438,7 @@ std::vector<HelpLine> Renderer::legend() const {
     return {
         {glyph(g_.player) + " " + glyph(g_.npc),
          "you, the NPC; the arrow beside one is its facing"},
+        {glyph(g_.npc), "yellow while it trains, bold red once learned"},
         {glyph(g_.playerBall) + " " + glyph(g_.npcBall), "your ball, the NPC's ball"},
         g_.unicode
             ? HelpLine{encodeUtf8(g_.obstacle), "obstacle (the frame is the wall)"}
@@ -391,6 +483,27 @@ void Renderer::drawPaused(FrameBuffer& buf, Rect around) const {
                "",
                {{{"PAUSED"}, kBannerStyle},
                 {{"p or ESC resumes, ? help, q quits", "p resumes"}, kTextStyle}});
+}
+
+void Renderer::drawStartGate(FrameBuffer& buf,
+                             Rect around,
+                             const core::World& world,
+                             const Hud& hud) const {
+    const Rect area =
+        intersect(buf.clip(), {0, kStatusRows, buf.width(), buf.height() - kStatusRows});
+    std::vector<BannerLine> lines;
+    if (hud.pressKey) {
+        lines.push_back({{"Press any key to start", "any key starts"}, kBannerStyle});
+        lines.push_back({{"q quits"}, kHintStyle});
+    } else {
+        lines.push_back({{"get ready: " + std::to_string(hud.countdown)}, kBannerStyle});
+    }
+    drawBanner(buf,
+               around,
+               area.empty() ? buf.clip() : area,
+               g_.border,
+               "Match " + std::to_string(world.match),
+               lines);
 }
 
 void Renderer::drawMatchOver(FrameBuffer& buf,
@@ -455,8 +568,8 @@ Layout Renderer::render(FrameBuffer& buf,
         drawTooSmall(buf, layout, hud);
         return layout;
     }
-    drawStatus(buf, layout.status, world, hud);
-    drawArena(buf, layout.arena, layout.cellWidth, world);
+    drawStatus(buf, layout.status, world, hud, layout.cellWidth < 2);
+    drawArena(buf, layout.arena, layout.cellWidth, world, hud.npcFsm);
     if (pane) {
         pane(buf, layout);
     }
@@ -468,7 +581,10 @@ Layout Renderer::render(FrameBuffer& buf,
         drawMatchOver(buf, layout.arena, world, hud);
     } else if (hud.paused) {
         drawPaused(buf, layout.arena);
+    } else if (hud.pressKey || hud.countdown > 0) {
+        drawStartGate(buf, layout.arena, world, hud);
     }
+    drawMessageRest(buf, layout.status, hud);
     return layout;
 }
 

@@ -51,9 +51,13 @@ struct Hud {
     double tps = 10.0;                 ///< ticks per second, to show the clock in seconds
     bool paused = false;
     bool help = false;
+    int helpPage = 0;         ///< which page of the help (when it does not fit the screen at once)
     bool confirmQuit = false; ///< asking "Quit? y/n"
     std::string prompt;       ///< a question waiting for y/n (quit, X); replaces the flash
     bool intro = false;       ///< the first start's "how to play" card, until a key
+    bool pressKey = false;    ///< the first match waits for a key (a start from a save)
+    bool npcFsm = false;      ///< the FSM plays the NPC (training or mode fsm): its look differs
+    int countdown = 0;        ///< 3, 2, 1 before the world ticks (start, next match, resume)
     int nextMatchIn = -1;     ///< seconds until the next match starts by itself
 };
 
@@ -77,13 +81,35 @@ public:
                   bool paneWanted = false,
                   const PaneDrawer& pane = {}) const;
 
-    /** The arena with its walls in r ((w + 2) * cellWidth by h + 2), facing shown per character. */
-    void drawArena(FrameBuffer& buf, Rect r, int cellWidth, const core::World& world) const;
-    /** Two rows: score, match, clock, tick and mode; then the flash, prompt and learner items. */
-    void drawStatus(FrameBuffer& buf, Rect r, const core::World& world, const Hud& hud) const;
-    /** A boxed list of every key, centred on `around`. */
+    /** The arena with its walls in r ((w + 2) * cellWidth by h + 2), facing shown per character;
+     *  `npcFsm`: the FSM plays the NPC (training), which then looks plain yellow, not bold red. */
+    void drawArena(FrameBuffer& buf,
+                   Rect r,
+                   int cellWidth,
+                   const core::World& world,
+                   bool npcFsm = false) const;
+    /** Two rows: score, match, clock, tick and mode; then the flash, prompt and learner items.
+     *  `facingInStatus` (the compact layout, one column per cell: no room for an arrow beside a
+     *  character) adds "facing @> N<" to the first row. */
+    void drawStatus(FrameBuffer& buf,
+                    Rect r,
+                    const core::World& world,
+                    const Hud& hud,
+                    bool facingInStatus = false) const;
+    /** "facing @> N<": both characters' facing, in this glyph set. */
+    std::string facingText(const core::World& world) const;
+    /** A status message wider than the terminal, wrapped at words: its lines after the first
+     *  (which drawStatus puts on the second row), on the rows just below the status line. */
+    void drawMessageRest(FrameBuffer& buf, Rect status, const Hud& hud) const;
+    /** A boxed list of every key, centred on `around`: page hud.helpPage of as many as the
+     *  screen's height needs (? turns the page, see helpPageCount). */
     void drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const;
+    /** How many pages the help takes on a screen of `buf`'s size (1 when it all fits). */
+    static int helpPageCount(const FrameBuffer& buf, const Hud& hud);
     void drawPaused(FrameBuffer& buf, Rect around) const;
+    /** "Press any key to start" (hud.pressKey) or the 3-2-1 before the world ticks. */
+    void
+    drawStartGate(FrameBuffer& buf, Rect around, const core::World& world, const Hud& hud) const;
     /** The first start's card: keys, the glyph legend, the throwing rule, what the NPC does. */
     void drawIntro(FrameBuffer& buf, Rect around) const;
     /** The glyph legend (the help overlay and the intro card show it), in this glyph set. */
