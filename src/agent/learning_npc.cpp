@@ -176,10 +176,10 @@ bool LearningNpc::holdFire(const core::World& world, int self) const {
     if (ball.found && ball.eta <= toDue + 1) {
         return false;
     }
-    // A throw the opponent makes later is a flying ball by then, judged above on that tick; one
-    // it makes now must leave a tick to see it and dodge.
-    const core::Threat poised = core::poisedOpponent(world, self, speed);
-    return !(poised.found && poised.offset == 0);
+    // And the ball the opponent could throw now, judged the same way (a looser rule, leaving
+    // only a tick to see that ball, cost hits against close-range styles in a 4-seed trial).
+    const core::Threat poised = core::poisedOpponent(world, self, window);
+    return !(poised.found && poised.offset == 0 && poised.eta <= toDue + 1);
 }
 
 Dir LearningNpc::optionMove(const core::World& world, int self) {

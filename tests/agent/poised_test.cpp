@@ -159,8 +159,12 @@ TEST_CASE("return fire: under threat, a ripening chance is kept only while stand
     test::BoardOptions opts;
     opts.ballOwner = core::kPlayer;
     // A ball on the row beside, coming: the ego level takes over, but it cannot hit a standing
-    // NPC, which faces the player in line 8 cells away (default facing: west).
+    // NPC, which faces the player in line 10 cells away (default facing: west): a ball the
+    // player threw now would arrive in 5 ticks, after the throw is due (3) and a tick to dodge.
     const core::World beside = test::worldFromAscii(
+        {"............", "..>.........", "@.........N.", "............", "............"}, opts);
+    // 8 cells away, that ball would arrive in 4: the NPC does not wait for its throw.
+    const core::World close = test::worldFromAscii(
         {"............", "..>.........", ".@.......N..", "............", "............"}, opts);
     // The same ball on the NPC's own row: it arrives (eta 4) before the throw is due (3 ticks)
     // with a tick left to dodge, so the NPC leaves the line.
@@ -181,6 +185,10 @@ TEST_CASE("return fire: under threat, a ripening chance is kept only while stand
         } else {
             CHECK(keep.move != Dir::None); // the takeover's dodge, as before
         }
+        agent::LearningNpc npc3(cfg, close.arena, 5);
+        npc3.computePolicy(0);
+        npc3.setMode(agent::Mode::Mdp);
+        CHECK(npc3.decide(close, core::kNpc).move != Dir::None);
         agent::LearningNpc npc2(cfg, onRow.arena, 5);
         npc2.computePolicy(0);
         npc2.setMode(agent::Mode::Mdp);
