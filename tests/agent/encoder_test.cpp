@@ -160,7 +160,8 @@ TEST_CASE("encodeWithReward: encode()'s state and the documented reward, on a pl
     // An FSM against the sidestepper, 20 000 ticks with obstacles and flying balls: every world of
     // the stream, both selves, every encoder. The state must be encode()'s; the reward must be
     // the formula of RewardWeights, written out here independently (ego: a ball on my line coming
-    // at me within the state's window; paper: an opponent ball in my zone, distance in zones).
+    // at me within the state's window; paper: an opponent ball in my zone, distance in zones,
+    // a throwing chance).
     core::GameConfig c;
     core::World w = core::makeWorld(c);
     control::FsmController fsm(3);
@@ -193,14 +194,27 @@ TEST_CASE("encodeWithReward: encode()'s state and the documented reward, on a pl
         for (const core::Ball& b : w.balls) {
             ballInZone = ballInZone || (b.owner != self && z.zoneOf(b.pos) == z.zoneOf(me.pos));
         }
+        // A throwing chance: a ball ready (cooldown 0, fewer than the limit in flight) and the
+        // opponent on my row or column within the throw range, nothing in between.
+        int mine = 0;
+        for (const core::Ball& b : w.balls) {
+            mine += b.owner == self ? 1 : 0;
+        }
+        const bool sameLine = me.pos.x == them.pos.x || me.pos.y == them.pos.y;
+        const bool chance = me.cooldown == 0 &&
+                            mine < std::min(w.config.maxBallsPerSide, core::kMaxBallsPerSide) &&
+                            sameLine && core::manhattan(me.pos, them.pos) <= weights.throwRange &&
+                            core::clearLine(w.arena, me.pos, them.pos);
         return weights.distance * closeness(d, weights.safeZones) -
-               (ballInZone ? weights.near : 0.0) - (me.hit ? weights.hit : 0.0);
+               (ballInZone ? weights.near : 0.0) - (me.hit ? weights.hit : 0.0) +
+               (chance ? weights.line : 0.0);
     };
     int stateMismatches = 0;
     int rewardMismatches = 0;
     int hits = 0;
     int threatened = 0;
     int penalised = 0;
+    int chances = 0;
     for (int t = 0; t < 20000; ++t) {
         if (w.matchOver) {
             core::startNextMatch(w);
@@ -208,6 +222,7 @@ TEST_CASE("encodeWithReward: encode()'s state and the documented reward, on a pl
         const auto ev = core::step(w, {player.decide(w, core::kPlayer), fsm.decide(w, core::kNpc)});
         hits += ev.hitsTaken[0] + ev.hitsTaken[1];
         for (int self = 0; self < 2; ++self) {
+            chances += core::throwingChance(w, self, weights.throwRange) ? 1 : 0;
             const std::array<std::pair<const agent::StateEncoder*, double>, 4> cases{
                 std::pair{&paper, paperReward(paper, self)},
                 std::pair{&paper7, paperReward(paper7, self)},
@@ -226,6 +241,7 @@ TEST_CASE("encodeWithReward: encode()'s state and the documented reward, on a pl
     }
     CHECK(stateMismatches == 0);
     CHECK(rewardMismatches == 0);
+    CHECK(chances > 1000);    // the line bonus is exercised ...
     CHECK(hits > 20);         // the stream has hits ...
     CHECK(threatened > 1000); // ... threatened states ...
     CHECK(penalised > 1000);  // ... and penalties, so every reward branch ran

@@ -74,10 +74,12 @@ struct AgentConfig {
     int confidence = 3;    ///< visits of a state before its policy is trusted
     int replan = 20;       ///< ticks between zone goals (mdp-fsm, and ego's zone level)
     double mdpShare = 0.9; ///< hybrid: share of ticks the MDP steers
-    /** Share of learned-mode moves replaced by random ones (difficulty). 0.03 by default: under
-     *  the shared throwing rules the keyboard-model bot then wins 35-65% of first matches
-     *  (tests/control/keyboard_model_test.cpp); at 0 the learned NPC's movement wins too often. */
-    double mistakes = 0.03;
+    /** Share of learned-mode moves replaced by random ones (difficulty). 0.049 by default: under
+     *  the shared throwing rules, return fire and the engagement rule, the keyboard-model bot
+     *  then wins 35-65% of first matches (tests/control/keyboard_model_test.cpp); at 0.03 the
+     *  learned NPC won too often, and from 0.05 reactionTicks() adds a tick, which loses nearly
+     *  every duel (`dodgeball --headless --player keyboard --seed S --mistakes M`, S = 1..100). */
+    double mistakes = 0.049;
     RewardWeights rewards;
     control::FsmController::Params fsm;
     /** Fair throwing (issue 12): ticks between seeing a throw chance and taking it, set by the
