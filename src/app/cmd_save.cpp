@@ -1,4 +1,5 @@
 // `dodgeball save info PATH` and `dodgeball mdp export --save PATH [-o FILE] [--level zone|ego]`.
+#include "dodge/agent/agent_settings.hpp"
 #include "dodge/app/budget.hpp"
 #include "dodge/app/commands.hpp"
 #include "dodge/app/save_session.hpp"
@@ -39,10 +40,6 @@ std::string utc(std::int64_t seconds) {
 std::string num(double v) {
     return persist::formatNumber(v);
 }
-const char* onOff(bool b) {
-    return b ? "on" : "off";
-}
-
 std::string levelLine(const persist::SavedLevel& l) {
     return fmt::format("{} states, {} actions, {} observations, {} pairs, {} nonzeros, {} human "
                        "actions",
@@ -176,46 +173,9 @@ int runSaveInfo(const std::string& path, std::ostream& out, std::ostream& err) {
     row("observations", std::to_string(d.observations()));
     row("ticks observed", std::to_string(d.meta.ticksObserved));
     row("arena", persist::describeArena(g) + "; " + core::describeSettings(g, false));
-    row("state",
-        fmt::format("{}, zones {}, ego opponent {}",
-                    agent::stateKindName(a.state),
-                    a.zones,
-                    onOff(a.egoOpponent)));
-    row("learning",
-        fmt::format("record {} (zone) / {} (ego), observe {}, alpha {}, gamma {}, epsilon {}, "
-                    "imitation {}, half-life {}",
-                    agent::recordRuleName(a.zoneRecordRule()),
-                    agent::recordRuleName(a.egoRecord),
-                    agent::sourceName(a.source),
-                    a.alpha ? num(*a.alpha) : std::string("auto"),
-                    num(a.gamma),
-                    num(a.epsilon),
-                    num(a.imitationWeight()),
-                    num(a.halfLife)));
-    row("play",
-        fmt::format("fallback {}, confidence {}, replan {}, mdp-share {}, mistakes {}",
-                    onOff(a.fallback),
-                    a.confidence,
-                    a.replan,
-                    num(a.mdpShare),
-                    num(a.mistakes)));
-    row("rewards",
-        fmt::format("hit {}, near {}, distance {}, safe cells {}, safe zones {}",
-                    num(a.rewards.hit),
-                    num(a.rewards.near),
-                    num(a.rewards.distance),
-                    num(a.rewards.safeCells),
-                    num(a.rewards.safeZones)));
-    row("fsm",
-        fmt::format("threat window {}, near {}, far {}, throw range {}, mistake rate {}, throw "
-                    "probability {}, wander persistence {}",
-                    a.fsm.threatWindow,
-                    a.fsm.nearDistance,
-                    a.fsm.farDistance,
-                    a.fsm.throwRange,
-                    num(a.fsm.mistakeRate),
-                    num(a.fsm.throwProbability),
-                    a.fsm.wanderPersistence));
+    for (const auto& [name, text] : agent::describeAgentSettings(a)) {
+        row(name, text);
+    }
     for (const persist::SavedLevel& l : d.levels) {
         const char* name = l.kind == persist::LevelKind::Zone ? "level zone" : "level ego";
         row(name, levelLine(l));

@@ -1,6 +1,7 @@
 // --headless: scripted or bot-driven runs with a deterministic JSON summary.
 #include "dodge/app/headless.hpp"
 
+#include "dodge/agent/agent_settings.hpp"
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/app/budget.hpp"
 #include "dodge/app/recorder.hpp"
@@ -139,8 +140,28 @@ nlohmann::ordered_json configJson(const GameOptions& o) {
             break;
         }
     }
-    j["state"] = agent::stateKindName(a.state);
-    j["zones"] = a.zones;
+    for (const agent::AgentSetting& s : agent::kAgentSettings) {
+        if ((s.use & agent::kAgentJson) == 0) {
+            continue;
+        }
+        const std::string key(s.json);
+        const std::optional<double> v = agent::agentSettingValue(s, a);
+        switch (s.type) {
+        case agent::AgentSettingType::Int:
+            j[key] = static_cast<int>(*v);
+            break;
+        case agent::AgentSettingType::Bool:
+            j[key] = *v != 0.0;
+            break;
+        case agent::AgentSettingType::Choice:
+            j[key] = s.codeName(s.code(a));
+            break;
+        case agent::AgentSettingType::Real:
+        case agent::AgentSettingType::Auto:
+            j[key] = v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json("auto");
+            break;
+        }
+    }
     j["mode"] = agent::modeName(o.mode);
     j["train_ticks"] = o.trainTicks;
     return j;

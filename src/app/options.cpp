@@ -9,6 +9,8 @@
 #include <charconv>
 #include <cmath>
 #include <fmt/format.h>
+#include <string_view>
+#include <vector>
 
 namespace dodge::app {
 
@@ -70,121 +72,91 @@ void addGameFlags(CLI::App& app, GameOptions& o) {
                    ->capture_default_str();
 }
 
-void addLearnerFlags(CLI::App& app, GameOptions& o) {
-    auto& a = o.agent;
-    app.add_option("--zones", a.zones, "Zones per side, G (paper state has 2*G^4 states)")
-        ->check(CLI::Range(core::kMinZones, core::kMaxZones))
-        ->capture_default_str();
-    o.alphaOpt = app.add_option("--alpha",
-                                o.alpha,
-                                "Laplace prior per successor: a number >= 0, or auto = 1/|S|")
-                     ->capture_default_str();
-    o.gammaOpt =
-        app.add_option("--gamma", a.gamma, "Discount factor in (0, 1]")
-            ->check(kFinite)
-            ->check(CLI::Validator(
-                [](std::string& text) -> std::string {
-                    // kFinite ran first: a finite number. Not CLI::Range, whose message
-                    // ("not in range 0.000000 to 1.000000") hides the open end.
-                    const double v = std::stod(text);
-                    return v > 0.0 && v <= 1.0
+namespace {
+
+std::vector<std::string> splitChoices(std::string_view list) {
+    std::vector<std::string> out;
+    while (!list.empty()) {
+        const std::size_t comma = list.find(',');
+        out.emplace_back(list.substr(0, comma));
+        list = comma == std::string_view::npos ? std::string_view() : list.substr(comma + 1);
+    }
+    return out;
+}
+
+/** Register row `i` of agent::kAgentSettings as its type asks (the range is the row's). */
+void addAgentSettingFlag(CLI::App& app, GameOptions& o, std::size_t i) {
+    using agent::AgentSettingType;
+    const agent::AgentSetting& s = agent::kAgentSettings[i];
+    const std::string flag = "--" + std::string(agent::agentFlagName(s));
+    const std::string help(s.help);
+    CLI::Option* opt = nullptr;
+    switch (s.type) {
+    case AgentSettingType::Int:
+        opt = app.add_option(flag, s.i(o.agent), help)
+                  ->check(CLI::Range(static_cast<int>(s.lo), static_cast<int>(s.hi)))
+                  ->capture_default_str();
+        break;
+    case AgentSettingType::Real:
+        opt = app.add_option(flag, s.r(o.agent), help)->check(kFinite);
+        if (s.loOpen) {
+            // Not CLI::Range, whose message ("not in range 0.000000 to 1.000000") hides the open
+            // end. kFinite ran first: a finite number.
+            opt->check(CLI::Validator(
+                [&s](std::string& text) -> std::string {
+                    return agent::agentSettingInRange(s, std::stod(text))
                                ? std::string()
-                               : "expected a number in (0, 1] (0 excluded), got '" + text + "'";
+                               : fmt::format(
+                                     "expected a number in ({}, {}] ({} excluded), got '{}'",
+                                     s.lo,
+                                     s.hi,
+                                     s.lo,
+                                     text);
                 },
-                "(0, 1]"))
-            ->capture_default_str();
-    app.add_option("--epsilon", a.epsilon, "Value iteration stops when the max change <= epsilon")
-        ->check(kFinite)
-        ->check(CLI::Range(1e-15, 1.0))
-        ->capture_default_str();
-    o.imitationOpt =
-        app.add_option(
-               "--imitation",
-               o.imitation,
-               "beta, the weight of log pi_player: soft policy pi ~ pi_player^beta "
-               "exp(Q/tau); greedy: the reward term beta * log pi_player(a|s); auto = 1 for "
-               "soft, 0 for greedy (the paper); 0..100")
-            ->capture_default_str();
-    app.add_option("--policy",
-                   o.policy,
-                   "How the learned levels act: greedy (argmax, the paper), soft (imitates the "
-                   "player where it costs at most --value-loss), auto (greedy for paper, soft "
-                   "for ego)")
-        ->check(CLI::IsMember({"auto", "greedy", "soft"}))
-        ->capture_default_str();
-    app.add_option("--value-loss",
-                   a.valueLoss,
-                   "Soft policy: the most a decision may lose in expected Q, in reward units")
-        ->check(kFinite)
-        ->check(CLI::Range(0.0, 1e6))
-        ->capture_default_str();
-    app.add_option("--hold-ticks",
-                   a.holdTicks,
-                   "Option zone level: ticks a hold (and a takeover segment) lasts at most")
-        ->check(CLI::Range(1, agent::kMaxHoldTicks))
-        ->capture_default_str();
-    app.add_option("--half-life",
-                   a.halfLife,
-                   "Fade old observations, half-life in ticks (0 = off; else at least 1)")
-        ->check(kFinite)
-        ->check(CLI::Range(0.0, 1e12))
-        ->capture_default_str();
-    app.add_option("--observe",
-                   o.observe,
-                   "Observation source: own (NPC's moves), human (role-swapped), both")
-        ->check(CLI::IsMember({"own", "human", "both"}))
-        ->capture_default_str();
-    app.add_option("--record-rule",
-                   o.zoneRecord,
-                   "When the zone level records a transition: change (state changed), tick, "
-                   "option (ego only: the options its executor runs, a semi-MDP), or auto "
-                   "(change for the paper state, option for ego)")
-        ->check(CLI::IsMember({"auto", "change", "tick", "option"}))
-        ->capture_default_str();
-    app.add_option("--ego-record-rule", o.egoRecord, "Same for the egocentric level")
-        ->check(CLI::IsMember({"change", "tick"}))
-        ->capture_default_str();
-    app.add_flag("--no-fallback",
-                 o.noFallback,
-                 "Never fall back to the FSM in barely-seen states (the paper's pure conditions)");
-    app.add_option("--confidence", a.confidence, "Visits before a state's policy is trusted")
-        ->check(CLI::Range(0, 1000000))
-        ->capture_default_str();
-    app.add_option("--replan", a.replan, "Ticks between zone goals (mdp-fsm; ego zone level)")
-        ->check(CLI::Range(1, 100000))
-        ->capture_default_str();
-    app.add_option("--mdp-share", a.mdpShare, "hybrid: share of ticks the MDP steers")
-        ->check(kFinite)
-        ->check(CLI::Range(0.0, 1.0))
-        ->capture_default_str();
-    o.mistakesOpt =
-        app.add_option("--mistakes",
-                       a.mistakes,
-                       "Difficulty: share of the learned NPC's moves replaced by random ones")
-            ->check(kFinite)
-            ->check(CLI::Range(0.0, 1.0))
-            ->capture_default_str();
-    app.add_flag("--ego-opponent",
-                 a.egoOpponent,
-                 "Add the opponent's direction and distance band to the ego state (14 208 states)");
-    app.add_option("--reward-hit", a.rewards.hit, "Penalty for being hit")
-        ->check(kFinite)
-        ->check(CLI::Range(-1e6, 1e6))
-        ->capture_default_str();
-    app.add_option("--reward-near", a.rewards.near, "Penalty for a ball near")
-        ->check(kFinite)
-        ->check(CLI::Range(-1e6, 1e6))
-        ->capture_default_str();
-    app.add_option("--reward-distance", a.rewards.distance, "Bonus for keeping the safe distance")
-        ->check(kFinite)
-        ->check(CLI::Range(-1e6, 1e6))
-        ->capture_default_str();
+                fmt::format("({}, {}]", s.lo, s.hi)));
+        } else {
+            opt->check(CLI::Range(s.lo, s.hi)); // zeroOr: finalize()
+        }
+        opt->capture_default_str();
+        break;
+    case AgentSettingType::Bool:
+        // A negated flag has no variable: finalize() turns the setting off when it was given.
+        opt = s.negated ? app.add_flag(flag, help) : app.add_flag(flag, s.b(o.agent), help);
+        break;
+    case AgentSettingType::Auto:
+        opt = app.add_option(flag, o.agentText[i], help)->capture_default_str(); // finalize()
+        break;
+    case AgentSettingType::Choice:
+        opt = app.add_option(flag, o.agentText[i], help)
+                  ->check(CLI::IsMember(splitChoices(s.choices)))
+                  ->capture_default_str();
+        break;
+    }
+    o.agentFlags[i] = opt;
+}
+
+} // namespace
+
+std::array<std::string, agent::kAgentSettingCount> GameOptions::agentDefaultTexts() {
+    std::array<std::string, agent::kAgentSettingCount> texts;
+    for (std::size_t i = 0; i < agent::kAgentSettingCount; ++i) {
+        texts[i] = agent::kAgentSettings[i].defaultText;
+    }
+    return texts;
+}
+
+void addLearnerFlags(CLI::App& app, GameOptions& o) {
+    for (const std::size_t i : agent::agentFlagOrder()) {
+        addAgentSettingFlag(app, o, i);
+    }
 }
 
 void addAgentFlags(CLI::App& app, GameOptions& o) {
-    app.add_option("--state", o.state, "State encoder: ego (ours, default) or paper")
-        ->check(CLI::IsMember({"ego", "paper"}))
-        ->capture_default_str();
+    for (std::size_t i = 0; i < agent::kAgentSettingCount; ++i) {
+        if ((agent::kAgentSettings[i].use & agent::kAgentGameFlag) != 0) {
+            addAgentSettingFlag(app, o, i); // --state
+        }
+    }
     app.add_option("--mode", o.modeName, "NPC mode once a policy exists: fsm, mdp, mdp-fsm, hybrid")
         ->check(CLI::IsMember({"fsm", "mdp", "mdp-fsm", "hybrid"}))
         ->capture_default_str();
@@ -209,10 +181,6 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
 
 std::optional<std::string> finalize(GameOptions& o) {
     const auto given = [](const CLI::Option* opt) { return opt != nullptr && opt->count() > 0; };
-    o.gammaGiven = given(o.gammaOpt);
-    o.alphaGiven = given(o.alphaOpt);
-    o.imitationGiven = given(o.imitationOpt);
-    o.mistakesGiven = given(o.mistakesOpt);
     for (const core::GameSetting& s : core::kGameSettings) {
         if (s.type == core::SettingType::Size && (s.use & core::kUseFlag) != 0 &&
             !core::parseSetting(s, o.arena, o.game)) {
@@ -220,48 +188,47 @@ std::optional<std::string> finalize(GameOptions& o) {
                 "--{}: expected {}, got '{}'", s.name, core::settingExpects(s), o.arena);
         }
     }
-    o.agent.state = *agent::parseStateKind(o.state);
     o.mode = *agent::parseMode(o.modeName);
-    o.agent.source = *agent::parseSource(o.observe);
-    if (o.zoneRecord == "auto") {
-        o.agent.zoneRecord.reset(); // the state's own rule: change for paper, tick for ego
-    } else {
-        o.agent.zoneRecord = *agent::parseRecordRule(o.zoneRecord);
+    for (std::size_t i = 0; i < agent::kAgentSettingCount; ++i) {
+        using agent::AgentSettingType;
+        const agent::AgentSetting& s = agent::kAgentSettings[i];
+        o.agentGiven[i] = given(o.agentFlags[i]);
+        const std::string_view flag = agent::agentFlagName(s);
+        switch (s.type) {
+        case AgentSettingType::Choice:
+            if (!agent::parseAgentSetting(s, o.agentText[i], o.agent)) {
+                return fmt::format(
+                    "--{}: expected one of {}, got '{}'", flag, s.choices, o.agentText[i]);
+            }
+            break;
+        case AgentSettingType::Auto:
+            if (!agent::parseAgentSetting(s, o.agentText[i], o.agent)) {
+                return fmt::format("--{}: expected {} or 'auto', got '{}'",
+                                   flag,
+                                   agent::agentSettingExpects(s),
+                                   o.agentText[i]);
+            }
+            break;
+        case AgentSettingType::Bool:
+            if (s.negated && o.agentGiven[i]) {
+                s.b(o.agent) = false;
+            }
+            break;
+        case AgentSettingType::Real:
+            if (s.zeroOr > 0 && !agent::agentSettingInRange(s, s.r(o.agent))) {
+                return fmt::format("--{}: expected 0 (off) or at least {} {}, got {}",
+                                   flag,
+                                   s.zeroOr,
+                                   s.unit,
+                                   s.r(o.agent));
+            }
+            break;
+        case AgentSettingType::Int:
+            break;
+        }
     }
-    o.agent.egoRecord = *agent::parseRecordRule(o.egoRecord);
     if (o.agent.zoneRecord == agent::RecordRule::Option && o.agent.state != agent::StateKind::Ego) {
         return std::string("--record-rule option: only the ego state has an option zone level");
-    }
-    o.agent.policy = o.policy == "auto"
-                         ? std::nullopt
-                         : std::optional<agent::PolicyKind>(*agent::parsePolicyKind(o.policy));
-    if (o.imitation == "auto") {
-        o.agent.imitation.reset();
-    } else {
-        double v = -1;
-        const char* e = o.imitation.data() + o.imitation.size();
-        const auto r = std::from_chars(o.imitation.data(), e, v);
-        if (r.ec != std::errc{} || r.ptr != e || !(v >= 0 && v <= 100)) {
-            return fmt::format("--imitation: expected a number in 0..100 or 'auto', got '{}'",
-                               o.imitation);
-        }
-        o.agent.imitation = v;
-    }
-    o.agent.fallback = !o.noFallback;
-    if (o.alpha == "auto") {
-        o.agent.alpha.reset();
-    } else {
-        double v = -1;
-        const char* e = o.alpha.data() + o.alpha.size();
-        const auto r = std::from_chars(o.alpha.data(), e, v);
-        if (r.ec != std::errc{} || r.ptr != e || !(v >= 0) || !std::isfinite(v)) {
-            return fmt::format("--alpha: expected a number >= 0 or 'auto', got '{}'", o.alpha);
-        }
-        o.agent.alpha = v;
-    }
-    if (o.agent.halfLife > 0 && o.agent.halfLife < 1) {
-        return fmt::format("--half-life: expected 0 (off) or at least 1 tick, got {}",
-                           o.agent.halfLife);
     }
     const int maxG = agent::ZoneGrid::maxZones(o.game.width, o.game.height);
     if (o.agent.zones > maxG) {

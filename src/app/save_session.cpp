@@ -95,17 +95,9 @@ SaveSession::Result SaveSession::open(const std::string& path,
 FreeSettings FreeSettings::given(const GameOptions& o) {
     // The flags' "given" bits were taken by finalize(): the CLI::App may be gone by now.
     FreeSettings f;
-    if (o.gammaGiven) {
-        f.gamma = o.agent.gamma;
-    }
-    if (o.alphaGiven) {
-        f.alpha = o.agent.alpha;
-    }
-    if (o.imitationGiven) {
-        f.imitation = o.agent.imitation;
-    }
-    if (o.mistakesGiven) {
-        f.mistakes = o.agent.mistakes;
+    f.values = o.agent;
+    for (std::size_t i = 0; i < agent::kAgentSettingCount; ++i) {
+        f.asked[i] = o.agentGiven[i] && agent::kAgentSettings[i].withSave == agent::WithSave::Free;
     }
     return f;
 }
@@ -213,19 +205,17 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
             agent::AgentConfig asked = config.agent;
             agent::AgentConfig& use = save.data.agent;
             std::vector<std::string> changed;
-            auto take = [&](const char* name, auto& saved, const auto& value, auto& askedField) {
-                if (value) {
-                    if (saved != *value) {
-                        changed.push_back(std::string(name));
-                    }
-                    saved = *value;
+            for (std::size_t i = 0; i < agent::kAgentSettingCount; ++i) {
+                const agent::AgentSetting& s = agent::kAgentSettings[i];
+                if (s.withSave != agent::WithSave::Free) {
+                    continue;
                 }
-                askedField = saved;
-            };
-            take("gamma", use.gamma, free.gamma, asked.gamma);
-            take("prior (alpha)", use.alpha, free.alpha, asked.alpha);
-            take("imitation", use.imitation, free.imitation, asked.imitation);
-            take("mistakes", use.mistakes, free.mistakes, asked.mistakes);
+                if (free.asked[i] && !agent::sameAgentSetting(s, use, free.values)) {
+                    changed.push_back(std::string(s.note.empty() ? s.name : s.note));
+                    agent::copyAgentSetting(s, free.values, use);
+                }
+                agent::copyAgentSetting(s, use, asked);
+            }
             const auto kept = persist::keptSettings(save.data.agent, asked);
             if (!kept.empty()) {
                 std::string line = "keeping the save's learner settings:";

@@ -1,6 +1,7 @@
 // The save format: little-endian writer, bounds-checked reader, header and checksums (zlib).
 #include "dodge/persist/save_codec.hpp"
 
+#include "dodge/agent/agent_settings.hpp"
 #include "dodge/agent/mdp_level.hpp"
 #include "dodge/core/budget.hpp"
 #include "dodge/core/limits.hpp"
@@ -19,7 +20,6 @@ namespace dodge::persist {
 namespace {
 
 constexpr std::size_t kMaxProgramBytes = 64;
-constexpr int kMaxZones = core::kMaxZones;
 /** deflate never expands more than about 1032:1, so a larger raw length is a lie. */
 constexpr std::uint64_t kMaxInflateRatio = 1032;
 
@@ -212,42 +212,35 @@ void writeGame(Writer& w, const core::GameConfig& g, std::uint16_t minor) {
     }
 }
 
+/** The agent block: the rows of agent/agent_settings.hpp in table order, the value in effect
+ *  (a save never holds `auto`, except alpha's). */
 void writeAgent(Writer& w, const agent::AgentConfig& a, std::uint16_t minor) {
-    w.u8(code(a.state));
-    w.i32(a.zones);
-    w.boolean(a.egoOpponent);
-    w.u8(code(a.zoneRecordRule())); // saves hold the rule in effect, never 'auto'
-    w.u8(code(a.egoRecord));
-    w.u8(code(a.source));
-    w.boolean(a.alpha.has_value());
-    w.f64(a.alpha.value_or(0.0));
-    w.f64(a.gamma);
-    w.f64(a.epsilon);
-    if (minor >= 1) {
-        w.f64(a.imitationWeight());
-    }
-    w.f64(a.halfLife);
-    w.boolean(a.fallback);
-    w.i32(a.confidence);
-    w.i32(a.replan);
-    w.f64(a.mdpShare);
-    w.f64(a.mistakes);
-    w.f64(a.rewards.hit);
-    w.f64(a.rewards.near);
-    w.f64(a.rewards.distance);
-    w.f64(a.rewards.safeCells);
-    w.f64(a.rewards.safeZones);
-    w.i32(a.fsm.threatWindow);
-    w.i32(a.fsm.nearDistance);
-    w.i32(a.fsm.farDistance);
-    w.i32(a.fsm.throwRange);
-    w.f64(a.fsm.mistakeRate);
-    w.f64(a.fsm.throwProbability);
-    w.i32(a.fsm.wanderPersistence);
-    if (minor >= 2) {
-        w.u8(a.policyKind() == agent::PolicyKind::Greedy ? 0 : 1);
-        w.f64(a.valueLoss);
-        w.i32(a.holdTicks);
+    using agent::AgentSettingType;
+    for (const agent::AgentSetting& s : agent::kAgentSettings) {
+        if ((s.use & agent::kAgentSave) == 0 || s.minor > minor) {
+            continue;
+        }
+        const std::optional<double> v = agent::agentSettingValue(s, a);
+        switch (s.type) {
+        case AgentSettingType::Int:
+            w.i32(static_cast<std::int32_t>(*v));
+            break;
+        case AgentSettingType::Real:
+            w.f64(*v);
+            break;
+        case AgentSettingType::Bool:
+            w.boolean(*v != 0.0);
+            break;
+        case AgentSettingType::Choice:
+            w.u8(static_cast<std::uint8_t>(*v));
+            break;
+        case AgentSettingType::Auto:
+            if (s.effective == nullptr) {
+                w.boolean(v.has_value());
+            }
+            w.f64(v.value_or(0.0));
+            break;
+        }
     }
 }
 
@@ -342,72 +335,81 @@ core::GameConfig readGame(Reader& r, std::uint16_t minor) {
     return g;
 }
 
+/** A Real or Auto row's number, checked against the row's range (the flag's). */
+double readNumber(Reader& r, const agent::AgentSetting& s) {
+    const std::string label(s.label);
+    const double v = r.finite(label.c_str());
+    if (agent::agentSettingInRange(s, v)) {
+        return v;
+    }
+    std::string why;
+    if (s.zeroOr > 0 && v > 0 && v < s.zeroOr) {
+        why = "is neither 0 nor at least " + Reader::num(s.zeroOr);
+    } else if (s.hi == agent::kUnbounded && s.lo == 0) {
+        why = s.loOpen ? "is not > 0" : "is negative";
+    } else {
+        why = "out of range " + std::string(s.loOpen ? "(" : "[") + Reader::num(s.lo) + ", " +
+              Reader::num(s.hi) + "]";
+    }
+    r.fail(label + ": " + Reader::num(v) + " " + why);
+}
+
 agent::AgentConfig readAgent(Reader& r, const core::GameConfig& g, std::uint16_t minor) {
+    using agent::AgentSettingType;
     agent::AgentConfig a;
-    const std::uint8_t state = r.u8("state kind");
-    if (state > 1) {
-        r.fail("state kind: unknown code " + std::to_string(state));
-    }
-    a.state = state == 0 ? agent::StateKind::Paper : agent::StateKind::Ego;
-    a.zones = r.intIn("zones", core::kMinZones, std::min({kMaxZones, g.width, g.height}));
-    a.egoOpponent = r.boolean("ego opponent");
-    auto rule = [&r](const char* what, std::uint8_t maxCode) {
-        const std::uint8_t v = r.u8(what);
-        if (v > maxCode) {
-            r.fail(std::string(what) + ": unknown code " + std::to_string(v));
+    // The ranges of agent/agent_settings.hpp, as for the command line. A setting newer than the
+    // save's minor keeps its default.
+    for (const agent::AgentSetting& s : agent::kAgentSettings) {
+        if ((s.use & agent::kAgentSave) == 0 || s.minor > minor) {
+            continue;
         }
-        return v == 0 ? agent::RecordRule::Tick
-                      : (v == 1 ? agent::RecordRule::Change : agent::RecordRule::Option);
-    };
-    a.zoneRecord = rule("zone record rule", minor >= 2 && a.state == agent::StateKind::Ego ? 2 : 1);
-    a.egoRecord = rule("ego record rule", 1);
-    const std::uint8_t source = r.u8("observation source");
-    if (source > 2) {
-        r.fail("observation source: unknown code " + std::to_string(source));
-    }
-    a.source = source == 0   ? agent::Source::Own
-               : source == 1 ? agent::Source::Human
-                             : agent::Source::Both;
-    const bool hasAlpha = r.boolean("alpha given");
-    const double alpha = r.nonNegative("alpha");
-    if (hasAlpha) {
-        a.alpha = alpha;
-    } else if (std::bit_cast<std::uint64_t>(alpha) != 0) { // +0.0 exactly: one encoding only
-        r.fail("alpha: a value is stored for alpha auto");
-    }
-    a.gamma = r.finite("gamma");
-    if (!(a.gamma > 0.0 && a.gamma <= 1.0)) {
-        r.fail("gamma: " + Reader::num(a.gamma) + " out of range (0, 1]");
-    }
-    a.epsilon = r.positive("epsilon");
-    a.imitation = minor >= 1 ? r.nonNegative("imitation") : 0.0;
-    a.halfLife = r.inRange("half-life", 0.0, 1e12); // the command line's range
-    a.fallback = r.boolean("fallback");
-    a.confidence = r.intIn("confidence", 0, INT32_MAX);
-    a.replan = r.intIn("replan", 1, INT32_MAX);
-    a.mdpShare = r.inRange("mdp share", 0.0, 1.0);
-    a.mistakes = r.inRange("mistakes", 0.0, 1.0);
-    a.rewards.hit = r.finite("reward hit");
-    a.rewards.near = r.finite("reward near");
-    a.rewards.distance = r.finite("reward distance");
-    a.rewards.safeCells = r.positive("safe cells");
-    a.rewards.safeZones = r.positive("safe zones");
-    a.fsm.threatWindow = r.intIn("fsm threat window", 0, INT32_MAX);
-    a.fsm.nearDistance = r.intIn("fsm near distance", 0, INT32_MAX);
-    a.fsm.farDistance = r.intIn("fsm far distance", 0, INT32_MAX);
-    a.fsm.throwRange = r.intIn("fsm throw range", 0, INT32_MAX);
-    a.fsm.mistakeRate = r.inRange("fsm mistake rate", 0.0, 1.0);
-    a.fsm.throwProbability = r.inRange("fsm throw probability", 0.0, 1.0);
-    a.fsm.wanderPersistence = r.intIn("fsm wander persistence", 1, INT32_MAX);
-    if (minor >= 2) {
-        const std::uint8_t policy = r.u8("policy kind");
-        if (policy > 1) {
-            r.fail("policy kind: unknown code " + std::to_string(policy));
+        const std::string label(s.label);
+        switch (s.type) {
+        case AgentSettingType::Int: {
+            auto hi = static_cast<std::int64_t>(s.hi);
+            if (s.name == "zones") {
+                hi = std::min({hi, std::int64_t{g.width}, std::int64_t{g.height}});
+            }
+            s.i(a) = r.intIn(label.c_str(), static_cast<std::int64_t>(s.lo), hi);
+            break;
         }
-        a.policy = policy == 0 ? agent::PolicyKind::Greedy : agent::PolicyKind::Soft;
-        a.valueLoss = r.inRange("value loss", 0.0, 1e6);
-        a.holdTicks = r.intIn("hold ticks", 1, agent::kMaxHoldTicks);
-    } else if (a.state == agent::StateKind::Ego) {
+        case AgentSettingType::Real:
+            s.r(a) = readNumber(r, s);
+            break;
+        case AgentSettingType::Bool:
+            s.b(a) = r.boolean(label.c_str());
+            break;
+        case AgentSettingType::Choice: {
+            int maxCode = s.maxCode;
+            if (s.name == "record-rule" && (minor < 2 || a.state != agent::StateKind::Ego)) {
+                maxCode = 1; // the option rule: ego only, from format 1.2
+            }
+            const std::uint8_t v = r.u8(label.c_str());
+            if (v > maxCode) {
+                r.fail(label + ": unknown code " + std::to_string(v));
+            }
+            s.setCode(a, v);
+            break;
+        }
+        case AgentSettingType::Auto:
+            if (s.effective != nullptr) {
+                s.o(a) = readNumber(r, s);
+            } else {
+                const bool given = r.boolean((label + " given").c_str());
+                const double v = readNumber(r, s);
+                if (given) {
+                    s.o(a) = v;
+                } else if (std::bit_cast<std::uint64_t>(v) != 0) { // +0.0 exactly: one encoding
+                    r.fail(label + ": a value is stored for " + label + " auto");
+                }
+            }
+            break;
+        }
+    }
+    if (minor < 1) {
+        a.imitation = 0.0; // before 1.1 no level imitated
+    }
+    if (minor < 2 && a.state == agent::StateKind::Ego) {
         // Before 1.2 every level acted greedily and the zone level recorded moves: upgrade to
         // today's defaults (the decoder empties the zone level and drops the policies).
         a.zoneRecord.reset();
@@ -415,7 +417,7 @@ agent::AgentConfig readAgent(Reader& r, const core::GameConfig& g, std::uint16_t
         if (a.imitation == 0.0) {
             a.imitation.reset();
         }
-    } else {
+    } else if (minor < 2) {
         a.policy = agent::PolicyKind::Greedy;
     }
     return a;

@@ -1,6 +1,7 @@
 // capture() and restore(): between a LearningNpc and the plain SaveData.
 #include "dodge/persist/save_data.hpp"
 
+#include "dodge/agent/agent_settings.hpp"
 #include "dodge/agent/ego_encoder.hpp"
 #include "dodge/version.hpp"
 
@@ -207,19 +208,12 @@ std::uint64_t SaveData::observations() const {
 }
 
 bool sameAgentConfig(const agent::AgentConfig& a, const agent::AgentConfig& b) {
-    const auto& f = a.fsm;
-    const auto& g = b.fsm;
-    return a.state == b.state && a.zones == b.zones && a.egoOpponent == b.egoOpponent &&
-           a.zoneRecordRule() == b.zoneRecordRule() && a.egoRecord == b.egoRecord &&
-           a.source == b.source && a.alpha == b.alpha && a.gamma == b.gamma &&
-           a.epsilon == b.epsilon && a.imitationWeight() == b.imitationWeight() &&
-           a.policyKind() == b.policyKind() && a.valueLoss == b.valueLoss &&
-           a.holdTicks == b.holdTicks && a.halfLife == b.halfLife && a.fallback == b.fallback &&
-           a.confidence == b.confidence && a.replan == b.replan && a.mdpShare == b.mdpShare &&
-           a.mistakes == b.mistakes && a.rewards == b.rewards && f.threatWindow == g.threatWindow &&
-           f.nearDistance == g.nearDistance && f.farDistance == g.farDistance &&
-           f.throwRange == g.throwRange && f.mistakeRate == g.mistakeRate &&
-           f.throwProbability == g.throwProbability && f.wanderPersistence == g.wanderPersistence;
+    for (const agent::AgentSetting& s : agent::kAgentSettings) {
+        if ((s.use & agent::kAgentSave) != 0 && !agent::sameAgentSetting(s, a, b)) {
+            return false;
+        }
+    }
+    return true;
 }
 
 std::uint64_t legacyEgoStates(const agent::AgentConfig& config) {

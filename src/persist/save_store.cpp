@@ -1,6 +1,7 @@
 // loadSave(), the shape check and the list of settings a save keeps.
 #include "dodge/persist/save_store.hpp"
 
+#include "dodge/agent/agent_settings.hpp"
 #include "dodge/core/settings.hpp"
 #include "dodge/persist/atomic_file.hpp"
 
@@ -172,47 +173,14 @@ checkShape(const std::string& path, const SaveData& saved, const SaveConfig& req
 
 std::vector<std::string> keptSettings(const agent::AgentConfig& s, const agent::AgentConfig& r) {
     std::vector<std::string> out;
-    auto num = [&out](const char* name, double saved, double asked) {
-        if (saved != asked) {
-            out.push_back(std::string(name) + " " + formatNumber(saved) + " (asked " +
-                          formatNumber(asked) + ")");
+    for (const agent::AgentSetting& row : agent::kAgentSettings) {
+        const bool noted = row.withSave == agent::WithSave::Kept ||
+                           row.withSave == agent::WithSave::Free; // Free: if not taken
+        if ((row.use & agent::kAgentSave) != 0 && noted && !agent::sameAgentSetting(row, s, r)) {
+            out.push_back(std::string(row.name) + " " + agent::agentSettingText(row, s) +
+                          " (asked " + agent::agentSettingText(row, r) + ")");
         }
-    };
-    auto word = [&out](const char* name, std::string_view saved, std::string_view asked) {
-        if (saved != asked) {
-            out.push_back(std::string(name) + " " + std::string(saved) + " (asked " +
-                          std::string(asked) + ")");
-        }
-    };
-    word("record-rule",
-         agent::recordRuleName(s.zoneRecordRule()),
-         agent::recordRuleName(r.zoneRecordRule()));
-    word("ego-record-rule", agent::recordRuleName(s.egoRecord), agent::recordRuleName(r.egoRecord));
-    word("observe", agent::sourceName(s.source), agent::sourceName(r.source));
-    word("alpha",
-         s.alpha ? formatNumber(*s.alpha) : "auto",
-         r.alpha ? formatNumber(*r.alpha) : "auto");
-    num("gamma", s.gamma, r.gamma);
-    num("epsilon", s.epsilon, r.epsilon);
-    num("imitation", s.imitationWeight(), r.imitationWeight());
-    num("half-life", s.halfLife, r.halfLife);
-    word("fallback", s.fallback ? "on" : "off", r.fallback ? "on" : "off");
-    num("confidence", s.confidence, r.confidence);
-    num("replan", s.replan, r.replan);
-    num("mdp-share", s.mdpShare, r.mdpShare);
-    num("mistakes", s.mistakes, r.mistakes);
-    num("reward-hit", s.rewards.hit, r.rewards.hit);
-    num("reward-near", s.rewards.near, r.rewards.near);
-    num("reward-distance", s.rewards.distance, r.rewards.distance);
-    num("safe-cells", s.rewards.safeCells, r.rewards.safeCells);
-    num("safe-zones", s.rewards.safeZones, r.rewards.safeZones);
-    num("fsm threat window", s.fsm.threatWindow, r.fsm.threatWindow);
-    num("fsm near distance", s.fsm.nearDistance, r.fsm.nearDistance);
-    num("fsm far distance", s.fsm.farDistance, r.fsm.farDistance);
-    num("fsm throw range", s.fsm.throwRange, r.fsm.throwRange);
-    num("fsm mistake rate", s.fsm.mistakeRate, r.fsm.mistakeRate);
-    num("fsm throw probability", s.fsm.throwProbability, r.fsm.throwProbability);
-    num("fsm wander persistence", s.fsm.wanderPersistence, r.fsm.wanderPersistence);
+    }
     return out;
 }
 

@@ -267,7 +267,8 @@ TEST_CASE("issue 12.4: gamma, the prior, imitation and difficulty change freely 
     CHECK(r.npc->config().alpha == std::optional<double>(0.5));
     REQUIRE(r.npc->hasPolicy());
     REQUIRE(r.notes.size() == 1);
-    CHECK(r.notes[0] == "with this save: gamma, prior (alpha), mistakes as asked; policy re-solved "
+    // In the order of agent/agent_settings.hpp (the save's order).
+    CHECK(r.notes[0] == "with this save: prior (alpha), gamma, mistakes as asked; policy re-solved "
                         "from the saved counts");
     CHECK(r.npc->config().reactionTicks() == 6); // the difficulty's reaction follows
 }

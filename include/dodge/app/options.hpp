@@ -2,6 +2,7 @@
 #pragma once
 
 #include "dodge/agent/agent_config.hpp"
+#include "dodge/agent/agent_settings.hpp"
 #include "dodge/core/settings.hpp"
 #include "dodge/core/world.hpp"
 
@@ -25,31 +26,23 @@ struct GameOptions {
 
     // Raw flag values, turned into the fields above by finalize().
     std::string arena = "25x15";
-    std::string state = "ego";
     std::string modeName = "mdp";
-    std::string observe = "both";
-    std::string zoneRecord = "auto";
-    std::string egoRecord = "tick";
-    std::string alpha = "auto";
-    std::string imitation = "auto";
-    std::string policy = "auto";
-    bool noFallback = false;
+    /** The text of each Choice and Auto learner flag (agent::kAgentSettings[i]): "auto",
+     *  "greedy", "0.5"; parsed by finalize(). */
+    std::array<std::string, agent::kAgentSettingCount> agentText = agentDefaultTexts();
 
     /** The options given explicitly on the command line (they beat script directives):
      *  gameFlags[i] is the flag of core::kGameSettings[i] (nullptr: it has none). */
     std::array<CLI::Option*, core::kGameSettingCount> gameFlags{};
     CLI::Option* tpsOpt = nullptr;
-    /** Learner settings that change freely with a save (the counts do not depend on them). */
-    CLI::Option* gammaOpt = nullptr;
-    CLI::Option* alphaOpt = nullptr;
-    CLI::Option* imitationOpt = nullptr;
-    CLI::Option* mistakesOpt = nullptr;
-    /** Which free settings were given on the command line: set by finalize() while the CLI::App
-     *  (which owns the Option objects above) is alive; read later, when it may be gone. */
-    bool gammaGiven = false;
-    bool alphaGiven = false;
-    bool imitationGiven = false;
-    bool mistakesGiven = false;
+    /** agentFlags[i] is the flag of agent::kAgentSettings[i] (nullptr: it has none). */
+    std::array<CLI::Option*, agent::kAgentSettingCount> agentFlags{};
+    /** Which learner flags were given on the command line: set by finalize() while the CLI::App
+     *  (which owns the Option objects above) is alive; read later, when it may be gone (the
+     *  free settings of a save, agent::WithSave::Free). */
+    std::array<bool, agent::kAgentSettingCount> agentGiven{};
+
+    static std::array<std::string, agent::kAgentSettingCount> agentDefaultTexts();
 };
 
 /** Register the rules flags (--arena, --seed, --obstacles, ...) on `app`. */

@@ -69,7 +69,8 @@ int runMdpExport(const MdpExportOptions& options, std::ostream& out, std::ostrea
  * previous save in place and is reported (play goes on).
  *
  * Settings: the arena and the state design must match the save (else a Mismatch error); the
- * free settings (FreeSettings: gamma, prior, imitation, mistakes) given explicitly replace the
+ * free settings (FreeSettings: the WithSave::Free rows of agent/agent_settings.hpp: gamma,
+ * prior, imitation, mistakes) given explicitly replace the
  * save's (a saved policy is re-solved); the other learner settings are taken from the save,
  * since its counts were made with them, and the ones that differ from the request are listed in
  * the notes.
@@ -80,10 +81,9 @@ int runMdpExport(const MdpExportOptions& options, std::ostream& out, std::ostrea
  * saved counts. Unset: the save's value, silently.
  */
 struct FreeSettings {
-    std::optional<double> gamma;
-    std::optional<std::optional<double>> alpha; ///< the prior; nullopt inside = auto (1/|S|)
-    std::optional<double> imitation;
-    std::optional<double> mistakes; ///< the difficulty
+    agent::AgentConfig values; ///< the values asked for
+    /** asked[i]: row i of agent::kAgentSettings (a WithSave::Free row) was given explicitly. */
+    std::array<bool, agent::kAgentSettingCount> asked{};
     /** The settings given explicitly in `options` (their CLI::Option counts). */
     static FreeSettings given(const GameOptions& options);
 };

@@ -1,6 +1,7 @@
 /**
- * The bounds not held by a settings table: the engine's ball capacity, ticks per second and the
- * zone count. The game settings' bounds are their rows in core/settings.hpp. The command line,
+ * The bounds not held by a settings table: the engine's ball capacity and ticks per second. The
+ * game settings' bounds are their rows in core/settings.hpp, the learner's (zones, gamma, ...)
+ * their rows in agent/agent_settings.hpp. The command line,
  * the script directives (docs/SCRIPTS.md) and the save reader all use these, so whatever one
  * accepts the others accept too. docs/SAVES.md ("Limits") lists them. The resource budget is its
  * neighbour, core/budget.hpp.
@@ -20,7 +21,5 @@ inline constexpr int kMaxBallsPerSide = 7;
 
 inline constexpr double kMinTps = 1.0;
 inline constexpr double kMaxTps = 1000.0;
-inline constexpr int kMinZones = 2;
-inline constexpr int kMaxZones = 100;
 
 } // namespace dodge::core
