@@ -95,19 +95,20 @@ std::uint64_t learnerBytes(const agent::AgentConfig& a) {
     return learnerStates(a) * core::kBytesPerLearnerState;
 }
 
-std::optional<std::string> checkLearnerBudget(const agent::AgentConfig& a) {
+core::Status checkLearnerBudget(const agent::AgentConfig& a) {
     const std::uint64_t need = learnerBytes(a);
     const std::uint64_t limit = core::budget().memoryBytes;
     if (need <= limit) {
-        return std::nullopt;
+        return {};
     }
-    return fmt::format("--zones {} with --state {}: {} states need about {}, over the memory "
-                       "budget of {}; use fewer zones, or raise the budget with --max-memory",
-                       a.zones,
-                       agent::stateKindName(a.state),
-                       learnerStates(a),
-                       formatBytes(need),
-                       formatBytes(limit));
+    return core::Status::fail(
+        fmt::format("--zones {} with --state {}: {} states need about {}, over the memory "
+                    "budget of {}; use fewer zones, or raise the budget with --max-memory",
+                    a.zones,
+                    agent::stateKindName(a.state),
+                    learnerStates(a),
+                    formatBytes(need),
+                    formatBytes(limit)));
 }
 
 std::uint64_t inputByteLimit(std::uint64_t bytesPerInputByte) {

@@ -61,8 +61,8 @@ int play(GameOptions& o,
          const SaveFlags& saveFlags,
          const HeadlessOptions& botFlags,
          bool timeoutGiven) {
-    if (const auto e = finalize(o)) {
-        std::cerr << "dodgeball: " << *e << "\n";
+    if (const core::Status e = finalize(o); !e) {
+        std::cerr << "dodgeball: " << e.message() << "\n";
         return 2;
     }
     Bots bots;

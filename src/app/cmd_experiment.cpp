@@ -46,8 +46,8 @@ void addExperimentLearnerFlags(CLI::App& app, ExperimentFlags& f) {
 }
 
 int run(ExperimentFlags& f, std::ostream& out, std::ostream& err) {
-    if (const auto e = finalize(f.game)) {
-        err << "dodgeball: " << *e << "\n";
+    if (const core::Status e = finalize(f.game); !e) {
+        err << "dodgeball: " << e.message() << "\n";
         return 2;
     }
     ExperimentOptions o;

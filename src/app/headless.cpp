@@ -187,8 +187,8 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
         script = std::make_shared<const control::Script>(std::move(parsed).script());
         applyScriptDefaults(script->directives(), o);
     }
-    if (const auto e = finalize(o)) {
-        err << "dodgeball: " << *e << "\n";
+    if (const core::Status e = finalize(o); !e) {
+        err << "dodgeball: " << e.message() << "\n";
         return 2;
     }
     std::optional<std::int64_t> ticks = h.ticks;

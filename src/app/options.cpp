@@ -179,13 +179,13 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
         ->capture_default_str();
 }
 
-std::optional<std::string> finalize(GameOptions& o) {
+core::Status finalize(GameOptions& o) {
     const auto given = [](const CLI::Option* opt) { return opt != nullptr && opt->count() > 0; };
     for (const core::GameSetting& s : core::kGameSettings) {
         if (s.type == core::SettingType::Size && (s.use & core::kUseFlag) != 0 &&
             !core::parseSetting(s, o.arena, o.game)) {
-            return fmt::format(
-                "--{}: expected {}, got '{}'", s.name, core::settingExpects(s), o.arena);
+            return core::Status::fail(fmt::format(
+                "--{}: expected {}, got '{}'", s.name, core::settingExpects(s), o.arena));
         }
     }
     o.mode = *agent::parseMode(o.modeName);
@@ -197,16 +197,16 @@ std::optional<std::string> finalize(GameOptions& o) {
         switch (s.type) {
         case AgentSettingType::Choice:
             if (!agent::parseAgentSetting(s, o.agentText[i], o.agent)) {
-                return fmt::format(
-                    "--{}: expected one of {}, got '{}'", flag, s.choices, o.agentText[i]);
+                return core::Status::fail(fmt::format(
+                    "--{}: expected one of {}, got '{}'", flag, s.choices, o.agentText[i]));
             }
             break;
         case AgentSettingType::Auto:
             if (!agent::parseAgentSetting(s, o.agentText[i], o.agent)) {
-                return fmt::format("--{}: expected {} or 'auto', got '{}'",
-                                   flag,
-                                   agent::agentSettingExpects(s),
-                                   o.agentText[i]);
+                return core::Status::fail(fmt::format("--{}: expected {} or 'auto', got '{}'",
+                                                      flag,
+                                                      agent::agentSettingExpects(s),
+                                                      o.agentText[i]));
             }
             break;
         case AgentSettingType::Bool:
@@ -216,11 +216,12 @@ std::optional<std::string> finalize(GameOptions& o) {
             break;
         case AgentSettingType::Real:
             if (s.zeroOr > 0 && !agent::agentSettingInRange(s, s.r(o.agent))) {
-                return fmt::format("--{}: expected 0 (off) or at least {} {}, got {}",
-                                   flag,
-                                   s.zeroOr,
-                                   s.unit,
-                                   s.r(o.agent));
+                return core::Status::fail(
+                    fmt::format("--{}: expected 0 (off) or at least {} {}, got {}",
+                                flag,
+                                s.zeroOr,
+                                s.unit,
+                                s.r(o.agent)));
             }
             break;
         case AgentSettingType::Int:
@@ -228,21 +229,23 @@ std::optional<std::string> finalize(GameOptions& o) {
         }
     }
     if (o.agent.zoneRecord == agent::RecordRule::Option && o.agent.state != agent::StateKind::Ego) {
-        return std::string("--record-rule option: only the ego state has an option zone level");
+        return core::Status::fail(
+            std::string("--record-rule option: only the ego state has an option zone level"));
     }
     const int maxG = agent::ZoneGrid::maxZones(o.game.width, o.game.height);
     if (o.agent.zones > maxG) {
-        return fmt::format("--zones: {} zones per side do not fit a {}x{} arena (at most {})",
-                           o.agent.zones,
-                           o.game.width,
-                           o.game.height,
-                           maxG);
+        return core::Status::fail(
+            fmt::format("--zones: {} zones per side do not fit a {}x{} arena (at most {})",
+                        o.agent.zones,
+                        o.game.width,
+                        o.game.height,
+                        maxG));
     }
     // Estimated before anything is allocated: --zones 100 would be 2e8 states.
-    if (auto over = checkLearnerBudget(o.agent)) {
+    if (core::Status over = checkLearnerBudget(o.agent); !over) {
         return over;
     }
-    return std::nullopt;
+    return {};
 }
 
 } // namespace dodge::app

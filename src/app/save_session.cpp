@@ -257,7 +257,9 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
 }
 
 SaveSession::~SaveSession() {
-    finish();
+    // Nowhere to report from here: a caller that wants the last background write's error calls
+    // finish() (or saveNow()) first.
+    static_cast<void>(finish());
     lock_.reset();
 }
 
@@ -300,8 +302,8 @@ std::optional<std::string> SaveSession::write(const Snapshot& s) {
         return std::nullopt; // a newer snapshot is already on disk
     }
     const std::string bytes = persist::framePayload(s.payload);
-    if (auto e = persist::writeFileAtomic(path_, bytes)) {
-        return path_ + ": saving failed: " + *e;
+    if (const core::Status w = persist::writeFileAtomic(path_, bytes); !w) {
+        return path_ + ": saving failed: " + w.message();
     }
     writtenSeq_ = s.seq;
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -410,8 +412,8 @@ SaveSession::ResetBackup SaveSession::backupBeforeReset(const agent::LearningNpc
     const std::lock_guard<std::mutex> file(fileMutex_);
     const std::string to =
         persist::resetBackupPath(path_, persist::resetStamp(path_, clock_()), false);
-    if (auto e = persist::writeFileAtomic(to, bytes, persist::BackupMode::None)) {
-        return {to, *e};
+    if (const core::Status w = persist::writeFileAtomic(to, bytes, persist::BackupMode::None); !w) {
+        return {to, w.message()};
     }
     persist::pruneResetBackups(path_, persist::kKeptResets);
     return {to, std::nullopt};

@@ -188,20 +188,19 @@ ReadResult readInput(const std::string& path, std::uint64_t limit) {
     return r;
 }
 
-std::optional<std::string>
-writeFileAtomic(const std::string& path, std::string_view bytes, BackupMode backup) {
+core::Status writeFileAtomic(const std::string& path, std::string_view bytes, BackupMode backup) {
     const std::string folder = folderOf(path);
     std::string temp = tempPrefix(path) + "XXXXXX";
     const int fd = ::mkostemp(temp.data(), O_CLOEXEC);
     if (fd < 0) {
         const int err = errno;
-        return osError("cannot create a temporary file in " + folder, err) +
-               "; the previous save is untouched";
+        return core::Status::fail(osError("cannot create a temporary file in " + folder, err) +
+                                  "; the previous save is untouched");
     }
     // Every failure before the final rename leaves PATH as it was.
     auto abandon = [&](const std::string& what, int err) {
         ::unlink(temp.c_str());
-        return osError(what, err) + "; the previous save is untouched";
+        return core::Status::fail(osError(what, err) + "; the previous save is untouched");
     };
     if (!writeAll(fd, bytes)) {
         const int err = errno;
@@ -222,7 +221,7 @@ writeFileAtomic(const std::string& path, std::string_view bytes, BackupMode back
     const bool exists = ::lstat(path.c_str(), &st) == 0;
     if (exists && !S_ISREG(st.st_mode)) {
         ::unlink(temp.c_str());
-        return path + " is not a regular file; nothing was written";
+        return core::Status::fail(path + " is not a regular file; nothing was written");
     }
     const std::string bak = backupPath(path);
     bool movedAway = false; // PATH was renamed to PATH.bak (no hard links on this filesystem)
@@ -265,9 +264,10 @@ writeFileAtomic(const std::string& path, std::string_view bytes, BackupMode back
     }
     if (const int err = syncFolder(folder); err != 0) {
         // The new save is in place; only its durability across a power cut is in doubt.
-        return osError("the new save is in place, but cannot sync the folder " + folder, err);
+        return core::Status::fail(
+            osError("the new save is in place, but cannot sync the folder " + folder, err));
     }
-    return std::nullopt;
+    return {};
 }
 
 int sweepTempFiles(const std::string& path) {

@@ -287,8 +287,8 @@ keepBeforeReset(const std::string& path, std::int64_t utcSeconds, bool withBacku
         if (r.status != ReadResult::Status::Ok) {
             return "cannot read " + from + ": " + r.error;
         }
-        if (auto e = writeFileAtomic(to, r.bytes, BackupMode::None)) {
-            return "cannot keep " + from + " as " + to + ": " + *e;
+        if (const core::Status w = writeFileAtomic(to, r.bytes, BackupMode::None); !w) {
+            return "cannot keep " + from + " as " + to + ": " + w.message();
         }
         kept.push_back(to);
         return std::nullopt;

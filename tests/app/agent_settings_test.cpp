@@ -32,7 +32,8 @@ std::optional<std::string> parseGame(std::vector<std::string> args, app::GameOpt
     } catch (const CLI::ParseError& e) {
         return std::string(e.what());
     }
-    return app::finalize(o);
+    const core::Status done = app::finalize(o);
+    return done ? std::nullopt : std::optional<std::string>(done.message());
 }
 
 /** A value of the row other than the one `c` holds, within the row's range. */

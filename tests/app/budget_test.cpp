@@ -36,7 +36,8 @@ std::optional<std::string> parseGame(std::vector<std::string> args, app::GameOpt
     app::addMemoryFlag(cli);
     std::reverse(args.begin(), args.end());
     cli.parse(args);
-    return app::finalize(o);
+    const core::Status done = app::finalize(o);
+    return done ? std::nullopt : std::optional<std::string>(done.message());
 }
 
 std::string tempDir() {

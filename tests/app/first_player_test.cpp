@@ -245,7 +245,7 @@ TEST_CASE("issue 12.4: gamma, the prior, imitation and difficulty change freely 
             argv.push_back(x.c_str());
         }
         cli.parse(static_cast<int>(argv.size()), argv.data());
-        REQUIRE_FALSE(app::finalize(o).has_value()); // turns --alpha's text into the prior
+        REQUIRE(app::finalize(o).ok()); // turns --alpha's text into the prior
         o.game = test::smallGame();
         o.agent.state = agent::StateKind::Paper;
         o.agent.zones = 3;

@@ -20,7 +20,8 @@ std::optional<std::string> parseGame(std::vector<std::string> args, app::GameOpt
     app::addAgentFlags(cli, o);
     std::reverse(args.begin(), args.end()); // CLI11 takes a reversed vector
     cli.parse(args);
-    return app::finalize(o);
+    const core::Status done = app::finalize(o);
+    return done ? std::nullopt : std::optional<std::string>(done.message());
 }
 } // namespace
 

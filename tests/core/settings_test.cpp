@@ -29,7 +29,8 @@ std::optional<std::string> flagError(const core::GameSetting& s, const std::stri
     } catch (const CLI::ParseError& e) {
         return std::string(e.what());
     }
-    return app::finalize(o);
+    const core::Status done = app::finalize(o);
+    return done ? std::nullopt : std::optional<std::string>(done.message());
 }
 
 bool scriptAccepts(const core::GameSetting& s, const std::string& value) {

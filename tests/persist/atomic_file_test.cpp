@@ -1,4 +1,5 @@
 /** @file Atomic writes: the backup, a full disk, and SIGKILL at random moments of a save loop. */
+#include "dodge/core/result.hpp"
 #include "dodge/persist/atomic_file.hpp"
 #include "dodge/persist/save_codec.hpp"
 #include "dodge/persist/save_store.hpp"
@@ -49,33 +50,33 @@ TEST_CASE("writeFileAtomic replaces the file and keeps the previous one as PATH.
     for (const BackupMode mode : {BackupMode::Link, BackupMode::Rename}) {
         std::filesystem::remove(path);
         std::filesystem::remove(persist::backupPath(path));
-        REQUIRE_FALSE(persist::writeFileAtomic(path, "one", mode).has_value());
+        REQUIRE(persist::writeFileAtomic(path, "one", mode).ok());
         CHECK(test::readBytes(path) == "one");
         CHECK_FALSE(std::filesystem::exists(persist::backupPath(path)));
-        REQUIRE_FALSE(persist::writeFileAtomic(path, "two", mode).has_value());
-        REQUIRE_FALSE(persist::writeFileAtomic(path, "three", mode).has_value());
+        REQUIRE(persist::writeFileAtomic(path, "two", mode).ok());
+        REQUIRE(persist::writeFileAtomic(path, "three", mode).ok());
         CHECK(test::readBytes(path) == "three");
         CHECK(test::readBytes(persist::backupPath(path)) == "two");
         CHECK(tempsOf(dir, "a.dbsave").empty());
     }
-    REQUIRE_FALSE(persist::writeFileAtomic(path, "four", BackupMode::None).has_value());
+    REQUIRE(persist::writeFileAtomic(path, "four", BackupMode::None).ok());
     CHECK(test::readBytes(persist::backupPath(path)) == "two");
 }
 
 TEST_CASE("a full disk (file size limit) leaves the old save and its backup intact") {
     test::ScratchDir dir("atomic_full");
     const std::string path = dir.file("full.dbsave");
-    REQUIRE_FALSE(persist::writeFileAtomic(path, "old backup").has_value());
-    REQUIRE_FALSE(persist::writeFileAtomic(path, "old save").has_value());
+    REQUIRE(persist::writeFileAtomic(path, "old backup").ok());
+    REQUIRE(persist::writeFileAtomic(path, "old save").ok());
     const pid_t pid = ::fork();
     if (pid == 0) {
         // A child, so the limit does not leak into the test binary: writes past 4 kB fail EFBIG.
         ::signal(SIGXFSZ, SIG_IGN);
         const rlimit limit{4096, 4096};
         ::setrlimit(RLIMIT_FSIZE, &limit);
-        const auto e = persist::writeFileAtomic(path, std::string(100000, 'x'));
-        const bool good = e && e->find("cannot write " + path + ".tmp.") == 0 &&
-                          e->find("the previous save is untouched") != std::string::npos;
+        const core::Status w = persist::writeFileAtomic(path, std::string(100000, 'x'));
+        const bool good = !w && w.message().find("cannot write " + path + ".tmp.") == 0 &&
+                          w.message().find("the previous save is untouched") != std::string::npos;
         ::_exit(good ? 0 : 1);
     }
     int status = 0;
@@ -99,7 +100,7 @@ TEST_CASE("SIGKILL at random moments of a save loop: PATH (or PATH.bak) always l
     int orphans = 0;
     int fromBackup = 0;
     for (const BackupMode mode : {BackupMode::Link, BackupMode::Rename}) {
-        REQUIRE_FALSE(persist::writeFileAtomic(path, variants[0], mode).has_value());
+        REQUIRE(persist::writeFileAtomic(path, variants[0], mode).ok());
         for (int round = 0; round < 25; ++round) {
             CAPTURE(round);
             int ready[2];
@@ -109,7 +110,7 @@ TEST_CASE("SIGKILL at random moments of a save loop: PATH (or PATH.bak) always l
                 ::close(ready[0]);
                 [[maybe_unused]] const auto n = ::write(ready[1], "g", 1);
                 for (std::size_t i = 1;; ++i) {
-                    if (persist::writeFileAtomic(path, variants[i % variants.size()], mode)) {
+                    if (!persist::writeFileAtomic(path, variants[i % variants.size()], mode).ok()) {
                         ::_exit(3);
                     }
                 }
@@ -133,7 +134,7 @@ TEST_CASE("SIGKILL at random moments of a save loop: PATH (or PATH.bak) always l
                 CHECK(mode == BackupMode::Rename); // with links PATH is never missing
                 ++fromBackup;
                 // What the next session's first write does: PATH comes back.
-                REQUIRE_FALSE(persist::writeFileAtomic(path, variants[1], mode).has_value());
+                REQUIRE(persist::writeFileAtomic(path, variants[1], mode).ok());
             }
             orphans += persist::sweepTempFiles(path);
             CHECK(tempsOf(dir, "k.dbsave").empty());

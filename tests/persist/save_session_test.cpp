@@ -369,7 +369,7 @@ TEST_CASE("autosave writes in the background, the latest snapshot wins, finish()
     // A synchronous save after autosaves is never overtaken by an older background write.
     s.session->autosave(*s.npc, 21);
     REQUIRE_FALSE(s.session->saveNow(*s.npc, 22).has_value());
-    s.session->finish();
+    CHECK_FALSE(s.session->finish().has_value());
     CHECK(persist::decodeFile(test::readBytes(path)).data->meta.sessionTick == 22);
     CHECK(std::filesystem::exists(persist::backupPath(path)));
     // autosaveIfDue: not before the interval, and not when nothing changed.
@@ -379,7 +379,7 @@ TEST_CASE("autosave writes in the background, the latest snapshot wins, finish()
     CHECK_FALSE(s.session->autosaveIfDue(*s.npc, 24)); // unchanged since the last snapshot
     playSome(*s.npc, config.game, 5);
     CHECK(s.session->autosaveIfDue(*s.npc, 25));
-    s.session->finish();
+    CHECK_FALSE(s.session->finish().has_value());
     CHECK(persist::decodeFile(test::readBytes(path)).data->meta.sessionTick == 25);
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "dodge/agent/agent_config.hpp"
+#include "dodge/core/result.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
@@ -28,8 +29,8 @@ void addWorkFlag(CLI::App& app);
 std::uint64_t learnerStates(const agent::AgentConfig& config);
 /** Estimated bytes of a LearningNpc with this configuration. */
 std::uint64_t learnerBytes(const agent::AgentConfig& config);
-/** nullopt when the learner fits the budget; else the message (estimate and limit). */
-std::optional<std::string> checkLearnerBudget(const agent::AgentConfig& config);
+/** Success when the learner fits the budget; else the message (estimate and limit). */
+[[nodiscard]] core::Status checkLearnerBudget(const agent::AgentConfig& config);
 /** Largest input (script, model file, pipe) the memory budget allows, given its cost per byte. */
 std::uint64_t inputByteLimit(std::uint64_t bytesPerInputByte);
 

@@ -3,6 +3,7 @@
 
 #include "dodge/agent/agent_config.hpp"
 #include "dodge/agent/agent_settings.hpp"
+#include "dodge/core/result.hpp"
 #include "dodge/core/settings.hpp"
 #include "dodge/core/world.hpp"
 
@@ -56,7 +57,7 @@ void addAgentFlags(CLI::App& app, GameOptions& o);
 /** A CLI11 check that a number is finite (CLI::Range lets NaN through). */
 extern const CLI::Validator kFinite;
 /** Turn raw flag strings into config values and check cross-flag rules (zones vs arena).
- *  Returns an error message naming the flag, or nullopt. */
-std::optional<std::string> finalize(GameOptions& o);
+ *  Fails with a message naming the flag. */
+[[nodiscard]] core::Status finalize(GameOptions& o);
 
 } // namespace dodge::app

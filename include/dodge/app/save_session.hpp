@@ -134,7 +134,8 @@ public:
      * newer). Returns nullopt on success, else the message ("PATH: saving failed: cannot write
      * PATH.tmp.x1y2z3: No space left on device; the previous save is untouched").
      */
-    std::optional<std::string> saveNow(const agent::LearningNpc& npc, std::int64_t tick);
+    [[nodiscard]] std::optional<std::string> saveNow(const agent::LearningNpc& npc,
+                                                     std::int64_t tick);
     /**
      * Before X resets the learning: write the NPC's state as it is now to the named pre-reset
      * backup (persist::keepBeforeReset's scheme: NAME.before-reset-STAMP.dbsave, the last 3
@@ -160,9 +161,9 @@ public:
     bool lastWriteFailed() const;
     /** After a successful saveNow() (q retrying a failed save): quitting loses nothing now. */
     void clearWriteFailed();
-    std::optional<std::string> takeError();
+    [[nodiscard]] std::optional<std::string> takeError();
     /** Wait for the background writer to finish its queue and stop it; then takeError(). */
-    std::optional<std::string> finish();
+    [[nodiscard]] std::optional<std::string> finish();
     /** Successful writes so far (both kinds). */
     std::uint64_t writes() const;
 

@@ -1,6 +1,8 @@
 /** Crash-safe file replacement with a kept backup, whole-file reads, and temp-file sweeping. */
 #pragma once
 
+#include "dodge/core/result.hpp"
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -52,9 +54,9 @@ enum class BackupMode {
  *      which the loader covers by falling back to PATH.bak); fsync the folder;
  *   3. rename the temp file over `path`; fsync the folder.
  * Any failure before step 3 removes the temp file and leaves `path` as it was. Returns the error
- * ("writing PATH.tmp.ab12cd: No space left on device") or nullopt.
+ * ("writing PATH.tmp.ab12cd: No space left on device"), or success.
  */
-std::optional<std::string> writeFileAtomic(const std::string& path,
+[[nodiscard]] core::Status writeFileAtomic(const std::string& path,
                                            std::string_view bytes,
                                            BackupMode backup = BackupMode::Link);
 
