@@ -159,8 +159,7 @@ void BackgroundSolver::run() {
             const auto t0 = std::chrono::steady_clock::now();
             if (l.rebuild || !l.model) {
                 const std::size_t S = l.experience.stateCount();
-                l.model.emplace(l.experience,
-                                config_.alpha ? *config_.alpha : 1.0 / static_cast<double>(S));
+                l.model.emplace(l.experience, learning::alphaOr(config_.alpha, S));
             } else {
                 l.model->update(l.experience, l.dirty); // O(changed rows) in the usual case
                 ++incrementalModels_;

@@ -3,6 +3,7 @@
 
 #include "dodge/agent/ego_encoder.hpp"
 #include "dodge/agent/paper_encoder.hpp"
+#include "dodge/learning/value_iteration.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -349,9 +350,7 @@ DebugSnapshot DebugView::snapshot(const LearningNpc& npc, const core::World& wor
         st.tickAtSolve = solved->tickAtSolve;
         st.observationsAtSolve = solved->observationsAtSolve;
     } else {
-        st.bound = settings.gamma >= 1.0
-                       ? std::numeric_limits<double>::infinity()
-                       : 2.0 * settings.epsilon * settings.gamma / (1.0 - settings.gamma);
+        st.bound = learning::valueBound(settings.epsilon, settings.gamma);
     }
     return snap;
 }

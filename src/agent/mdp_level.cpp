@@ -90,7 +90,7 @@ void MdpLevel::record(int s, int a, int s1, double reward) {
 }
 
 double MdpLevel::alpha() const {
-    return config_->alpha ? *config_->alpha : 1.0 / static_cast<double>(numStates());
+    return learning::alphaOr(config_->alpha, static_cast<std::size_t>(numStates()));
 }
 
 bool MdpLevel::EncodedAfter::matches(const core::World& w) const {
@@ -427,7 +427,7 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
                              const LevelShape* shape,
                              const learning::OptionStats* options) {
     const auto S = static_cast<int>(experience.stateCount());
-    const double alpha = config.alpha ? *config.alpha : 1.0 / S;
+    const double alpha = learning::alphaOr(config.alpha, experience.stateCount());
     const auto t0 = std::chrono::steady_clock::now();
     assert(prebuilt == nullptr ||
            (prebuilt->alpha() == alpha && prebuilt->stateCount() == experience.stateCount()));

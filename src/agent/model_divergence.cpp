@@ -1,6 +1,8 @@
 // Exact visit-weighted KL between the model now and at the last solve.
 #include "dodge/agent/model_divergence.hpp"
 
+#include "dodge/learning/laplace_model.hpp"
+
 #include <cmath>
 
 namespace dodge::agent {
@@ -26,7 +28,7 @@ void ModelDivergence::beforeRecord(const learning::Experience& e, std::size_t s,
 
 double ModelDivergence::divergence(const learning::Experience& e, double alpha) const {
     const double S = static_cast<double>(S_);
-    const double a0 = alpha > 0 ? alpha : 1.0 / S;
+    const double a0 = alpha > 0 ? alpha : learning::defaultAlpha(S_);
     const double total = static_cast<double>(e.recordCount());
     if (total <= 0) {
         return 0.0;

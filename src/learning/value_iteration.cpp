@@ -41,9 +41,12 @@ void ValueIteration::setValues(const Eigen::VectorXd& V) {
     history_.clear();
 }
 
+double valueBound(double epsilon, double gamma) {
+    return gamma >= 1.0 ? kInf : 2.0 * epsilon * gamma / (1.0 - gamma);
+}
+
 double ValueIteration::bound() const {
-    const double g = settings_.gamma;
-    return g >= 1.0 ? kInf : 2.0 * settings_.epsilon * g / (1.0 - g);
+    return valueBound(settings_.epsilon, settings_.gamma);
 }
 
 bool ValueIteration::step() {

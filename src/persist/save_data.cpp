@@ -3,6 +3,7 @@
 
 #include "dodge/agent/agent_settings.hpp"
 #include "dodge/agent/ego_encoder.hpp"
+#include "dodge/learning/value_iteration.hpp"
 #include "dodge/version.hpp"
 
 #include <cassert>
@@ -160,9 +161,7 @@ void restoreLevel(const SavedLevel& in, agent::MdpLevel& level, const agent::Age
     }
     out.sweeps = static_cast<std::size_t>(p.sweeps);
     out.residual = p.residual;
-    // Exactly ValueIteration::bound().
-    out.bound = config.gamma >= 1.0 ? std::numeric_limits<double>::infinity()
-                                    : 2.0 * config.epsilon * config.gamma / (1.0 - config.gamma);
+    out.bound = learning::valueBound(config.epsilon, config.gamma); // ValueIteration::bound()
     out.converged = p.converged;
     out.solveMs = p.solveMs;
     out.observationsAtSolve = p.observationsAtSolve;

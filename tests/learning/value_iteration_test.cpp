@@ -218,3 +218,19 @@ TEST_CASE("ValueIteration reports values that overflow as diverged, never conver
     CHECK(fine.solve());
     CHECK_FALSE(fine.diverged());
 }
+
+TEST_CASE("valueBound: the one bound formula; +inf at gamma 1, growing with gamma and epsilon") {
+    CHECK(std::isinf(dodge::learning::valueBound(1e-6, 1.0)));
+    CHECK(dodge::learning::valueBound(1e-6, 0.0) == 0.0);
+    CHECK(dodge::learning::valueBound(1e-6, 0.5) < dodge::learning::valueBound(1e-6, 0.9));
+    CHECK(dodge::learning::valueBound(1e-6, 0.9) < dodge::learning::valueBound(1e-3, 0.9));
+    // gamma 0.5: 2 eps gamma / (1 - gamma) = 2 eps.
+    CHECK(dodge::learning::valueBound(0.25, 0.5) == doctest::Approx(0.5));
+}
+
+TEST_CASE("alphaOr: the given prior, else the one default 1 / |S|") {
+    CHECK(dodge::learning::alphaOr(std::nullopt, 4) == 0.25);
+    CHECK(dodge::learning::alphaOr(0.0, 4) == 0.0);
+    CHECK(dodge::learning::alphaOr(2.5, 4) == 2.5);
+    CHECK(dodge::learning::defaultAlpha(1184) * 1184 == doctest::Approx(1.0));
+}

@@ -8,10 +8,21 @@
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
+#include <optional>
 #include <span>
 #include <vector>
 
 namespace dodge::learning {
+
+/** The Laplace prior per successor when none is given: 1 / |S| (a prior as heavy as one
+ *  observation). The one copy of the default: every model of a learner is built with it. */
+inline double defaultAlpha(std::size_t states) {
+    return 1.0 / static_cast<double>(states);
+}
+/** `alpha` when given, else defaultAlpha(states). */
+inline double alphaOr(std::optional<double> alpha, std::size_t states) {
+    return alpha ? *alpha : defaultAlpha(states);
+}
 
 class Experience;
 

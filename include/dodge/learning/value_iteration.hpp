@@ -11,6 +11,10 @@
 
 namespace dodge::learning {
 
+/** The paper's bound on max_s |V(s) - V*(s)| once value iteration stops at a max change of
+ *  `epsilon`: 2 epsilon gamma / (1 - gamma); +inf at gamma = 1. The one copy of the formula. */
+double valueBound(double epsilon, double gamma);
+
 /** Solver settings; gamma in (0, 1], epsilon > 0. */
 struct ValueIterationSettings {
     double gamma = 0.95;
