@@ -95,17 +95,9 @@ SaveSession::Result SaveSession::open(const std::string& path,
 FreeSettings FreeSettings::given(const GameOptions& o) {
     // The flags' "given" bits were taken by finalize(): the CLI::App may be gone by now.
     FreeSettings f;
-    if (o.gammaGiven) {
-        f.gamma = o.agent.gamma;
-    }
-    if (o.alphaGiven) {
-        f.alpha = o.agent.alpha;
-    }
-    if (o.imitationGiven) {
-        f.imitation = o.agent.imitation;
-    }
-    if (o.mistakesGiven) {
-        f.mistakes = o.agent.mistakes;
+    f.values = o.agent;
+    for (std::size_t i = 0; i < agent::kAgentSettingCount; ++i) {
+        f.asked[i] = o.agentGiven[i] && agent::kAgentSettings[i].withSave == agent::WithSave::Free;
     }
     return f;
 }
@@ -213,19 +205,17 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
             agent::AgentConfig asked = config.agent;
             agent::AgentConfig& use = save.data.agent;
             std::vector<std::string> changed;
-            auto take = [&](const char* name, auto& saved, const auto& value, auto& askedField) {
-                if (value) {
-                    if (saved != *value) {
-                        changed.push_back(std::string(name));
-                    }
-                    saved = *value;
+            for (std::size_t i = 0; i < agent::kAgentSettingCount; ++i) {
+                const agent::AgentSetting& s = agent::kAgentSettings[i];
+                if (s.withSave != agent::WithSave::Free) {
+                    continue;
                 }
-                askedField = saved;
-            };
-            take("gamma", use.gamma, free.gamma, asked.gamma);
-            take("prior (alpha)", use.alpha, free.alpha, asked.alpha);
-            take("imitation", use.imitation, free.imitation, asked.imitation);
-            take("mistakes", use.mistakes, free.mistakes, asked.mistakes);
+                if (free.asked[i] && !agent::sameAgentSetting(s, use, free.values)) {
+                    changed.push_back(std::string(s.note.empty() ? s.name : s.note));
+                    agent::copyAgentSetting(s, free.values, use);
+                }
+                agent::copyAgentSetting(s, use, asked);
+            }
             const auto kept = persist::keptSettings(save.data.agent, asked);
             if (!kept.empty()) {
                 std::string line = "keeping the save's learner settings:";
@@ -267,7 +257,9 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
 }
 
 SaveSession::~SaveSession() {
-    finish();
+    // Nowhere to report from here: a caller that wants the last background write's error calls
+    // finish() (or saveNow()) first.
+    static_cast<void>(finish());
     lock_.reset();
 }
 
@@ -310,8 +302,8 @@ std::optional<std::string> SaveSession::write(const Snapshot& s) {
         return std::nullopt; // a newer snapshot is already on disk
     }
     const std::string bytes = persist::framePayload(s.payload);
-    if (auto e = persist::writeFileAtomic(path_, bytes)) {
-        return path_ + ": saving failed: " + *e;
+    if (const core::Status w = persist::writeFileAtomic(path_, bytes); !w) {
+        return path_ + ": saving failed: " + w.message();
     }
     writtenSeq_ = s.seq;
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -420,8 +412,8 @@ SaveSession::ResetBackup SaveSession::backupBeforeReset(const agent::LearningNpc
     const std::lock_guard<std::mutex> file(fileMutex_);
     const std::string to =
         persist::resetBackupPath(path_, persist::resetStamp(path_, clock_()), false);
-    if (auto e = persist::writeFileAtomic(to, bytes, persist::BackupMode::None)) {
-        return {to, *e};
+    if (const core::Status w = persist::writeFileAtomic(to, bytes, persist::BackupMode::None); !w) {
+        return {to, w.message()};
     }
     persist::pruneResetBackups(path_, persist::kKeptResets);
     return {to, std::nullopt};

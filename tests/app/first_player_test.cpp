@@ -245,7 +245,7 @@ TEST_CASE("issue 12.4: gamma, the prior, imitation and difficulty change freely 
             argv.push_back(x.c_str());
         }
         cli.parse(static_cast<int>(argv.size()), argv.data());
-        REQUIRE_FALSE(app::finalize(o).has_value()); // turns --alpha's text into the prior
+        REQUIRE(app::finalize(o).ok()); // turns --alpha's text into the prior
         o.game = test::smallGame();
         o.agent.state = agent::StateKind::Paper;
         o.agent.zones = 3;
@@ -267,7 +267,8 @@ TEST_CASE("issue 12.4: gamma, the prior, imitation and difficulty change freely 
     CHECK(r.npc->config().alpha == std::optional<double>(0.5));
     REQUIRE(r.npc->hasPolicy());
     REQUIRE(r.notes.size() == 1);
-    CHECK(r.notes[0] == "with this save: gamma, prior (alpha), mistakes as asked; policy re-solved "
+    // In the order of agent/agent_settings.hpp (the save's order).
+    CHECK(r.notes[0] == "with this save: prior (alpha), gamma, mistakes as asked; policy re-solved "
                         "from the saved counts");
     CHECK(r.npc->config().reactionTicks() == 6); // the difficulty's reaction follows
 }

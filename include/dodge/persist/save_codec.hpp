@@ -27,7 +27,7 @@ namespace dodge::persist {
  *        1.2 loads with both levels' counts kept and its policies re-solved.
  */
 inline constexpr std::uint16_t kFormatMajor = 1;
-inline constexpr std::uint16_t kFormatMinor = 3;
+inline constexpr std::uint16_t kFormatMinor = 4;
 
 /** "\x89DBS\r\n\x1a\n": the high byte and the CR LF / ^Z catch 7-bit and newline-mangling copies.
  */
