@@ -167,11 +167,11 @@ TEST_CASE("a newer format is refused naming both versions; an older major is uns
     const auto newerMinor = persist::decodeFile(withHeader(bytes, 1, persist::kFormatMinor + 1));
     CHECK(newerMinor.kind == SaveProblem::TooNew);
     CHECK(newerMinor.problem ==
-          "save format 1.4 was written by a newer dodgeball; this one reads formats 1.0 to 1.3");
+          "save format 1.5 was written by a newer dodgeball; this one reads formats 1.0 to 1.4");
     const auto newerMajor = persist::decodeFile(withHeader(bytes, 2, 0));
     CHECK(newerMajor.kind == SaveProblem::TooNew);
     CHECK(newerMajor.problem.find("save format 2.0") == 0);
-    CHECK(newerMajor.problem.find("1.3") != std::string::npos);
+    CHECK(newerMajor.problem.find("1.4") != std::string::npos);
     const auto older = persist::decodeFile(withHeader(bytes, 0, 9));
     CHECK(older.kind == SaveProblem::Unsupported);
     CHECK(older.problem.find("0.9") != std::string::npos);
@@ -280,7 +280,7 @@ TEST_CASE("loadSave on a newer save: the hint does not suggest --new, which woul
     const persist::SaveError& e = std::get<persist::SaveError>(r);
     CHECK(e.kind == SaveProblem::TooNew);
     CHECK(e.message() == path + ": save format 1.7 was written by a newer dodgeball; this one "
-                                "reads formats 1.0 to 1.3. Run the newer dodgeball that wrote "
+                                "reads formats 1.0 to 1.4. Run the newer dodgeball that wrote "
                                 "it, or pick another file with --save PATH.");
 }
 
