@@ -61,4 +61,10 @@ done
 for b in 0 2; do
     ablation "beta-$b" --state ego --conditions mdp --imitation "$b"
 done
+# The engagement rules, one at a time (docs/EXPERIMENTS.md, "Engagement").
+ablation line-0 --state ego --conditions mdp --reward-line 0
+ablation no-return-fire --state ego --conditions mdp --no-return-fire
+ablation engage-0 --state ego --conditions mdp --engage-after 0
+# The difficulty before the engagement rules (the default became 0.049 for a fair first match).
+ablation mistakes-0.03 --state ego --conditions mdp --mistakes 0.03
 python3 "$out/targets.py" "$out" >"$out/targets.md"

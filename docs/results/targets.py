@@ -214,7 +214,8 @@ def main():
     variants = [("default", rows)] + [
         (v, load(os.path.join(HERE, "ablations", v, "summary.csv")))
         for v in ("moves-greedy", "options-greedy", "moves-soft", "value-loss-0.005",
-                  "value-loss-0.1", "beta-0", "beta-2")]
+                  "value-loss-0.1", "beta-0", "beta-2", "line-0", "no-return-fire",
+                  "engage-0", "mistakes-0.03")]
     for name, src in variants:
         if not src:
             continue
@@ -231,6 +232,27 @@ def main():
                   f"{g('npc_jitter'):.3f} | {g('cell_coverage'):.3f} | {g('imitation_jsd'):.3f} | "
                   f"{g('npc_balls_at_per_1000'):.1f} | {g('npc_side_compass'):.2f}, "
                   f"{g('npc_side_ball'):.2f} |")
+    print()
+
+    print("<!-- table: engagement-ablations -->")
+    print("| variant | demonstrator | hits per ball | thrown / 1000 | balls faced / 1000 | "
+          "stalemates (all seeds) |")
+    print("|---|---|---|---|---|---|")
+    for name in ("default", "line-0", "no-return-fire", "engage-0", "mistakes-0.03"):
+        src = load(os.path.join(HERE, "summary.csv") if name == "default" else
+                   os.path.join(HERE, "ablations", name, "summary.csv"))
+        if not src:
+            continue
+        for d in ("sidestepper", "kiter", "sniper", "brawler", "wallrunner", "keyboard"):
+            hit = [r for r in src if r["state"] == STATE and r["condition"] == SHIPPED
+                   and r["demonstrator"] == d]
+            if not hit:
+                continue
+            r = hit[0]
+            g = lambda c: float(r[c + "_mean"]) if r.get(c + "_mean") else math.nan
+            seeds = float(r["n"]) if r.get("n") else math.nan
+            print(f"| {name} | {d} | {g('npc_hit_rate'):.4f} | {g('npc_throws_per_1000'):.1f} | "
+                  f"{g('npc_balls_at_per_1000'):.1f} | {g('stalemates') * seeds:.0f} |")
     print()
 
     print("<!-- table: learning-curve -->")
