@@ -168,6 +168,12 @@ void Session::solve() {
     divergence_ = 0;
 }
 
+void Session::waitForSolver() {
+    if (solver_) {
+        solver_->waitIdle();
+    }
+}
+
 void Session::startNextMatch() {
     note("restart");
     core::startNextMatch(world_);

@@ -91,7 +91,11 @@ void playRecorded(const std::string& record, const std::string& trace) {
             break;
         }
         session.tick();
-        if (t % 3 == 0) {
+        if (t % 250 == 200) {
+            // Some solves surely finish, however loaded the machine: the recording then holds
+            // installs to replay (without this, a loaded CI machine recorded one).
+            session.waitForSolver();
+        } else if (t % 3 == 0) {
             // Let the worker finish some solves between ticks and not others, as wall-clock does.
             std::this_thread::sleep_for(std::chrono::microseconds(300));
         }

@@ -84,6 +84,9 @@ public:
     core::TickEvents tick();
     /** After a match ended: reset positions and scores, keep what was learned. */
     void startNextMatch();
+    /** Block until the background solver has no solve requested or running (tests that need a
+     *  solve to have finished, whatever the machine's load); nothing without one. */
+    void waitForSolver();
 
     /** Short name of what drives the NPC now, e.g. "fsm (training)" or "mdp". */
     std::string modeName() const;
