@@ -43,8 +43,15 @@ void LearningNpc::reset() {
     goalZone_ = -1;
     goalTimer_ = 0;
     option_ = -1;
+    lastGo_ = -1;
     calmTicks_ = 0;
     lastCooldown_ = {};
+    engageTarget_.reset();
+    playerSituation_ = -1;
+    playerPrevious_ = CalmStyle::kStand;
+    selfPos_.reset();
+    selfPrevious_ = CalmStyle::kStand;
+    selfMoved_ = Dir::None;
     zone_->breakSegments();
     if (ego_) {
         ego_->breakSegments();
@@ -67,7 +74,26 @@ void LearningNpc::clearLearning() {
     if (ego_) {
         ego_->clear();
     }
+    style_.clear();
     ticksObserved_ = 0;
+}
+
+void LearningNpc::copyLearning(const LearningNpc& from) {
+    const auto copyLevel = [](const MdpLevel& a, MdpLevel& b) {
+        b.experience() = a.experience();
+        b.setHumanActions(a.humanActions());
+        b.optionStats() = a.optionStats();
+        [[maybe_unused]] const bool ok = b.setPersistenceCounts(a.persistenceCounts());
+        if (a.solved()) {
+            b.setSolved(*a.solved());
+        }
+    };
+    copyLevel(*from.zone_, *zone_);
+    if (from.ego_ && ego_) {
+        copyLevel(*from.ego_, *ego_);
+    }
+    style_ = from.style_;
+    ticksObserved_ = from.ticksObserved_;
 }
 
 std::uint64_t LearningNpc::observations() const {
@@ -79,6 +105,13 @@ void LearningNpc::beginTick(const core::World& world) {
     if (ego_) {
         ego_->beginTick(world);
     }
+    // The player's calm moves feed the style (role-swapped: its situation relative to the NPC).
+    // Calm = what the NPC's own takeover rule would call calm for it.
+    playerPos_ = world.chars[core::kPlayer].pos;
+    const bool calm =
+        ego_ ? !ego_->encoder().threatened(ego_->encoder().encode(world, core::kPlayer))
+             : !core::nearestThreat(world, core::kPlayer, 8, 0).found;
+    playerSituation_ = calm ? CalmStyle::situationOf(world, core::kPlayer) : -1;
 }
 
 void LearningNpc::endTick(const core::World& world,
@@ -92,7 +125,14 @@ void LearningNpc::endTick(const core::World& world,
         if (ego_) {
             ego_->decay(decayPerTick_);
         }
+        style_.decay(decayPerTick_);
     }
+    const int playerMove =
+        CalmStyle::moveIndex(CalmStyle::moved(playerPos_, world.chars[core::kPlayer].pos));
+    if (playerSituation_ >= 0 && src != Source::Own) {
+        style_.add(playerSituation_, playerPrevious_, playerMove);
+    }
+    playerPrevious_ = playerMove;
     zone_->endTick(world, moves, sides);
     if (ego_) {
         ego_->endTick(world, moves, sides);
@@ -118,27 +158,105 @@ int LearningNpc::pickGoal(const core::World& world, int self) {
 }
 
 Dir LearningNpc::holdMove(const core::World& world, int self, int zone) {
-    // Keep moving sensibly inside the zone: the FSM's move (keeps its distance, wanders with
-    // persistence) when it stays in the zone, else a move that does, else stand.
+    // The player's calm style, where enough of it has been seen: its move for this situation and
+    // last move, among those that stay in the zone clear of balls and do not turn straight back
+    // (standing always may): moving about, never jittering between two cells.
+    if (style_.total() >= kStyleMinimum) {
+        const auto& zones = zoneEncoder().zones();
+        const core::Vec2 pos = world.chars[static_cast<std::size_t>(self)].pos;
+        std::array<double, CalmStyle::kMoves> p =
+            style_.distribution(CalmStyle::situationOf(world, self), selfPrevious_);
+        double z = 0;
+        for (int m = 0; m < CalmStyle::kMoves; ++m) {
+            if (m != CalmStyle::kStand) {
+                const Dir d = core::dirFromIndex(m);
+                const core::Vec2 to = core::stepFrom(pos, d);
+                if (!core::canMove(world, self, d) || zones.zoneOf(to) != zone ||
+                    core::inBallPath(world, self, to, 2) ||
+                    (selfMoved_ != Dir::None && d == core::opposite(selfMoved_))) {
+                    p[static_cast<std::size_t>(m)] = 0;
+                }
+            }
+            z += p[static_cast<std::size_t>(m)];
+        }
+        double u = rng_.uniform() * z;
+        for (int m = 0; m < CalmStyle::kMoves; ++m) {
+            u -= p[static_cast<std::size_t>(m)];
+            if (u < 0 || m == CalmStyle::kStand) {
+                return m == CalmStyle::kStand ? Dir::None : core::dirFromIndex(m);
+            }
+        }
+    }
+    // Else a patrol inside the zone: keep going the way it last went while that stays in the zone
+    // and clear of balls; at the zone's edge (or an obstacle) turn, a perpendicular first in random
+    // order, back only when boxed in; stand when nothing is safe. It covers the zone's cells and
+    // turns back only at its edges (the FSM's wander inside a 5 x 3 zone reversed 20-35% of its
+    // moves, a third to half of all the NPC's reversals against the sniper and the kiter).
     const auto& zones = zoneEncoder().zones();
     const core::Vec2 pos = world.chars[static_cast<std::size_t>(self)].pos;
-    const Dir m = fsm_.chooseMove(world, self);
     const auto inZone = [&](Dir d) {
-        return core::canMove(world, self, d) && zones.zoneOf(core::stepFrom(pos, d)) == zone &&
+        return d != Dir::None && core::canMove(world, self, d) &&
+               zones.zoneOf(core::stepFrom(pos, d)) == zone &&
                !core::inBallPath(world, self, core::stepFrom(pos, d), 2);
     };
-    if (m == Dir::None || inZone(m)) {
-        return m;
+    if (inZone(lastMove_)) {
+        return lastMove_;
     }
-    std::array<Dir, 4> order = core::kDirs;
-    const int start = rng_.below(4);
-    for (int i = 0; i < 4; ++i) {
-        const Dir d = order[static_cast<std::size_t>((start + i) % 4)];
-        if (d != core::opposite(lastMove_) && inZone(d)) {
+    const Dir ahead =
+        lastMove_ != Dir::None ? lastMove_ : core::kDirs[static_cast<std::size_t>(rng_.below(4))];
+    std::array<Dir, 2> sides{core::turnLeft(ahead), core::turnRight(ahead)};
+    if (rng_.chance(0.5)) {
+        std::swap(sides[0], sides[1]);
+    }
+    for (const Dir d : {sides[0], sides[1], ahead, core::opposite(ahead)}) {
+        if (inZone(d)) {
             return d;
         }
     }
     return Dir::None;
+}
+
+Dir LearningNpc::engageMove(const core::World& world, int self) {
+    // Line up: walk to the nearest free cell that shares a row or column with the opponent, with
+    // a clear path, between the FSM's near distance and its throwing range (the FSM's approach
+    // walks at the opponent and wanders in between, reversing ~40% of its moves against a
+    // retreating style). The target is kept while it stays such a cell, so a moving opponent
+    // does not make the walk turn back and forth.
+    const auto& me = world.chars[static_cast<std::size_t>(self)];
+    const core::Vec2 them = world.chars[static_cast<std::size_t>(core::other(self))].pos;
+    const int lo = config_->fsm.nearDistance;
+    const int hi = config_->fsm.throwRange;
+    const auto good = [&](core::Vec2 c) {
+        if (!world.arena.free(c)) {
+            return false;
+        }
+        const int d = core::manhattan(c, them);
+        return (c.x == them.x || c.y == them.y) && d >= lo && d <= hi &&
+               core::clearLine(world.arena, c, them);
+    };
+    if (!(engageTarget_ && good(*engageTarget_) && *engageTarget_ != me.pos)) {
+        engageTarget_.reset();
+        int best = 0;
+        for (const Dir d : core::kDirs) {
+            for (int k = lo; k <= hi; ++k) {
+                const core::Vec2 step = core::delta(d);
+                const core::Vec2 c{them.x + step.x * k, them.y + step.y * k};
+                if (!good(c)) {
+                    continue;
+                }
+                const int cost = core::manhattan(me.pos, c);
+                if (!engageTarget_ || cost < best) {
+                    engageTarget_ = c;
+                    best = cost;
+                }
+            }
+        }
+    }
+    if (!engageTarget_ || *engageTarget_ == me.pos) {
+        return fsm_.chooseMove(world, self);
+    }
+    const Dir d = control::stepToward(world, self, *engageTarget_, rng_);
+    return d != Dir::None && control::safeMove(world, self, d, 2) ? d : Dir::None;
 }
 
 std::optional<Dir> LearningNpc::keepLineMove(const core::World& world, int self) const {
@@ -188,11 +306,13 @@ Dir LearningNpc::optionMove(const core::World& world, int self) {
     const core::Vec2 pos = world.chars[static_cast<std::size_t>(self)].pos;
     const int zone = zones.zoneOf(pos);
     if (option_ != -1 && (zone != optionZone_ || optionTicks_ >= config_->holdTicks)) {
+        // A go that ended by entering its zone is the heading the next choice is weighed by.
+        lastGo_ = option_ >= 0 && option_ < kHold && zone != optionZone_ ? option_ : -1;
         option_ = -1;
     }
     if (option_ == -1) {
         const int s = zone_->encoder().encode(world, self);
-        const int a = zone_->chooseAction(s, config_->fallback, rng_);
+        const int a = zone_->chooseAction(s, config_->fallback, rng_, lastGo_);
         option_ = a < 0 ? kFsmOption : a;
         optionZone_ = zone;
         optionTicks_ = 0;
@@ -201,17 +321,21 @@ Dir LearningNpc::optionMove(const core::World& world, int self) {
     ++optionTicks_;
     if (option_ == kFsmOption) {
         ++fallbackMoves_;
+        source_ = MoveSource::Fallback;
         return fsm_.chooseMove(world, self);
     }
     ++policyMoves_;
     if (option_ == kHold) {
         goalZone_ = zone;
+        source_ = MoveSource::Hold;
         return holdMove(world, self, zone);
     }
     goalZone_ = zones.neighbour(optionZone_, core::dirFromIndex(option_));
     if (goalZone_ < 0) { // cannot happen: infeasible options are never chosen
+        source_ = MoveSource::Hold;
         return holdMove(world, self, zone);
     }
+    source_ = MoveSource::Go;
     return control::stepToward(world, self, zones.target(goalZone_), rng_);
 }
 
@@ -226,9 +350,11 @@ Dir LearningNpc::zoneGoalMove(const core::World& world, int self) {
         // No confident goal, or the policy keeps us in this zone and we stand at its centre:
         // the FSM moves about meanwhile (keeps its distance, wanders) instead of freezing.
         ++fallbackMoves_;
+        source_ = MoveSource::Fallback;
         return fsm_.chooseMove(world, self);
     }
     ++policyMoves_;
+    source_ = MoveSource::Goal;
     return control::stepToward(world, self, zones.target(goalZone_), rng_);
 }
 
@@ -239,41 +365,51 @@ Dir LearningNpc::learnedMove(const core::World& world, int self) {
             zone_->chooseAction(zone_->encoder().encode(world, self), config_->fallback, rng_);
         if (a < 0) {
             ++fallbackMoves_;
+            source_ = MoveSource::Fallback;
             return fsm_.chooseMove(world, self);
         }
         ++policyMoves_;
+        source_ = MoveSource::Policy;
         return core::dirFromIndex(a);
     }
     const int local = ego_->encoder().encode(world, self);
     if (ego_->encoder().threatened(local)) {
         option_ = -1; // the takeover ends the zone level's option
+        lastGo_ = -1;
         if (config_->returnFire && holdFire(world, self)) {
+            source_ = MoveSource::ReturnFire;
             return Dir::None;
         }
         const int a = ego_->chooseAction(local, config_->fallback, rng_);
         if (a < 0) {
             ++fallbackMoves_;
+            source_ = MoveSource::Fallback;
             return fsm_.chooseMove(world, self);
         }
         ++policyMoves_;
+        source_ = MoveSource::Policy;
         return core::dirFromIndex(a);
     }
     if (config_->zoneOptions()) {
         // Turn to throw as the player must (and as the FSM does): the throwing rule is shared,
         // not learned, so the learned NPC keeps attacking instead of drifting past its chances.
         if (const std::optional<Dir> turn = fsm_.aimMove(world, self)) {
+            source_ = MoveSource::Aim;
             return *turn;
         }
         if (const std::optional<Dir> keep = keepLineMove(world, self)) {
+            source_ = MoveSource::KeepLine;
             return *keep;
         }
         if (config_->engageTicks > 0 && calmTicks_ > config_->engageTicks) {
             // Nobody has thrown for a while: the FSM, which closes in and lines up, moves until
             // someone throws; the option level then chooses afresh.
             option_ = -1;
+            lastGo_ = -1;
             goalZone_ = -1;
             ++fallbackMoves_;
-            return fsm_.chooseMove(world, self);
+            source_ = MoveSource::Engage;
+            return engageMove(world, self);
         }
         return optionMove(world, self);
     }
@@ -287,8 +423,14 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
         lastCooldown_[i] = world.chars[i].cooldown;
     }
     calmTicks_ = threw ? 0 : calmTicks_ + 1;
+    const core::Vec2 here = world.chars[static_cast<std::size_t>(self)].pos;
+    const Dir moved = selfPos_ ? CalmStyle::moved(*selfPos_, here) : Dir::None;
+    selfPrevious_ = CalmStyle::moveIndex(moved);
+    selfMoved_ = moved != Dir::None ? moved : selfMoved_;
+    selfPos_ = here;
     const Mode m = effectiveMode();
     Dir move = Dir::None;
+    source_ = MoveSource::Fsm;
     switch (m) {
     case Mode::Fsm:
         fsm_.setGoal(std::nullopt);
@@ -317,6 +459,7 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
     }
     if (m != Mode::Fsm && config_->mistakes > 0 && rng_.chance(config_->mistakes)) {
         move = core::kDirs[static_cast<std::size_t>(rng_.below(4))];
+        source_ = MoveSource::Mistake;
     }
     if (move != Dir::None) {
         lastMove_ = move;

@@ -242,13 +242,55 @@ void MdpLevel::recordOption(int side, int s, int o, int s1, const OptionSegment&
     }
     journal(JournalEntry::Kind::OptionEnd, s, o, seg.ticks, 1.0);
     if (side == core::kPlayer) {
+        if (playerLastGo_ >= 0 && !seg.takeover) {
+            // Persistence: this option after a go, against what the per-state habits predict.
+            const std::uint8_t* feasible =
+                shape_.feasible.data() + static_cast<std::size_t>(s) * kOptionActions;
+            std::array<double, kOptionActions> p{};
+            double z = 0;
+            for (int b = 0; b < kOptionActions; ++b) {
+                p[static_cast<std::size_t>(b)] = feasible[b] ? humanActions_(s, b) + 1.0 : 0.0;
+                z += p[static_cast<std::size_t>(b)];
+            }
+            for (int b = 0; b < kOptionActions && z > 0; ++b) {
+                persist_[kRelations + relation(playerLastGo_, b)] +=
+                    p[static_cast<std::size_t>(b)] / z;
+            }
+            persist_[relation(playerLastGo_, o)] += 1.0;
+        }
+        playerLastGo_ = !seg.takeover && o != kHold ? o : -1;
         humanActions_.add(s, o, 1.0);
         journal(JournalEntry::Kind::HumanAction, s, o, 0, 1.0);
     }
 }
 
+MdpLevel::Relation MdpLevel::relation(int previous, int option) {
+    if (option == kHold) {
+        return Stop;
+    }
+    if (option == previous) {
+        return Same;
+    }
+    return core::dirFromIndex(option) == core::opposite(core::dirFromIndex(previous)) ? Back : Turn;
+}
+
+double MdpLevel::persistence(Relation rel) const {
+    return (persist_[rel] + 1.0) / (persist_[kRelations + rel] + 1.0);
+}
+
+bool MdpLevel::setPersistenceCounts(const std::array<double, 2 * kRelations>& counts) {
+    for (const double c : counts) {
+        if (!(c >= 0) || !std::isfinite(c)) {
+            return false;
+        }
+    }
+    persist_ = counts;
+    return true;
+}
+
 void MdpLevel::breakSegments() {
     optionSegments_ = {};
+    playerLastGo_ = -1;
     segments_ = {};
     before_ = {-1, -1};
     after_ = {};
@@ -597,7 +639,7 @@ core::Dir MdpLevel::act(int s, bool fallback) const {
     return core::dirFromIndex(best);
 }
 
-std::array<double, kOptionActions> MdpLevel::actionDistribution(int s) const {
+std::array<double, kOptionActions> MdpLevel::actionDistribution(int s, int previous) const {
     std::array<double, kOptionActions> out{};
     if (!solved_ || !solved_->acting()) {
         const core::Dir d = act(s, config_->fallback);
@@ -612,15 +654,24 @@ std::array<double, kOptionActions> MdpLevel::actionDistribution(int s) const {
         return out;
     }
     const auto A = static_cast<std::size_t>(numActions());
+    std::array<double, kOptionActions> prior{};
+    std::copy_n(spec.prior.data() + su * A, A, prior.begin());
+    const double beta =
+        config_->policyKind() == PolicyKind::Soft ? config_->imitationWeight() : 0.0;
+    if (previous >= 0 && previous < kHold && rule_ == RecordRule::Option && beta > 0) {
+        for (std::size_t a = 0; a < A; ++a) {
+            prior[a] *= std::pow(persistence(relation(previous, static_cast<int>(a))), beta);
+        }
+    }
     learning::actingDistribution({solved_->q.data() + su * A, A},
                                  {spec.allowed.data() + su * A, A},
-                                 {spec.prior.data() + su * A, A},
+                                 {prior.data(), A},
                                  spec.valueLoss,
                                  {out.data(), A});
     return out;
 }
 
-int MdpLevel::chooseAction(int s, bool fallback, core::Rng& rng) const {
+int MdpLevel::chooseAction(int s, bool fallback, core::Rng& rng, int previous) const {
     if (!solved_) {
         return -1;
     }
@@ -628,7 +679,7 @@ int MdpLevel::chooseAction(int s, bool fallback, core::Rng& rng) const {
         const core::Dir d = act(s, fallback);
         return d == core::Dir::None ? -1 : core::index(d);
     }
-    const std::array<double, kOptionActions> p = actionDistribution(s);
+    const std::array<double, kOptionActions> p = actionDistribution(s, previous);
     int support = 0;
     int only = -1;
     for (int a = 0; a < numActions(); ++a) {
@@ -656,6 +707,7 @@ void MdpLevel::clear() {
     experience_.clear();
     humanActions_.clear();
     options_.clear();
+    persist_ = {};
     breakSegments();
     solved_.reset();
 }
@@ -665,6 +717,9 @@ void MdpLevel::decay(double factor) {
     experience_.decay(factor);
     humanActions_.decay(factor);
     options_.decay(factor);
+    for (double& c : persist_) {
+        c *= factor;
+    }
 }
 
 } // namespace dodge::agent

@@ -94,18 +94,7 @@ std::unique_ptr<agent::LearningNpc> evalLearner(const agent::AgentConfig& cfg,
                                                 std::uint64_t seed,
                                                 const agent::LearningNpc& trained) {
     auto npc = std::make_unique<agent::LearningNpc>(cfg, arena, seed);
-    auto copyLevel = [](const agent::MdpLevel& from, agent::MdpLevel& to) {
-        to.experience() = from.experience();
-        to.setHumanActions(from.humanActions());
-        to.optionStats() = from.optionStats();
-        if (from.solved()) {
-            to.setSolved(*from.solved());
-        }
-    };
-    copyLevel(trained.zoneLevel(), npc->zoneLevel());
-    if (trained.egoLevel() != nullptr && npc->egoLevel() != nullptr) {
-        copyLevel(*trained.egoLevel(), *npc->egoLevel());
-    }
+    npc->copyLearning(trained);
     return npc;
 }
 

@@ -650,6 +650,12 @@ std::string encodePayload(const SaveData& d, std::uint16_t minor) {
     for (const SavedLevel& l : d.levels) {
         writeLevel(w, l, minor);
     }
+    if (minor >= 5) {
+        writeEntries(w, d.style);
+        for (const double v : d.persistence) {
+            w.f64(v);
+        }
+    }
     return out;
 }
 
@@ -719,6 +725,12 @@ DecodeResult decodePayload(std::string_view payload, std::uint16_t minor) {
         d.levels.push_back(readLevel(r, LevelKind::Zone, d.agent, minor));
         if (expected == 2) {
             d.levels.push_back(readLevel(r, LevelKind::Ego, d.agent, minor));
+        }
+        if (minor >= 5) {
+            d.style = readEntries(r, "calm style", agent::CalmStyle::kSize);
+            for (double& v : d.persistence) {
+                v = r.nonNegative("option persistence");
+            }
         }
         if (r.left() != 0) {
             r.fail(std::to_string(r.left()) + " trailing bytes after the content");

@@ -239,6 +239,13 @@ SaveData capture(const agent::LearningNpc& npc, const core::GameConfig& game) {
     if (const agent::MdpLevel* ego = npc.egoLevel()) {
         d.levels.push_back(captureLevel(*ego, LevelKind::Ego));
     }
+    const std::vector<double>& style = npc.calmStyle().counts();
+    for (std::size_t i = 0; i < style.size(); ++i) {
+        if (style[i] > 0) {
+            d.style.push_back({static_cast<std::uint32_t>(i), style[i]});
+        }
+    }
+    d.persistence = npc.zoneLevel().persistenceCounts();
     return d;
 }
 
@@ -251,6 +258,13 @@ restore(const SaveData& data, const core::Arena& arena, std::uint64_t seed) {
         assert(target != nullptr);
         restoreLevel(level, *target, npc->config());
     }
+    std::vector<double> style(agent::CalmStyle::kSize, 0.0);
+    for (const SavedEntry& e : data.style) {
+        style[e.row] = e.value; // rows and values checked by the decoder
+    }
+    [[maybe_unused]] const bool styleOk = npc->calmStyle().assign(style);
+    [[maybe_unused]] const bool persistOk = npc->zoneLevel().setPersistenceCounts(data.persistence);
+    assert(styleOk && persistOk);
     npc->setTicksObserved(data.meta.ticksObserved);
     return npc;
 }

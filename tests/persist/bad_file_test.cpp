@@ -263,7 +263,8 @@ TEST_CASE("a huge declared length fails before allocating") {
     // level's kind, S, A and record count (17 bytes). Patch it to 2^32 - 1.
     persist::SaveData noLevels = *good.data;
     noLevels.levels.clear();
-    const std::size_t at = persist::encodePayload(noLevels).size() + 17;
+    // (Format 1.4 ends there; 1.5 appends the calm style and the persistence after the levels.)
+    const std::size_t at = persist::encodePayload(noLevels, 4).size() + 17;
     REQUIRE(at + 4 <= raw.size());
     raw.replace(at, 4, "\xff\xff\xff\xff");
     const auto r = persist::decodePayload(raw, persist::kFormatMinor);
@@ -280,7 +281,7 @@ TEST_CASE("loadSave on a newer save: the hint does not suggest --new, which woul
     const persist::SaveError& e = std::get<persist::SaveError>(r);
     CHECK(e.kind == SaveProblem::TooNew);
     CHECK(e.message() == path + ": save format 1.7 was written by a newer dodgeball; this one "
-                                "reads formats 1.0 to 1.4. Run the newer dodgeball that wrote "
+                                "reads formats 1.0 to 1.5. Run the newer dodgeball that wrote "
                                 "it, or pick another file with --save PATH.");
 }
 

@@ -142,7 +142,7 @@ TEST_CASE("the binary: save info and mdp export of a good save") {
     const Run info = runBinary(dir, "save info " + q(save));
     CHECK(info.code == 0);
     CHECK(info.err.empty());
-    for (const char* key : {"format          1.4",
+    for (const char* key : {"format          1.5",
                             "written by      dodgeball ",
                             "created         2023-11-14 22:13:20 UTC",
                             "updated         2023-11-14 23:13:20 UTC",

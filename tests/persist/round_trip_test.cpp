@@ -16,19 +16,7 @@ std::unique_ptr<agent::LearningNpc> copyByHand(const agent::LearningNpc& a,
                                                const core::GameConfig& game) {
     auto c =
         std::make_unique<agent::LearningNpc>(a.config(), core::makeWorld(game).arena, game.seed);
-    auto copyLevel = [](const agent::MdpLevel& from, agent::MdpLevel& to) {
-        to.experience() = from.experience();
-        to.setHumanActions(from.humanActions());
-        to.optionStats() = from.optionStats();
-        if (from.solved()) {
-            to.setSolved(*from.solved());
-        }
-    };
-    copyLevel(a.zoneLevel(), c->zoneLevel());
-    if (a.egoLevel() != nullptr) {
-        copyLevel(*a.egoLevel(), *c->egoLevel());
-    }
-    c->setTicksObserved(a.ticksObserved());
+    c->copyLearning(a);
     return c;
 }
 
@@ -205,6 +193,7 @@ TEST_CASE("counts are stored sparsely: the file grows with the nonzeros, not wit
     CHECK(nnz > 0);
     // 12 bytes per stored count, 16 per visited pair, 12 per human-action entry, plus a fixed
     // part; nothing proportional to S (no policy yet) let alone S * A * S.
-    CHECK(raw.size() <= 512 + 12 * nnz + 16 * level.pairs.size() + 12 * level.human.size());
+    CHECK(raw.size() <= 512 + 12 * nnz + 16 * level.pairs.size() + 12 * level.human.size() +
+                            12 * data.style.size() + 64);
     MESSAGE("2 * 12^4 states, " << nnz << " nonzero counts: " << raw.size() << " bytes raw");
 }

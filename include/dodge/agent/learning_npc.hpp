@@ -2,6 +2,7 @@
 #pragma once
 
 #include "dodge/agent/agent_config.hpp"
+#include "dodge/agent/calm_style.hpp"
 #include "dodge/agent/mdp_level.hpp"
 #include "dodge/agent/paper_encoder.hpp"
 #include "dodge/control/controller.hpp"
@@ -27,6 +28,21 @@ namespace dodge::agent {
  */
 class LearningNpc final : public control::Controller {
 public:
+    /** Which rule produced the last decided move (for the debug pane and diagnostics). */
+    enum class MoveSource : std::uint8_t {
+        Fsm,        ///< fsm mode, or the fsm share of hybrid / mdp-fsm steering
+        Policy,     ///< the paper level's action, or the ego level's dodge
+        Fallback,   ///< a level had no confident action here: the FSM moved
+        ReturnFire, ///< under threat, stood to keep a ripening throwing chance
+        Aim,        ///< turned to face the opponent in line (the shared throwing rule)
+        KeepLine,   ///< kept a throwing chance while calm
+        Engage,     ///< nobody threw for engageTicks: the FSM closes in
+        Go,         ///< option: walking to the neighbouring zone
+        Hold,       ///< option: moving about inside the zone
+        Goal,       ///< the one-tick zone level's goal zone, walked to
+        Mistake,    ///< the difficulty's random move replaced the decided one
+    };
+
     LearningNpc(const AgentConfig& config, const core::Arena& arena, std::uint64_t seed);
 
     core::Command decide(const core::World& world, int self) override;
@@ -43,6 +59,9 @@ public:
     bool hasPolicy() const;
     /** Forget everything learned (counts and policy). */
     void clearLearning();
+    /** Take over everything `from` learned (every level's counts, option statistics and solved
+     *  policy, the calm style, the option persistence, ticks observed); same configuration. */
+    void copyLearning(const LearningNpc& from);
 
     Mode mode() const { return mode_; }
     /** The mode that actually drives now (fsm while there is no policy). */
@@ -70,6 +89,13 @@ public:
     std::int64_t fallbackMoves() const { return fallbackMoves_; }
     /** The current goal zone of the zone level (-1 = none). */
     int goalZone() const { return goalZone_; }
+    /** The player's calm movement style, as counted so far (the hold option executes it). */
+    const CalmStyle& calmStyle() const { return style_; }
+    CalmStyle& calmStyle() { return style_; }
+    /** Calm moves the style needs before the hold follows it (else the hold patrols). */
+    static constexpr double kStyleMinimum = 100;
+    /** The rule behind the last decide()'s move. */
+    MoveSource lastSource() const { return source_; }
 
 private:
     core::Dir learnedMove(const core::World& world, int self);
@@ -82,6 +108,8 @@ private:
      *  safe until the throw is due and one tick after (AgentConfig::returnFire). */
     bool holdFire(const core::World& world, int self) const;
     core::Dir holdMove(const core::World& world, int self, int zone);
+    /** The engagement rule's walk: to a cell in line with the opponent, in throwing range. */
+    core::Dir engageMove(const core::World& world, int self);
     static constexpr int kFsmOption = -2; ///< option_: the FSM moves (fallback) until it ends
 
     std::unique_ptr<AgentConfig> config_; // stable address: levels keep a pointer to it
@@ -94,10 +122,20 @@ private:
     int goalTimer_ = 0;
     int option_ = -1; ///< the option being executed (-1 none, kFsmOption, 0..3 go, kHold)
     int optionZone_ = -1;
+    int lastGo_ = -1; ///< the go option that just ended by entering this zone (-1: none)
     int optionTicks_ = 0;
     core::Dir lastMove_ = core::Dir::None;
-    int calmTicks_ = 0;                 ///< ticks since either side last threw
-    std::array<int, 2> lastCooldown_{}; ///< cooldowns seen last tick (a rise is a throw)
+    MoveSource source_ = MoveSource::Fsm;
+    std::optional<core::Vec2> engageTarget_; ///< engageMove's line-up cell
+    CalmStyle style_;
+    int playerSituation_ = -1; ///< the player's calm situation at beginTick (-1: not calm)
+    core::Vec2 playerPos_{};   ///< the player's cell at beginTick
+    int playerPrevious_ = CalmStyle::kStand; ///< the player's last tick's move
+    std::optional<core::Vec2> selfPos_;      ///< self's cell at the last decide()
+    int selfPrevious_ = CalmStyle::kStand;   ///< self's last tick's move
+    core::Dir selfMoved_ = core::Dir::None;  ///< self's last actual move (standing skipped)
+    int calmTicks_ = 0;                      ///< ticks since either side last threw
+    std::array<int, 2> lastCooldown_{};      ///< cooldowns seen last tick (a rise is a throw)
     std::int64_t ticksObserved_ = 0;
     std::int64_t policyMoves_ = 0;
     std::int64_t fallbackMoves_ = 0;

@@ -218,10 +218,29 @@ public:
      * distribution of the solve (drawing from `rng` only when more than one action has
      * probability > 0).
      */
-    int chooseAction(int s, bool fallback, core::Rng& rng) const;
+    int chooseAction(int s, bool fallback, core::Rng& rng, int previous = -1) const;
     /** The acting distribution in s (numActions() entries; all zero where the policy does not
-     *  decide). */
-    std::array<double, kOptionActions> actionDistribution(int s) const;
+     *  decide). `previous`: the option self ran just before (a go 0..3 that ended by entering
+     *  this zone), or -1; with one, the prior is weighted by persistence() (option level only). */
+    std::array<double, kOptionActions> actionDistribution(int s, int previous = -1) const;
+
+    /** How the next option relates to a go-d just ended: the same way, back, a turn, a hold. */
+    enum Relation : std::uint8_t { Same, Back, Turn, Stop, kRelations };
+    static Relation relation(int previous, int option);
+    /**
+     * The player's persistence at the option level: for relation rel, (seen + 1) / (expected + 1),
+     * where seen counts the player's options that followed a go-d in that relation and expected
+     * sums, over the same decisions, the probability its own per-state frequencies (smoothed
+     * human-action counts over the feasible options) gave that relation. Above 1: the player
+     * keeps (or reverses) its way more than its state-by-state habits explain; the zone state
+     * cannot carry that (it holds no heading), so the acting prior carries it.
+     */
+    double persistence(Relation rel) const;
+    /** Seen and expected counts per relation (for saves). */
+    const std::array<double, 2 * kRelations>& persistenceCounts() const { return persist_; }
+    /** Replace them (a loader): false, and nothing changed, when a count is negative or not
+     *  finite. */
+    bool setPersistenceCounts(const std::array<double, 2 * kRelations>& counts);
     bool confident(int s) const;
     double stateVisits(int s) const;
 
@@ -305,6 +324,8 @@ private:
     EncodedAfter after_;
     std::array<Segment, 2> segments_{};
     std::array<OptionSegment, 2> optionSegments_{};
+    std::array<double, 2 * kRelations> persist_{}; ///< seen[4], expected[4]
+    int playerLastGo_ = -1; ///< the player's last calm go option (-1: none, a hold, a takeover)
     learning::OptionStats options_;
     std::optional<SolvedPolicy> solved_;
     ModelDivergence divergence_;

@@ -25,9 +25,13 @@ namespace dodge::persist {
  *   1.3  the ego state's poised-opponent values (EgoEncoder: 800 -> 1184 states, appended, so
  *        old state numbers stay), and the zone level's threat bit includes them. An ego save of
  *        1.2 loads with both levels' counts kept and its policies re-solved.
+ *   1.4  the reward line weight (older saves read it as 0).
+ *   1.5  the player's calm style (CalmStyle counts) and the zone level's option persistence
+ *        counts, after the levels. Older saves load with both empty: the hold patrols until
+ *        the style has been seen again, and options carry no persistence weight.
  */
 inline constexpr std::uint16_t kFormatMajor = 1;
-inline constexpr std::uint16_t kFormatMinor = 4;
+inline constexpr std::uint16_t kFormatMinor = 5;
 
 /** "\x89DBS\r\n\x1a\n": the high byte and the CR LF / ^Z catch 7-bit and newline-mangling copies.
  */

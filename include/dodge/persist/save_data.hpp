@@ -105,6 +105,10 @@ struct SaveData {
     core::GameConfig game; ///< the arena (width, height, obstacles, seed) and the rules, for info
     agent::AgentConfig agent;
     std::vector<SavedLevel> levels;
+    /** The player's calm style (1.5+): nonzero CalmStyle::counts() entries, rows < kSize. */
+    std::vector<SavedEntry> style;
+    /** The zone level's option persistence counts (1.5+): seen[4], expected[4]. */
+    std::array<double, 2 * agent::MdpLevel::kRelations> persistence{};
 
     /** Observations over all levels (LearningNpc::observations()). */
     std::uint64_t observations() const;
