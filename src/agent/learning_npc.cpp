@@ -161,7 +161,7 @@ Dir LearningNpc::holdMove(const core::World& world, int self, int zone) {
     // The player's calm style, where enough of it has been seen: its move for this situation and
     // last move, among those that stay in the zone clear of balls and do not turn straight back
     // (standing always may): moving about, never jittering between two cells.
-    if (style_.total() >= kStyleMinimum) {
+    if (config_->calmStyle && style_.total() >= kStyleMinimum) {
         const auto& zones = zoneEncoder().zones();
         const core::Vec2 pos = world.chars[static_cast<std::size_t>(self)].pos;
         std::array<double, CalmStyle::kMoves> p =

@@ -658,7 +658,8 @@ std::array<double, kOptionActions> MdpLevel::actionDistribution(int s, int previ
     std::copy_n(spec.prior.data() + su * A, A, prior.begin());
     const double beta =
         config_->policyKind() == PolicyKind::Soft ? config_->imitationWeight() : 0.0;
-    if (previous >= 0 && previous < kHold && rule_ == RecordRule::Option && beta > 0) {
+    if (config_->persistence && previous >= 0 && previous < kHold && rule_ == RecordRule::Option &&
+        beta > 0) {
         for (std::size_t a = 0; a < A; ++a) {
             prior[a] *= std::pow(persistence(relation(previous, static_cast<int>(a))), beta);
         }

@@ -71,6 +71,12 @@ struct AgentConfig {
     /** Ticks without a throw by either side after which the option level hands calm movement
      *  to the FSM (which seeks a throwing line) until someone throws: no stalemates. 0 = never. */
     int engageTicks = 60;
+    /** The hold option moves about in the player's calm style (CalmStyle) once it has been
+     *  seen, instead of patrolling the zone; does not change what is learned. */
+    bool calmStyle = true;
+    /** The option level weighs its next option by the player's persistence (MdpLevel::
+     *  persistence); does not change what is learned. */
+    bool persistence = true;
     int confidence = 3;    ///< visits of a state before its policy is trusted
     int replan = 20;       ///< ticks between zone goals (mdp-fsm, and ego's zone level)
     double mdpShare = 0.9; ///< hybrid: share of ticks the MDP steers
