@@ -4,6 +4,12 @@
  * the engine) with the player a built-in demonstrator, the C++ example bot, or the Python one.
  * Each bot benchmark also runs the built-in demonstrator for as many ticks, and reports
  * `vs_builtin` = bot ticks/s / built-in ticks/s, measured in the same run.
+ *
+ * `ProtocolPipeFloor` is the machine's floor for any bot: no game and no JSON, only the
+ * round trip the protocol makes per tick (a 330-byte line out, a 24-byte line back, through two
+ * pipes, with the game side's write, poll and read), against a forked child that answers every
+ * line at once. A bot cannot exceed it; how close the bots come to it says how much of a tick
+ * is the transport.
  */
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/agent/simulation.hpp"
@@ -12,8 +18,12 @@
 
 #include <benchmark/benchmark.h>
 #include <chrono>
+#include <cstring>
 #include <memory>
+#include <poll.h>
 #include <string>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace {
 
@@ -76,6 +86,58 @@ void botBenchmark(benchmark::State& state, const std::string& command) {
     state.counters["vs_builtin"] = (static_cast<double>(ticks) / s) / builtinTicksPerSecond(ticks);
 }
 
+/** The round trip alone: see the file comment. */
+void BM_ProtocolPipeFloor(benchmark::State& state) {
+    int toChild[2];
+    int fromChild[2];
+    if (pipe(toChild) != 0 || pipe(fromChild) != 0) {
+        state.SkipWithError("pipe failed");
+        return;
+    }
+    const pid_t pid = fork();
+    if (pid < 0) {
+        state.SkipWithError("fork failed");
+        return;
+    }
+    if (pid == 0) { // the child: read a line's worth, answer; only async-signal-safe calls
+        close(toChild[1]);
+        close(fromChild[0]);
+        static const char answer[] = "{\"move\":\"n\",\"throw\":null}\n";
+        char in[4096];
+        while (read(toChild[0], in, sizeof in) > 0) {
+            if (write(fromChild[1], answer, sizeof answer - 1) < 0) {
+                break;
+            }
+        }
+        _exit(0);
+    }
+    close(toChild[0]);
+    close(fromChild[1]);
+    std::string message(329, 'x');
+    message.push_back('\n');
+    char in[4096];
+    std::int64_t trips = 0;
+    for (auto _ : state) {
+        for (std::int64_t i = 0; i < kChunk; ++i) {
+            if (write(toChild[1], message.data(), message.size()) < 0) {
+                state.SkipWithError("write failed");
+                break;
+            }
+            pollfd pfd{fromChild[0], POLLIN, 0};
+            if (poll(&pfd, 1, 1000) != 1 || read(fromChild[0], in, sizeof in) <= 0) {
+                state.SkipWithError("no answer");
+                break;
+            }
+        }
+        trips += kChunk;
+    }
+    close(toChild[1]);
+    close(fromChild[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    state.SetItemsProcessed(trips);
+}
+
 void BM_ProtocolCppBot(benchmark::State& state) {
     botBenchmark(state, DODGE_EXAMPLE_BOT);
 }
@@ -87,5 +149,6 @@ void BM_ProtocolPythonBot(benchmark::State& state) {
 } // namespace
 
 BENCHMARK(BM_ProtocolBuiltin)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ProtocolPipeFloor)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ProtocolCppBot)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ProtocolPythonBot)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -6,6 +6,10 @@
 // off the line of a ball coming at it, keep 4..8 cells from the opponent while getting in line
 // with it, throw when it is in line, by the player's facing rule (a ball goes the way the
 // thrower faces).
+//
+// Fast enough not to be the bottleneck at tens of thousands of ticks per second: the tick
+// messages are read with nlohmann-json's SAX interface (only the fields it uses, no DOM), the
+// obstacles are a grid, and an answer is one write.
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -14,7 +18,6 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
-#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -47,26 +50,137 @@ Cell cell(const nlohmann::json& j) {
     return {j[0].get<int>(), j[1].get<int>()};
 }
 
+/** What the bot uses of a message: its type and, for a tick, the two positions, its facing and
+ *  cooldown, and the opponent's balls. */
+struct Observation {
+    std::string type;
+    Cell pos{};
+    Cell other{};
+    int facing = -1;
+    int cooldown = 0;
+    std::vector<std::pair<Cell, int>> threats; // opponent balls: position, direction
+};
+
+/**
+ * Fills an Observation from a message's SAX events (nlohmann::json::sax_parse): it remembers the
+ * key at each depth (1: "self", "balls"...; 2: "pos", "cooldown"...) and the index in an array.
+ */
+class ObservationReader final : public nlohmann::json_sax<nlohmann::json> {
+public:
+    explicit ObservationReader(Observation& obs) : obs_(obs) {
+        obs_.type.clear();
+        obs_.threats.clear();
+    }
+    bool null() override { return true; }
+    bool boolean(bool /*value*/) override { return true; }
+    bool number_integer(number_integer_t v) override { return number(v); }
+    bool number_unsigned(number_unsigned_t v) override {
+        return number(static_cast<number_integer_t>(v));
+    }
+    bool number_float(number_float_t /*value*/, const string_t& /*text*/) override { return true; }
+    bool binary(binary_t& /*value*/) override { return true; }
+    bool string(string_t& s) override {
+        if (depth_ == 1 && key_[1] == "type") {
+            obs_.type = s;
+        } else if (depth_ == 2 && key_[1] == "self" && key_[2] == "facing") {
+            obs_.facing = dirIndex(s);
+        } else if (depth_ == 2 && key_[1] == "balls") {
+            if (key_[2] == "dir") {
+                ballDir_ = dirIndex(s);
+            } else if (key_[2] == "owner") {
+                ballIsOpponent_ = s == "opponent";
+            }
+        }
+        return true;
+    }
+    bool start_object(std::size_t /*elements*/) override {
+        ++depth_;
+        if (depth_ < kDepth) {
+            key_[static_cast<std::size_t>(depth_)].clear();
+        }
+        if (depth_ == 2 && key_[1] == "balls") {
+            ballDir_ = -1;
+            ballIsOpponent_ = false;
+        }
+        return true;
+    }
+    bool key(string_t& k) override {
+        if (depth_ < kDepth) {
+            key_[static_cast<std::size_t>(depth_)] = k;
+        }
+        return true;
+    }
+    bool end_object() override {
+        if (depth_ == 2 && key_[1] == "balls" && ballIsOpponent_) {
+            obs_.threats.emplace_back(ballPos_, ballDir_);
+        }
+        --depth_;
+        return true;
+    }
+    bool start_array(std::size_t /*elements*/) override {
+        index_ = 0;
+        return true;
+    }
+    bool end_array() override { return true; }
+    bool parse_error(std::size_t position,
+                     const std::string& /*token*/,
+                     const nlohmann::detail::exception& e) override {
+        std::cerr << "example_bot: bad JSON at byte " << position << ": " << e.what() << '\n';
+        return false;
+    }
+
+private:
+    static constexpr int kDepth = 4;
+    bool number(number_integer_t v) {
+        if (depth_ != 2) {
+            return true;
+        }
+        if (key_[1] == "self" && key_[2] == "cooldown") {
+            obs_.cooldown = static_cast<int>(v);
+            return true;
+        }
+        if (key_[2] != "pos") {
+            return true;
+        }
+        Cell* c = key_[1] == "self"       ? &obs_.pos
+                  : key_[1] == "opponent" ? &obs_.other
+                  : key_[1] == "balls"    ? &ballPos_
+                                          : nullptr;
+        if (c != nullptr) {
+            (index_ == 0 ? c->first : c->second) = static_cast<int>(v);
+        }
+        ++index_;
+        return true;
+    }
+
+    Observation& obs_;
+    int depth_ = 0;
+    std::array<std::string, kDepth> key_;
+    int index_ = 0;
+    Cell ballPos_{};
+    int ballDir_ = -1;
+    bool ballIsOpponent_ = false;
+};
+
 class Bot {
 public:
     explicit Bot(const nlohmann::json& hello)
         : width_(hello["arena"]["width"].get<int>()), height_(hello["arena"]["height"].get<int>()),
+          blocked_(static_cast<std::size_t>(width_ * height_), 0),
           rng_(hello["seed"].get<std::uint64_t>()) {
         for (const auto& p : hello["arena"]["obstacles"]) {
-            blocked_.insert(cell(p));
+            const Cell c = cell(p);
+            if (inside(c)) {
+                blocked_[index(c)] = 1;
+            }
         }
     }
 
-    nlohmann::json tick(const nlohmann::json& obs) {
-        const auto& me = obs["self"];
-        const Cell pos = cell(me["pos"]);
-        const Cell other = cell(obs["opponent"]["pos"]);
-        std::vector<std::pair<Cell, int>> threats; // opponent balls: position, direction
-        for (const auto& b : obs["balls"]) {
-            if (b["owner"] == "opponent") {
-                threats.emplace_back(cell(b["pos"]), dirIndex(b["dir"].get<std::string>()));
-            }
-        }
+    /** The answer to a tick (one JSON line, without its newline). */
+    std::string tick(const Observation& obs) {
+        const Cell pos = obs.pos;
+        const Cell other = obs.other;
+        const auto& threats = obs.threats;
         auto threatened = [&](Cell p) {
             for (const auto& [at, dir] : threats) {
                 const auto d = lineTo(at, p);
@@ -133,21 +247,29 @@ public:
                 }
             }
         }
-        nlohmann::json answer;
-        answer["move"] = move < 0 ? "none" : kNames[static_cast<std::size_t>(move)];
-        if (const auto aim = lineTo(pos, other); aim && me["cooldown"].get<int>() == 0) {
-            const bool facing = dirIndex(me["facing"].get<std::string>()) == *aim;
-            answer["move"] = facing ? "none" : kNames[static_cast<std::size_t>(*aim)];
-            answer["throw"] = kNames[static_cast<std::size_t>(*aim)];
+        int throwDir = -1;
+        if (const auto aim = lineTo(pos, other); aim && obs.cooldown == 0) {
+            move = obs.facing == *aim ? -1 : *aim; // face it this tick, or stand if already
+            throwDir = *aim;
         }
+        std::string answer = R"({"move":")";
+        answer += move < 0 ? "none" : kNames[static_cast<std::size_t>(move)];
+        if (throwDir >= 0) {
+            answer += R"(","throw":")";
+            answer += kNames[static_cast<std::size_t>(throwDir)];
+        }
+        answer += "\"}";
         return answer;
     }
 
 private:
-    bool free(Cell p) const {
-        return p.first >= 0 && p.second >= 0 && p.first < width_ && p.second < height_ &&
-               blocked_.count(p) == 0;
+    bool inside(Cell p) const {
+        return p.first >= 0 && p.second >= 0 && p.first < width_ && p.second < height_;
     }
+    std::size_t index(Cell p) const {
+        return static_cast<std::size_t>(p.second * width_ + p.first);
+    }
+    bool free(Cell p) const { return inside(p) && blocked_[index(p)] == 0; }
     /** The direction from a to b along a shared row or column with a clear path. */
     std::optional<int> lineTo(Cell a, Cell b) const {
         if (a == b || (a.first != b.first && a.second != b.second)) {
@@ -166,7 +288,7 @@ private:
 
     int width_;
     int height_;
-    std::set<Cell> blocked_;
+    std::vector<char> blocked_; ///< per cell, row by row: 1 = obstacle
     std::mt19937_64 rng_;
 };
 
@@ -176,19 +298,27 @@ int main() {
     std::ios::sync_with_stdio(false);
     std::optional<Bot> bot;
     std::string line;
+    std::string answer;
+    Observation obs;
     while (std::getline(std::cin, line)) {
-        const nlohmann::json msg = nlohmann::json::parse(line);
-        const std::string type = msg.value("type", "");
-        nlohmann::json answer;
-        if (type == "hello") {
-            bot.emplace(msg);
-            answer = {{"protocol", 1}, {"name", "example-cpp"}};
-        } else if (type == "reset") {
-            continue; // no answer to a reset
-        } else {
-            answer = bot->tick(msg);
+        ObservationReader reader(obs);
+        if (!nlohmann::json::sax_parse(line, &reader)) {
+            return 1;
         }
-        std::cout << answer.dump() << '\n' << std::flush;
+        if (obs.type == "hello") {
+            bot.emplace(nlohmann::json::parse(line)); // once: the arena, the obstacles, the seed
+            answer = R"({"protocol":1,"name":"example-cpp"})";
+        } else if (obs.type == "reset") {
+            continue; // no answer to a reset
+        } else if (!bot) {
+            std::cerr << "example_bot: a tick before the hello\n";
+            return 1;
+        } else {
+            answer = bot->tick(obs);
+        }
+        answer += '\n';
+        std::cout.write(answer.data(), static_cast<std::streamsize>(answer.size()));
+        std::cout.flush(); // one write per answer
     }
     return 0;
 }

@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstring>
 #include <fcntl.h>
+#include <optional>
 #include <poll.h>
 #include <pthread.h>
 #include <spawn.h>
@@ -52,31 +53,59 @@ Clock::time_point deadlineIn(double seconds) {
                               std::chrono::duration<double>(std::max(0.0, seconds)));
 }
 
-/** Blocks SIGPIPE in this thread while alive; a SIGPIPE raised meanwhile is discarded. */
-class NoSigpipe {
-public:
-    NoSigpipe() {
-        sigemptyset(&set_);
-        sigaddset(&set_, SIGPIPE);
-        // Nothing was pending before: an unblocked SIGPIPE is delivered at once.
-        pthread_sigmask(SIG_BLOCK, &set_, &old_);
-    }
-    ~NoSigpipe() {
-        if (raised_) {
-            const timespec zero{};
-            while (sigtimedwait(&set_, nullptr, &zero) == -1 && errno == EINTR) {
-            }
-        }
-        pthread_sigmask(SIG_SETMASK, &old_, nullptr);
-    }
-    NoSigpipe(const NoSigpipe&) = delete;
-    NoSigpipe& operator=(const NoSigpipe&) = delete;
-    void raised() { raised_ = true; }
+/**
+ * SIGPIPE is blocked in a thread from the first line a BotProcess writes there until the last
+ * such BotProcess of the thread stops: a write to a bot that is gone then fails with EPIPE
+ * instead of killing the game, at no cost per line (two sigprocmask calls per line were a
+ * fifth of the game's share of a tick's round trip). A SIGPIPE that a write of ours raised is
+ * discarded at once; one raised by anything else stays pending and is delivered when the block
+ * ends, as it would have been without us.
+ */
+struct PipeBlock {
+    int users = 0;
+    bool wasBlocked = false;
+};
+thread_local PipeBlock tlsPipeBlock;
 
-private:
-    sigset_t set_{};
-    sigset_t old_{};
-    bool raised_ = false;
+sigset_t sigpipeSet() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGPIPE);
+    return set;
+}
+
+void blockSigpipeHere() {
+    if (tlsPipeBlock.users++ == 0) {
+        const sigset_t set = sigpipeSet();
+        sigset_t old;
+        pthread_sigmask(SIG_BLOCK, &set, &old);
+        tlsPipeBlock.wasBlocked = sigismember(&old, SIGPIPE) == 1;
+    }
+}
+
+void unblockSigpipeHere() {
+    if (tlsPipeBlock.users > 0 && --tlsPipeBlock.users == 0 && !tlsPipeBlock.wasBlocked) {
+        const sigset_t set = sigpipeSet();
+        pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+    }
+}
+
+/** Takes the SIGPIPE a failed write of ours left pending on this thread. */
+void discardSigpipe() {
+    const sigset_t set = sigpipeSet();
+    const timespec zero{};
+    while (sigtimedwait(&set, nullptr, &zero) == -1 && errno == EINTR) {
+    }
+}
+
+/** For a write from another thread than the one a BotProcess blocked SIGPIPE in: blocks it
+ *  for the call, like the per-thread block (two system calls more). */
+class ScopedPipeBlock {
+public:
+    ScopedPipeBlock() { blockSigpipeHere(); }
+    ~ScopedPipeBlock() { unblockSigpipeHere(); }
+    ScopedPipeBlock(const ScopedPipeBlock&) = delete;
+    ScopedPipeBlock& operator=(const ScopedPipeBlock&) = delete;
 };
 
 } // namespace
@@ -158,13 +187,23 @@ BotProcess::Status BotProcess::writeLine(std::string_view line, double timeoutSe
     if (toChild_ < 0) {
         return Status::Closed;
     }
-    std::string data(line);
-    data.push_back('\n');
-    const auto deadline = deadlineIn(timeoutSeconds);
-    NoSigpipe guard;
+    // SIGPIPE stays blocked in this thread while we live (see PipeBlock); a write from another
+    // thread blocks it for the call.
+    std::optional<ScopedPipeBlock> elsewhere;
+    if (!pipeBlocked_) {
+        blockSigpipeHere();
+        pipeBlocked_ = true;
+        pipeBlockThread_ = std::this_thread::get_id();
+    } else if (pipeBlockThread_ != std::this_thread::get_id()) {
+        elsewhere.emplace();
+    }
+    // The line and its newline in one write (one system call per message), from a reused buffer.
+    out_.assign(line);
+    out_.push_back('\n');
+    std::optional<Clock::time_point> deadline; // set when the pipe is first full
     std::size_t done = 0;
-    while (done < data.size()) {
-        const ssize_t n = ::write(toChild_, data.data() + done, data.size() - done);
+    while (done < out_.size()) {
+        const ssize_t n = ::write(toChild_, out_.data() + done, out_.size() - done);
         if (n > 0) {
             done += static_cast<std::size_t>(n);
             continue;
@@ -173,14 +212,17 @@ BotProcess::Status BotProcess::writeLine(std::string_view line, double timeoutSe
             continue;
         }
         if (n < 0 && errno == EPIPE) {
-            guard.raised();
+            discardSigpipe();
             return Status::Closed;
         }
         if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK) {
             return Status::Error;
         }
+        if (!deadline) {
+            deadline = deadlineIn(timeoutSeconds);
+        }
         pollfd pfd{toChild_, POLLOUT, 0};
-        const int ready = poll(&pfd, 1, msLeft(deadline));
+        const int ready = poll(&pfd, 1, msLeft(*deadline));
         if (ready == 0) {
             return Status::Timeout;
         }
@@ -293,12 +335,25 @@ std::string BotProcess::describeExit(double graceSeconds) {
     return "ended";
 }
 
+void BotProcess::releasePipeBlock() {
+    if (!pipeBlocked_) {
+        return;
+    }
+    pipeBlocked_ = false;
+    // Stopped from another thread: that thread's block cannot be lifted from here, and its
+    // SIGPIPE stays blocked (a write there to a closed pipe then fails with EPIPE).
+    if (pipeBlockThread_ == std::this_thread::get_id()) {
+        unblockSigpipeHere();
+    }
+}
+
 void BotProcess::stop() {
     if (pid_ < 0) {
         return;
     }
     closeFd(toChild_); // end of input: a well-behaved bot exits now
     closeFd(fromChild_);
+    releasePipeBlock();
     tryReap(0.05);
     kill(-pid_, SIGKILL); // the whole group, grandchildren included
     if (!reaped_) {

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -217,25 +218,27 @@ void ExternalController::sendReset(const core::World& world) {
     prevTick_ = -1; // no events across a match start
 }
 
-std::string ExternalController::tickMessage(const core::World& world, int self) {
+const std::string& ExternalController::tickMessage(const core::World& world, int self) {
     out_.clear();
     auto it = std::back_inserter(out_);
     fmt::format_to(it,
-                   R"({{"type":"tick","tick":{},"match":{},"match_tick":{})",
+                   FMT_COMPILE(R"({{"type":"tick","tick":{},"match":{},"match_tick":{})"),
                    world.tick,
                    world.match,
                    world.matchTick);
     auto character = [&](const char* key, int who) {
         const core::Character& c = world.chars[static_cast<std::size_t>(who)];
-        fmt::format_to(it,
-                       R"(,"{}":{{"pos":[{},{}],"facing":"{}","cooldown":{},"score":{},"hit":{}}})",
-                       key,
-                       c.pos.x,
-                       c.pos.y,
-                       dirName(c.facing),
-                       c.cooldown,
-                       c.score,
-                       c.hit);
+        fmt::format_to(
+            it,
+            FMT_COMPILE(
+                R"(,"{}":{{"pos":[{},{}],"facing":"{}","cooldown":{},"score":{},"hit":{}}})"),
+            key,
+            c.pos.x,
+            c.pos.y,
+            dirName(c.facing),
+            c.cooldown,
+            c.score,
+            c.hit);
     };
     character("self", self);
     character("opponent", core::other(self));
@@ -243,7 +246,7 @@ std::string ExternalController::tickMessage(const core::World& world, int self) 
     bool first = true;
     for (const core::Ball& b : world.balls) {
         fmt::format_to(it,
-                       R"({}{{"id":{},"pos":[{},{}],"dir":"{}","owner":"{}"}})",
+                       FMT_COMPILE(R"({}{{"id":{},"pos":[{},{}],"dir":"{}","owner":"{}"}})"),
                        first ? "" : ",",
                        b.id,
                        b.pos.x,
@@ -268,12 +271,14 @@ std::string ExternalController::tickMessage(const core::World& world, int self) 
         }
         const auto s = static_cast<std::size_t>(self);
         const auto o = static_cast<std::size_t>(core::other(self));
-        fmt::format_to(it,
-                       R"("hit":{{"self":{},"opponent":{}}},"threw":{{"self":{},"opponent":{}}},)",
-                       world.chars[s].hit,
-                       world.chars[o].hit,
-                       threw[s],
-                       threw[o]);
+        fmt::format_to(
+            it,
+            FMT_COMPILE(
+                R"("hit":{{"self":{},"opponent":{}}},"threw":{{"self":{},"opponent":{}}},)"),
+            world.chars[s].hit,
+            world.chars[o].hit,
+            threw[s],
+            threw[o]);
         out_ += R"("ended":[)";
         first = true;
         auto live = [&](int id) {
@@ -282,7 +287,7 @@ std::string ExternalController::tickMessage(const core::World& world, int self) 
             });
         };
         auto ended = [&](int id) {
-            fmt::format_to(it, "{}{}", first ? "" : ",", id);
+            fmt::format_to(it, FMT_COMPILE("{}{}"), first ? "" : ",", id);
             first = false;
         };
         for (int id : prevBalls_) {
@@ -302,6 +307,11 @@ std::string ExternalController::tickMessage(const core::World& world, int self) 
 }
 
 core::Command ExternalController::parseAnswer(const std::string& line, std::int64_t tick) {
+    // A bot says the same few lines over and over: each line that parsed is remembered with its
+    // command (parsing is a function of the line alone), so most ticks parse nothing.
+    if (const auto known = known_.find(line); known != known_.end()) {
+        return known->second;
+    }
     const auto a = nlohmann::json::parse(line, nullptr, false);
     if (a.is_discarded()) {
         fail(tick, "malformed JSON in its answer: '" + shown(line) + "'");
@@ -333,6 +343,9 @@ core::Command ExternalController::parseAnswer(const std::string& line, std::int6
     }
     if (!sawMove) {
         fail(tick, "its answer has no 'move': '" + shown(line) + "'");
+    }
+    if (line.size() <= kKnownLineMax && known_.size() < kKnownMax) {
+        known_.emplace(line, c);
     }
     return c;
 }

@@ -1,6 +1,7 @@
 // The external player protocol (docs/PROTOCOL.md): a fake bot driven through every message type
 // and every error, in process and through the binary; the example bots; no zombie, no orphan.
 #include "dodge/agent/simulation.hpp"
+#include "dodge/control/bot_process.hpp"
 #include "dodge/control/demonstrators.hpp"
 #include "dodge/control/external_controller.hpp"
 #include "dodge/control/simple_controllers.hpp"
@@ -15,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <pthread.h>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -381,4 +383,58 @@ TEST_CASE("protocol: headless --player and --npc bots, and an experiment with th
     CHECK(bad.code == 2);
     CHECK(bad.err.find("bot 'bad' (player side), tick 10: malformed JSON") != std::string::npos);
     CHECK_FALSE(fs::exists(dir.file("exp2"))); // no partial results
+}
+
+TEST_CASE("protocol: a bot gone before reading is Closed, not SIGPIPE; the mask is restored") {
+    auto sigpipeBlocked = [] {
+        sigset_t now;
+        pthread_sigmask(SIG_SETMASK, nullptr, &now);
+        return sigismember(&now, SIGPIPE) == 1;
+    };
+    auto sigpipePending = [] {
+        sigset_t pending;
+        sigpending(&pending);
+        return sigismember(&pending, SIGPIPE) == 1;
+    };
+    REQUIRE_FALSE(sigpipeBlocked());
+    TempDir dir;
+    std::string error;
+    auto p = control::BotProcess::start("exec 0<&-; sleep 5", dir.file("bot.log"), error);
+    REQUIRE(p);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200)); // it has closed its stdin
+    // Two writes: the first finds no reader (EPIPE), the second too; the game lives on.
+    CHECK(p->writeLine("{\"type\":\"tick\"}", 1.0) == control::BotProcess::Status::Closed);
+    CHECK(p->writeLine("{\"type\":\"tick\"}", 1.0) == control::BotProcess::Status::Closed);
+    CHECK(sigpipeBlocked()); // blocked while the bot lives, no system call per line
+    CHECK_FALSE(sigpipePending());
+    p.reset();
+    CHECK_FALSE(sigpipeBlocked()); // and unblocked when it is gone
+    CHECK_FALSE(sigpipePending());
+}
+
+TEST_CASE(
+    "protocol: the same answer line twice gives the same command, errors still name the tick") {
+    // The controller remembers answers that parsed; an invalid line is never remembered.
+    TempDir dir;
+    control::BotConfig cfg;
+    cfg.command =
+        "while read -r line; do case \"$line\" in *hello*) echo '{\"protocol\":1}';; *reset*) ;; "
+        "*'\"tick\":3,'*) echo '{\"move\":\"x\"}';; *) echo '{\"move\": \"s\"}';; "
+        "esac; done";
+    cfg.name = "repeat";
+    cfg.logPath = dir.file("bot.log");
+    control::ExternalController bot(cfg, 1);
+    core::World w = core::makeWorld(smallGame());
+    control::IdleController idle;
+    const core::Vec2 start = w.chars[0].pos;
+    std::string err;
+    try {
+        agent::play(w, bot, idle, nullptr, 10);
+    } catch (const control::BotError& e) {
+        err = e.what();
+    }
+    CAPTURE(err);
+    CHECK(err.find("tick 3: 'move' is \"x\", not a move") != std::string::npos);
+    CHECK(w.chars[0].facing == core::Dir::S); // ticks 0..2 obeyed the remembered "s"
+    CHECK(w.chars[0].pos.y >= start.y);
 }

@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 #include <sys/types.h>
+#include <thread>
 
 namespace dodge::control {
 
@@ -25,7 +26,12 @@ public:
     BotProcess& operator=(const BotProcess&) = delete;
 
     enum class Status { Ok, Timeout, Closed, TooLong, Error };
-    /** Writes `line` and a newline (SIGPIPE is blocked: a dead reader gives Closed). */
+    /**
+     * Writes `line` and a newline, in one write when the pipe has room. A dead reader gives
+     * Closed, not SIGPIPE: SIGPIPE is blocked in the calling thread from the first write until
+     * this object stops (by a thread-local count shared by the bots of a thread; a SIGPIPE
+     * raised meanwhile by other writes is delivered when the count drops to 0).
+     */
     Status writeLine(std::string_view line, double timeoutSeconds);
     /** Reads one line (without its newline) into `line`. Closed: end of file before a newline. */
     Status readLine(std::string& line, double timeoutSeconds);
@@ -50,7 +56,11 @@ private:
     std::string logPath_;
     std::string buffer_; ///< bytes read past the last returned line
     std::size_t scanned_ = 0;
+    std::string out_; ///< the line being written, reused
+    bool pipeBlocked_ = false;
+    std::thread::id pipeBlockThread_;
     bool tryReap(double seconds);
+    void releasePipeBlock();
 };
 
 } // namespace dodge::control

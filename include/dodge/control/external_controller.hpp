@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 namespace dodge::control {
@@ -77,7 +78,7 @@ private:
     exchange(const std::string& message, std::int64_t tick, const char* phase, double timeout);
     void hello(const core::World& world, int self);
     void sendReset(const core::World& world);
-    std::string tickMessage(const core::World& world, int self);
+    const std::string& tickMessage(const core::World& world, int self);
     core::Command parseAnswer(const std::string& line, std::int64_t tick);
     void remember(const core::World& world);
 
@@ -94,6 +95,10 @@ private:
     std::vector<int> prevBalls_;
     std::array<int, 2> prevCooldown_{};
     std::string out_; ///< message buffer, reused
+    /** Answers that parsed, and their commands: at most kKnownMax lines of <= kKnownLineMax. */
+    std::unordered_map<std::string, core::Command> known_;
+    static constexpr std::size_t kKnownMax = 256;
+    static constexpr std::size_t kKnownLineMax = 128;
 };
 
 /**
