@@ -2,7 +2,8 @@
 """An example dodgeball bot: the external player protocol 1 (docs/PROTOCOL.md), standard library only.
 
 Run it as a player:  build/dodgeball --headless --player cmd:'python3 examples/bot.py'
-It reads one JSON object per line on stdin and answers one per line on stdout, flushing each.
+It reads one JSON object per line on stdin and answers one per line on stdout, each line written
+at once (the protocol asks a bot to flush every line).
 Kept fast enough for tens of thousands of ticks per second: binary stdin read line by line, the
 answers prepared once as bytes and each written with a single os.write (nothing to flush), and
 each candidate step's distance computed once.

@@ -56,8 +56,8 @@ Clock::time_point deadlineIn(double seconds) {
 /**
  * SIGPIPE is blocked in a thread from the first line a BotProcess writes there until the last
  * such BotProcess of the thread stops: a write to a bot that is gone then fails with EPIPE
- * instead of killing the game, at no cost per line (two sigprocmask calls per line were a
- * fifth of the game's share of a tick's round trip). A SIGPIPE that a write of ours raised is
+ * instead of killing the game, at no cost per line (a block around each write made two of the
+ * game's five system calls per tick). A SIGPIPE that a write of ours raised is
  * discarded at once; one raised by anything else stays pending and is delivered when the block
  * ends, as it would have been without us.
  */
