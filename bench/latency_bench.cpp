@@ -2,6 +2,7 @@
 #include "bench_support.hpp"
 #include "dodge/agent/background_solver.hpp"
 #include "dodge/agent/simulation.hpp"
+#include "dodge/agent/tick_driver.hpp"
 #include "dodge/control/demonstrators.hpp"
 
 #include <algorithm>
@@ -27,9 +28,9 @@ double percentile(std::vector<double> v, double p) {
 }
 
 /**
- * What app::Session does per tick in play (install a finished solve, both commands, observe),
- * with the sidestepper as the player and the NPC on its policy (mode mdp, paper state, G = 10,
- * 20 000 states, trained like the solve benchmarks). With `background`, a BackgroundSolver
+ * What app::Session does per tick in play (install a finished solve, then agent::TickDriver's
+ * tick), with the sidestepper as the player and the NPC on its policy (mode mdp, paper state, G =
+ * 10, 20 000 states, trained like the solve benchmarks). With `background`, a BackgroundSolver
  * re-solves as Session::online() asks it to, except that the trigger ignores D (still computed
  * every 10 ticks, as Session does) so that a solve is (nearly) always running: a new one is
  * requested every 20 ticks. `pace` > 0 starts a tick every `pace` (the time between ticks is not
@@ -57,6 +58,7 @@ void latency(benchmark::State& state, bool background, std::chrono::microseconds
     std::int64_t lastSubmit = world.tick;
     double divergence = 0;
     double installUs = 0; // the slowest tick that installed a finished solve
+    agent::TickDriver driver(world, player, npc, &npc);
     for (auto _ : state) {
         auto next = std::chrono::steady_clock::now();
         for (std::int64_t t = 0; t < ticks; ++t) {
@@ -66,16 +68,10 @@ void latency(benchmark::State& state, bool background, std::chrono::microseconds
             }
             const auto t0 = std::chrono::steady_clock::now();
             if (world.matchOver) {
-                core::startNextMatch(world);
-                player.reset();
-                npc.reset();
+                driver.startNextMatch();
             }
             const bool installed = solver && solver->install();
-            const std::array<core::Command, 2> cmds{player.decide(world, core::kPlayer),
-                                                    npc.decide(world, core::kNpc)};
-            npc.beginTick(world);
-            const core::TickEvents ev = core::step(world, cmds);
-            npc.endTick(world, cmds, ev);
+            driver.tick();
             if (solver && world.tick % 10 == 0) {
                 divergence = npc.zoneLevel().divergence();
                 if (world.tick - lastSubmit >= 20 && solver->submit(true, world.tick)) {

@@ -103,7 +103,7 @@ double MdpLevel::alpha() const {
 }
 
 bool MdpLevel::EncodedAfter::matches(const core::World& w) const {
-    return world == &w && tick == w.tick && matchTick == w.matchTick && match == w.match &&
+    return valid && tick == w.tick && matchTick == w.matchTick && match == w.match &&
            pos[0] == w.chars[0].pos && pos[1] == w.chars[1].pos && balls == w.balls.size();
 }
 
@@ -114,13 +114,13 @@ void MdpLevel::beginTick(const core::World& world) {
         before_[i] =
             reuse && after_.state[i] >= 0 ? after_.state[i] : encoder_->encode(world, side);
     }
-    after_.world = nullptr;
+    after_.valid = false;
 }
 
 void MdpLevel::endTick(const core::World& world,
                        const std::array<core::Dir, 2>& moves,
                        const std::array<bool, 2>& observeSide) {
-    after_ = EncodedAfter{&world,
+    after_ = EncodedAfter{true,
                           world.tick,
                           world.matchTick,
                           world.match,

@@ -1,6 +1,8 @@
 // Headless play loop shared by tests, headless runs and experiments.
 #include "dodge/agent/simulation.hpp"
 
+#include "dodge/agent/tick_driver.hpp"
+
 namespace dodge::agent {
 
 PlayStats play(core::World& world,
@@ -10,33 +12,19 @@ PlayStats play(core::World& world,
                std::int64_t ticks,
                const TickObserver& observer) {
     PlayStats stats;
+    TickDriver driver(world, player, npc, learner);
+    driver.setObserver(
+        [&](const core::World& after, const Commands& cmds, const core::TickEvents& ev) {
+            stats.add(ev);
+            if (observer) {
+                observer(after, cmds, ev);
+            }
+        });
     for (std::int64_t t = 0; t < ticks; ++t) {
         if (world.matchOver) {
-            core::startNextMatch(world);
-            player.reset();
-            npc.reset();
-            if (learner != nullptr && learner != &npc) {
-                learner->reset();
-            }
+            driver.startNextMatch();
         }
-        const std::array<core::Command, 2> cmds{player.decide(world, core::kPlayer),
-                                                npc.decide(world, core::kNpc)};
-        if (learner != nullptr) {
-            learner->beginTick(world);
-        }
-        const core::TickEvents ev = core::step(world, cmds);
-        if (learner != nullptr) {
-            learner->endTick(world, cmds, ev);
-        }
-        for (std::size_t i = 0; i < 2; ++i) {
-            stats.thrown[i] += ev.threw[i] ? 1 : 0;
-            stats.hitsTaken[i] += ev.hitsTaken[i];
-        }
-        stats.matches += ev.matchOver ? 1 : 0;
-        ++stats.ticks;
-        if (observer) {
-            observer(world, cmds, ev);
-        }
+        driver.tick();
     }
     return stats;
 }

@@ -3,6 +3,8 @@
 
 #include "dodge/agent/agent_settings.hpp"
 #include "dodge/agent/learning_npc.hpp"
+#include "dodge/agent/simulation.hpp"
+#include "dodge/agent/tick_driver.hpp"
 #include "dodge/app/budget.hpp"
 #include "dodge/app/recorder.hpp"
 #include "dodge/app/save_session.hpp"
@@ -277,14 +279,21 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
         }
     }
 
-    std::array<std::int64_t, 2> thrown{};
-    std::array<std::int64_t, 2> hits{};
-    std::int64_t matches = 0;
+    agent::PlayStats stats;
     std::int64_t t = 0;
     const std::int64_t limit = ticks.value_or(std::int64_t{1} << 62);
     int stoppedBy = 0;
     const StopSignals signals; // after the script is read: a read of stdin stays interruptible
     std::optional<std::string> botError; // a bad bot stops the run; the save is still written
+    agent::TickDriver driver(world, *player, npc, &learner);
+    driver.setTraining(o.trainTicks);
+    driver.setObserver(
+        [&](const core::World&, const agent::Commands& cmds, const core::TickEvents& ev) {
+            if (recorder) {
+                recorder->add(cmds[0], cmds[1]);
+            }
+            stats.add(ev);
+        });
     try {
         for (; t < limit; ++t) {
             if ((stoppedBy = signals.received()) != 0) {
@@ -294,32 +303,11 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
                 if (!ticks) {
                     break; // no --ticks: the run is one match
                 }
-                core::startNextMatch(world);
-                player->reset();
-                learner.reset();
-                if (botNpc) {
-                    botNpc->reset();
-                }
+                driver.startNextMatch();
             }
-            const std::array<core::Command, 2> cmds{player->decide(world, core::kPlayer),
-                                                    npc.decide(world, core::kNpc)};
-            learner.beginTick(world);
-            const core::TickEvents ev = core::step(world, cmds);
-            learner.endTick(world, cmds, ev);
-            if (recorder) {
-                recorder->add(cmds[0], cmds[1]);
-            }
-            for (std::size_t i = 0; i < 2; ++i) {
-                thrown[i] += ev.threw[i] ? 1 : 0;
-                hits[i] += ev.hitsTaken[i];
-            }
-            matches += ev.matchOver ? 1 : 0;
-            if (!learner.hasPolicy() && o.trainTicks > 0 &&
-                learner.ticksObserved() >= o.trainTicks) {
-                learner.computePolicy(world.tick);
-            }
+            const agent::Tick tick = driver.tick();
             if (tracer) {
-                tracer->add(world, cmds, learner);
+                tracer->add(world, tick.commands, learner);
             }
             if (saves) {
                 saves->autosaveIfDue(learner, world.tick); // --autosave, as in the game
@@ -371,16 +359,16 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
     j["seed"] = o.game.seed;
     j["config"] = configJson(o);
     j["ticks"] = t;
-    j["matches_finished"] = matches;
+    j["matches_finished"] = stats.matches;
     j["match"] = world.match;
     j["match_over"] = world.matchOver;
     j["winner"] = world.winner == core::kPlayer ? "player"
                   : world.winner == core::kNpc  ? "npc"
                                                 : "none";
     j["score"] = {{"player", world.chars[0].score}, {"npc", world.chars[1].score}};
-    j["thrown"] = {{"player", thrown[0]}, {"npc", thrown[1]}};
-    j["hits"] = {{"player", hits[1]}, {"npc", hits[0]}};
-    j["hits_taken"] = {{"player", hits[0]}, {"npc", hits[1]}};
+    j["thrown"] = {{"player", stats.thrown[0]}, {"npc", stats.thrown[1]}};
+    j["hits"] = {{"player", stats.hitsTaken[1]}, {"npc", stats.hitsTaken[0]}};
+    j["hits_taken"] = {{"player", stats.hitsTaken[0]}, {"npc", stats.hitsTaken[1]}};
     j["npc"] = {{"driver",
                  botNpc        ? std::string(botNpc->name())
                  : scriptedNpc ? "script"

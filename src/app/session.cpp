@@ -3,6 +3,7 @@
 
 #include "dodge/agent/background_solver.hpp"
 #include "dodge/agent/learning_npc.hpp"
+#include "dodge/agent/tick_driver.hpp"
 #include "dodge/app/recorder.hpp"
 #include "dodge/app/replay.hpp"
 #include "dodge/app/save_session.hpp"
@@ -41,6 +42,48 @@ Session::Session(Options options, std::unique_ptr<agent::LearningNpc> npc)
     if (options_.background) {
         solver_ = std::make_unique<agent::BackgroundSolver>(*npc_);
     }
+    driver_ = std::make_unique<agent::TickDriver>(world_, playerSide_, npcSide_, npc_.get());
+    driver_->setTraining(options_.trainTicks, [this] {
+        solve();
+        flash_ =
+            fmt::format("policy computed: the NPC now plays {}", agent::modeName(npc_->mode()));
+    });
+    driver_->setObserver(
+        [this](const core::World&, const agent::Commands& cmds, const core::TickEvents& ev) {
+            if (recorder_ != nullptr) {
+                recorder_->add(cmds[0], cmds[1]);
+            }
+            ++unsavedTicks_;
+            for (int i = 0; i < ev.endedCount; ++i) {
+                const core::BallEnd& end = ev.ended[static_cast<std::size_t>(i)];
+                if (end.owner != core::kPlayer) {
+                    continue;
+                }
+                if (curveFill_ == 100) {
+                    curve_.push_back(0);
+                    curveFill_ = 0;
+                }
+                ++curveFill_;
+                curve_.back() += end.hit ? 1 : 0;
+            }
+        });
+}
+
+core::Command Session::Side::decide(const core::World& world, int self) {
+    Session& s = session_;
+    if (side_ == core::kPlayer) {
+        return s.watching_ ? s.botDecide(s.player_, self) : s.keyboard_.decide(world, self);
+    }
+    return s.hasNpcDriver_ ? s.botDecide(s.npcDriver_, self) : s.npc_->decide(world, self);
+}
+
+void Session::Side::reset() {
+    // The keyboard keeps its state across matches; the learner is reset by the driver.
+    std::unique_ptr<control::Controller>& bot =
+        side_ == core::kPlayer ? session_.player_ : session_.npcDriver_;
+    if (bot) {
+        bot->reset();
+    }
 }
 
 Session::~Session() = default;
@@ -50,39 +93,12 @@ core::TickEvents Session::tick() {
         return {};
     }
     installSolve();
-    const std::array<core::Command, 2> cmds{
-        watching_ ? botDecide(player_, core::kPlayer) : keyboard_.decide(world_, core::kPlayer),
-        hasNpcDriver_ ? botDecide(npcDriver_, core::kNpc) : npc_->decide(world_, core::kNpc)};
-    npc_->beginTick(world_);
-    const core::TickEvents ev = core::step(world_, cmds);
-    npc_->endTick(world_, cmds, ev);
-    if (recorder_ != nullptr) {
-        recorder_->add(cmds[0], cmds[1]);
-    }
-    ++unsavedTicks_;
-    for (int i = 0; i < ev.endedCount; ++i) {
-        const core::BallEnd& end = ev.ended[static_cast<std::size_t>(i)];
-        if (end.owner != core::kPlayer) {
-            continue;
-        }
-        if (curveFill_ == 100) {
-            curve_.push_back(0);
-            curveFill_ = 0;
-        }
-        ++curveFill_;
-        curve_.back() += end.hit ? 1 : 0;
-    }
-    if (!npc_->hasPolicy()) {
-        if (options_.trainTicks > 0 && npc_->ticksObserved() >= options_.trainTicks) {
-            solve();
-            flash_ =
-                fmt::format("policy computed: the NPC now plays {}", agent::modeName(npc_->mode()));
-        }
-    } else {
+    const agent::Tick t = driver_->tick(); // the observer above records and draws the curve
+    if (!t.trained && npc_->hasPolicy()) {
         online();
     }
     if (tracer_ != nullptr) {
-        tracer_->add(world_, cmds, *npc_);
+        tracer_->add(world_, t.commands, *npc_);
     }
     if (saves_ != nullptr) {
         if (saves_->autosaveIfDue(*npc_, world_.tick)) {
@@ -92,7 +108,7 @@ core::TickEvents Session::tick() {
             flash_ = *error;
         }
     }
-    return ev;
+    return t.events;
 }
 
 void Session::installSolve() {
@@ -176,14 +192,7 @@ void Session::waitForSolver() {
 
 void Session::startNextMatch() {
     note("restart");
-    core::startNextMatch(world_);
-    npc_->reset();
-    if (player_) {
-        player_->reset();
-    }
-    if (npcDriver_) {
-        npcDriver_->reset();
-    }
+    driver_->startNextMatch();
 }
 
 void Session::setPlayer(std::unique_ptr<control::Controller> player) {

@@ -1,6 +1,7 @@
 // The keyboard-model bot (a human's reaction and the space bar's facing rule), and fairness: it
 // wins about half of its first matches against the game's default NPC.
 #include "dodge/agent/learning_npc.hpp"
+#include "dodge/agent/tick_driver.hpp"
 #include "dodge/app/options.hpp"
 #include "dodge/control/demonstrators.hpp"
 #include "dodge/control/keyboard_model.hpp"
@@ -100,14 +101,10 @@ TEST_CASE("keyboard model: wins 35-65% of first matches against the default NPC 
                                                        dodge::core::deriveSeed(o.game.seed, 0xbe));
         dodge::agent::LearningNpc npc(o.agent, w.arena, o.game.seed);
         npc.setMode(o.mode);
+        dodge::agent::TickDriver driver(w, *player, npc, &npc);
+        driver.setTraining(o.trainTicks);
         while (!w.matchOver) {
-            const std::array<Command, 2> cmds{player->decide(w, kPlayer), npc.decide(w, kNpc)};
-            npc.beginTick(w);
-            const auto ev = dodge::core::step(w, cmds);
-            npc.endTick(w, cmds, ev);
-            if (!npc.hasPolicy() && npc.ticksObserved() >= o.trainTicks) {
-                npc.computePolicy(w.tick);
-            }
+            driver.tick();
         }
         won += w.winner == kPlayer ? 1 : 0;
         lost += w.winner == kNpc ? 1 : 0;

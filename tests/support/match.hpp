@@ -1,6 +1,7 @@
 /** Test helper: play two controllers against each other for a number of ticks, with totals. */
 #pragma once
 
+#include "dodge/agent/tick_driver.hpp"
 #include "dodge/control/controller.hpp"
 #include "dodge/core/world.hpp"
 
@@ -28,8 +29,9 @@ struct RunTotals {
 };
 
 /**
- * Runs `ticks` ticks, each side's controller called once per tick (player first); starts the next
- * match (and resets both controllers) when one is over, as the game does. `observe`, when given,
+ * Runs `ticks` ticks through agent::TickDriver, each side's controller called once per tick
+ * (player first); starts the next match (and resets both controllers) when one is over, as the
+ * game does. `observe`, when given,
  * sees the world before each step, the commands, the events and the world after.
  */
 using TickObserver = std::function<void(const core::World& before,
@@ -43,32 +45,32 @@ inline RunTotals runMatch(core::World& w,
                           std::int64_t ticks,
                           const TickObserver& observe = {}) {
     RunTotals totals;
+    agent::TickDriver driver(w, player, npc, nullptr);
+    core::World before;
+    driver.setObserver(
+        [&](const core::World& after, const agent::Commands& cmds, const core::TickEvents& ev) {
+            ++totals.ticks;
+            totals.matchesFinished += ev.matchOver ? 1 : 0;
+            for (std::size_t i = 0; i < 2; ++i) {
+                totals.thrown[i] += ev.threw[i] ? 1 : 0;
+                totals.hitsTaken[i] += ev.hitsTaken[i];
+            }
+            for (int e = 0; e < ev.endedCount; ++e) {
+                ++totals.ballsEnded[static_cast<std::size_t>(
+                    ev.ended[static_cast<std::size_t>(e)].owner)];
+            }
+            if (observe) {
+                observe(before, cmds, ev, after);
+            }
+        });
     for (std::int64_t t = 0; t < ticks; ++t) {
         if (w.matchOver) {
-            core::startNextMatch(w);
-            player.reset();
-            npc.reset();
-        }
-        const std::array<core::Command, 2> cmds{player.decide(w, core::kPlayer),
-                                                npc.decide(w, core::kNpc)};
-        core::World before;
-        if (observe) {
-            before = w;
-        }
-        const core::TickEvents ev = core::step(w, cmds);
-        ++totals.ticks;
-        totals.matchesFinished += ev.matchOver ? 1 : 0;
-        for (std::size_t i = 0; i < 2; ++i) {
-            totals.thrown[i] += ev.threw[i] ? 1 : 0;
-            totals.hitsTaken[i] += ev.hitsTaken[i];
-        }
-        for (int e = 0; e < ev.endedCount; ++e) {
-            ++totals.ballsEnded[static_cast<std::size_t>(
-                ev.ended[static_cast<std::size_t>(e)].owner)];
+            driver.startNextMatch();
         }
         if (observe) {
-            observe(before, cmds, ev, w);
+            before = w; // deciding reads the world only: this is the world the step starts from
         }
+        driver.tick();
     }
     return totals;
 }

@@ -22,8 +22,8 @@ namespace dodge::agent {
  * hybrid (each tick the mdp move with probability mdpShare, else the FSM's). Before a policy has
  * been computed every mode plays as fsm. Throwing always follows the FSM's throwing rule.
  *
- * Per tick the driver calls: decide() (the NPC's command), beginTick(world), core::step,
- * endTick(world, commands, events).
+ * Per tick the driver (agent::TickDriver) calls: decide() (the NPC's command), beginTick(world),
+ * core::step, endTick(world, commands, events).
  */
 class LearningNpc final : public control::Controller {
 public:
@@ -37,6 +37,15 @@ public:
     void endTick(const core::World& world,
                  const std::array<core::Command, 2>& commands,
                  const core::TickEvents& events);
+
+    /** The world was edited between ticks: each level encodes the next state afresh (the
+     *  driver calls this, agent::TickDriver). */
+    void forgetEncoding() {
+        zone_->forgetEncoding();
+        if (ego_) {
+            ego_->forgetEncoding();
+        }
+    }
 
     /** Solve every level from what was observed so far. */
     void computePolicy(std::int64_t tick);

@@ -194,6 +194,8 @@ public:
                  const std::array<bool, 2>& observeSide);
     /** Forget open segments (a new match starts: no transition spans the restart). */
     void breakSegments();
+    /** Forget the states endTick() encoded: the world was edited between ticks (TickDriver). */
+    void forgetEncoding() { after_ = {}; }
 
     /** Build the Laplace model from the counts and run value iteration (the paper's Jacobi). */
     void solve(std::int64_t tick);
@@ -290,10 +292,12 @@ private:
     learning::Experience experience_;
     FadingCounts humanActions_; ///< O(1) decay (--half-life decays every tick)
     std::array<int, 2> before_{-1, -1};
-    /** The states endTick() encoded (-1 = not encoded), reused by the next beginTick() when it is
-     *  called on the same world, unchanged since: encoding is most of the cost of observing. */
+    /** The states endTick() encoded (-1 = not encoded), reused by the next beginTick() when the
+     *  world is unchanged since: encoding is most of the cost of observing. An edit between ticks
+     *  goes through the driver, which calls forgetEncoding() (agent::TickDriver); the
+     *  fingerprint below is a second guard against a direct caller's edit. */
     struct EncodedAfter {
-        const core::World* world = nullptr;
+        bool valid = false;
         std::int64_t tick = -1;
         std::int64_t matchTick = -1;
         int match = -1;

@@ -14,6 +14,7 @@
 namespace dodge::agent {
 class LearningNpc;
 class BackgroundSolver;
+class TickDriver;
 } // namespace dodge::agent
 
 namespace dodge::app {
@@ -149,11 +150,27 @@ private:
     bool hasNpcDriver_ = false;
     std::string botError_;
     core::Command botDecide(std::unique_ptr<control::Controller>& bot, int side);
+    /** One side as the tick driver sees it: the keyboard, the learner or a bot (a bot's failure
+     *  is caught: its side then stands still). */
+    class Side final : public control::Controller {
+    public:
+        Side(Session& session, int side) : session_(session), side_(side) {}
+        core::Command decide(const core::World& world, int self) override;
+        std::string_view name() const override { return "session-side"; }
+        void reset() override;
+
+    private:
+        Session& session_;
+        int side_;
+    };
+    Side playerSide_{*this, core::kPlayer};
+    Side npcSide_{*this, core::kNpc};
     std::unique_ptr<agent::LearningNpc> npc_;
     Recorder* recorder_ = nullptr;
     Tracer* tracer_ = nullptr;
     SaveSession* saves_ = nullptr;
     SolveSchedule* schedule_ = nullptr;
+    std::unique_ptr<agent::TickDriver> driver_; ///< the tick protocol (agent/tick_driver.hpp)
     void online();
     void installSolve();
     /** A replay event (`#% TICK what`) for the recording, if any. */
