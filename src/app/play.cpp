@@ -3,6 +3,7 @@
 
 #include "dodge/agent/debug_view.hpp"
 #include "dodge/agent/learning_npc.hpp"
+#include "dodge/app/pane_keys.hpp"
 #include "dodge/app/session.hpp"
 #include "dodge/ui/debug_pane.hpp"
 #include "dodge/ui/frame_buffer.hpp"
@@ -321,7 +322,14 @@ bool Loop::handlePaneKey(int key, Clock::time_point now) {
         }
         return true;
     };
-    switch (ui::paneCommand(key, paneOpen_)) {
+    const PaneCommand command = ui::paneCommand(key, paneOpen_);
+    if (std::optional<std::string> msg = applyPaneViewCommand(command, view_, npc, world)) {
+        if (!msg->empty()) {
+            flash(std::move(*msg), now);
+        }
+        return true;
+    }
+    switch (command) {
     case PaneCommand::None:
         return false;
     case PaneCommand::Toggle:
@@ -344,54 +352,6 @@ bool Loop::handlePaneKey(int key, Clock::time_point now) {
             flash("step mode: . one sweep, G to convergence, 0 resets V, S leaves", now);
         }
         break;
-    case PaneCommand::Level:
-        if (view_.toggleLevel(npc)) {
-            flash(view_.level() == agent::ViewLevel::Zone
-                      ? "pane: zone level (the paper's state: where to go)"
-                      : "pane: ego level (cells: how to dodge)",
-                  now);
-        } else {
-            flash("the paper's state has only the zone level", now);
-        }
-        break;
-    case PaneCommand::Numbers:
-        view_.toggleNumbers();
-        break;
-    case PaneCommand::Visits:
-        view_.toggleVisits();
-        break;
-    case PaneCommand::CursorN:
-        view_.moveCursor(core::Dir::N, npc, world);
-        break;
-    case PaneCommand::CursorE:
-        view_.moveCursor(core::Dir::E, npc, world);
-        break;
-    case PaneCommand::CursorS:
-        view_.moveCursor(core::Dir::S, npc, world);
-        break;
-    case PaneCommand::CursorW:
-        view_.moveCursor(core::Dir::W, npc, world);
-        break;
-    case PaneCommand::PinPlayer:
-        flash(view_.pinPlayer(npc, world) ? "slice: the player stands at the cursor (f follows)"
-                                          : "the player cannot stand on an obstacle",
-              now);
-        break;
-    case PaneCommand::Ball: {
-        const agent::BallSlice b = view_.cycleBall();
-        const bool zone = view_.level() == agent::ViewLevel::Zone;
-        flash(b == agent::BallSlice::Live
-                  ? (zone ? "slice: threat as in the game" : "slice: balls as in the game")
-              : b == agent::BallSlice::Off ? (zone ? "slice: no threat" : "slice: no ball")
-              : zone                       ? "slice: threat (a ball near the NPC)"
-                     : "slice: a ball from the east on the NPC's line, 2 ticks away",
-              now);
-        break;
-    }
-    case PaneCommand::Follow:
-        view_.follow();
-        flash("pane follows the game", now);
-        break;
     case PaneCommand::Sweep:
         if (needStep()) {
             view_.stepOnce();
@@ -407,6 +367,8 @@ bool Loop::handlePaneKey(int key, Clock::time_point now) {
         if (needStep()) {
             view_.resetStep();
         }
+        break;
+    default: // the view commands, applied above
         break;
     }
     return true;

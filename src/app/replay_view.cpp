@@ -3,6 +3,7 @@
 // another game.
 #include "dodge/agent/debug_view.hpp"
 #include "dodge/agent/learning_npc.hpp"
+#include "dodge/app/pane_keys.hpp"
 #include "dodge/app/replay.hpp"
 #include "dodge/ui/debug_pane.hpp"
 #include "dodge/ui/frame_buffer.hpp"
@@ -107,49 +108,26 @@ bool ReplayLoop::handlePaneKey(int key, Clock::time_point now) {
     using ui::PaneCommand;
     const agent::LearningNpc& npc = *replay_->session().npc();
     const core::World& world = replay_->session().world();
-    switch (ui::paneCommand(key, paneOpen_)) {
+    const PaneCommand command = ui::paneCommand(key, paneOpen_);
+    if (std::optional<std::string> msg = applyPaneViewCommand(command, view_, npc, world)) {
+        if (!msg->empty()) {
+            flash(std::move(*msg), now);
+        }
+        return true;
+    }
+    switch (command) {
     case PaneCommand::None:
         return false;
     case PaneCommand::Toggle:
         paneOpen_ = !paneOpen_;
-        break;
-    case PaneCommand::Level:
-        if (!view_.toggleLevel(npc)) {
-            flash("the paper's state has only the zone level", now);
-        }
-        break;
-    case PaneCommand::Numbers:
-        view_.toggleNumbers();
-        break;
-    case PaneCommand::Visits:
-        view_.toggleVisits();
-        break;
-    case PaneCommand::CursorN:
-        view_.moveCursor(core::Dir::N, npc, world);
-        break;
-    case PaneCommand::CursorE:
-        view_.moveCursor(core::Dir::E, npc, world);
-        break;
-    case PaneCommand::CursorS:
-        view_.moveCursor(core::Dir::S, npc, world);
-        break;
-    case PaneCommand::CursorW:
-        view_.moveCursor(core::Dir::W, npc, world);
-        break;
-    case PaneCommand::PinPlayer:
-        view_.pinPlayer(npc, world);
-        break;
-    case PaneCommand::Ball:
-        view_.cycleBall();
-        break;
-    case PaneCommand::Follow:
-        view_.follow();
         break;
     case PaneCommand::Step:
     case PaneCommand::Sweep:
     case PaneCommand::Converge:
     case PaneCommand::ResetValues:
         flash("value-iteration step mode is the game's (it would change nothing here)", now);
+        break;
+    default: // the view commands, applied above
         break;
     }
     return true;
@@ -254,16 +232,9 @@ void ReplayLoop::draw() {
     for (std::string& item : session.statusItems()) {
         hud.items.push_back(std::move(item));
     }
+    hud.gameKeys = false; // the replay's keys are not the game's
     if (help_) {
-        for (const ui::HelpLine& l : ui::keyHelp(ui::KeyContext::Watch)) {
-            hud.sessionKeys.push_back(l);
-        }
-        for (const ui::HelpLine& l : ui::keyHelp(ui::KeyContext::Replay)) {
-            hud.sessionKeys.push_back(l);
-        }
-        for (const ui::HelpLine& l : ui::paneKeyHelp()) {
-            hud.sessionKeys.push_back(l);
-        }
+        hud.sessionKeys = ui::replayKeyHelp();
     }
     hud.flash = flash_;
     if (seekInput_) {

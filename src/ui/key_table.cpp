@@ -158,4 +158,37 @@ std::vector<HelpLine> keyHelp(KeyContext context) {
     return out;
 }
 
+std::vector<HelpLine> replayKeyHelp() {
+    // Of the game's keys the replay takes pause, help and quit; of the pane's, all but step mode
+    // (the replay flashes that it is the game's); the session's keys are off.
+    auto live = [](const KeyBinding& b) {
+        switch (b.context) {
+        case C::Game:
+            return b.action == Action::Pause || b.action == Action::Help ||
+                   b.action == Action::Quit;
+        case C::Pane:
+        case C::PaneOpen:
+            return b.pane != P::Step && b.pane != P::Sweep && b.pane != P::Converge &&
+                   b.pane != P::ResetValues;
+        case C::Watch:
+        case C::Replay:
+            return true;
+        case C::Session:
+            return false;
+        }
+        return false;
+    };
+    std::vector<HelpLine> out;
+    for (const C context : {C::Game, C::Watch, C::Replay, C::Pane}) {
+        for (const KeyBinding& b : kKeys) {
+            const bool inContext =
+                b.context == context || (context == C::Pane && b.context == C::PaneOpen);
+            if (inContext && live(b) && !b.helpKeys.empty()) {
+                out.push_back({std::string(b.helpKeys), std::string(b.helpWhat)});
+            }
+        }
+    }
+    return out;
+}
+
 } // namespace dodge::ui

@@ -418,13 +418,13 @@ Rect overlayArea(const FrameBuffer& buf) {
 } // namespace
 
 int Renderer::helpPageCount(const FrameBuffer& buf, const Hud& hud) {
-    std::vector<HelpLine> keys = builtinKeys();
+    std::vector<HelpLine> keys = hud.gameKeys ? builtinKeys() : std::vector<HelpLine>{};
     keys.insert(keys.end(), hud.sessionKeys.begin(), hud.sessionKeys.end());
     return static_cast<int>(helpPages(keys, overlayArea(buf)).size());
 }
 
 void Renderer::drawHelp(FrameBuffer& buf, Rect around, const Hud& hud) const {
-    std::vector<HelpLine> keys = builtinKeys();
+    std::vector<HelpLine> keys = hud.gameKeys ? builtinKeys() : std::vector<HelpLine>{};
     keys.insert(keys.end(), hud.sessionKeys.begin(), hud.sessionKeys.end());
     const Rect usable = overlayArea(buf);
     const std::vector<std::vector<BannerLine>> pages = helpPages(keys, usable);

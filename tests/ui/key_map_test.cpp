@@ -3,7 +3,10 @@
 #include "dodge/ui/key_table.hpp"
 #include "dodge/ui/renderer.hpp"
 
+#include <algorithm>
 #include <doctest/doctest.h>
+#include <string>
+#include <vector>
 
 using dodge::core::Dir;
 using dodge::ui::Action;
@@ -132,4 +135,33 @@ TEST_CASE("key table: every lookup and every help line comes from it") {
     CHECK(dodge::ui::mapKey('x').action == dodge::ui::Action::Other); // unbound
     CHECK(dodge::ui::sessionCommand('x') == dodge::ui::SessionCommand::None);
     CHECK(dodge::ui::watchCommand('x') == dodge::ui::WatchCommand::None);
+}
+
+TEST_CASE("key table: the replay's help is the keys the replay takes") {
+    using dodge::ui::HelpLine;
+    std::vector<std::string> keys;
+    for (const HelpLine& l : dodge::ui::replayKeyHelp()) {
+        keys.push_back(l.keys);
+    }
+    auto has = [&](const std::string& k) {
+        return std::find(keys.begin(), keys.end(), k) != keys.end();
+    };
+    for (const char* k : {"p, ESC", "?", "q", "> / <", "o", "g", "[ / ]", "v", "z  n  V"}) {
+        CAPTURE(k);
+        CHECK(has(k));
+    }
+    for (const char* k : {"space", "Enter", "1 2 3 4", "c", "X", "S", ".  G  0"}) {
+        CAPTURE(k);
+        CHECK_FALSE(has(k));
+    }
+    // Each line once; every line is one of the table's.
+    const std::vector<HelpLine> lines = dodge::ui::replayKeyHelp();
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        CHECK(std::count(keys.begin(), keys.end(), keys[i]) == 1);
+        bool inTable = false;
+        for (const dodge::ui::KeyBinding& b : dodge::ui::keyTable()) {
+            inTable = inTable || (b.helpKeys == lines[i].keys && b.helpWhat == lines[i].what);
+        }
+        CHECK(inTable);
+    }
 }

@@ -1,4 +1,5 @@
 // Renderer: the arena, status line, overlays and too-small screen as ASCII art.
+#include "dodge/ui/key_table.hpp"
 #include "dodge/ui/renderer.hpp"
 
 #include <doctest/doctest.h>
@@ -214,6 +215,27 @@ TEST_CASE("Help overlay lists every key, the session's too") {
             CHECK(contains(b, k));
         }
         CHECK(b.rowText(0).find("You 0 : 0 NPC") != std::string::npos); // status not covered
+    }
+}
+
+TEST_CASE("The replay's help lists the replay's keys, not the game's") {
+    const World w = dodge::core::makeWorld(GameConfig{});
+    Hud hud;
+    hud.help = true;
+    hud.gameKeys = false; // as ReplayLoop::draw sets it
+    hud.sessionKeys = dodge::ui::replayKeyHelp();
+    FrameBuffer b(100, 40);
+    Renderer().render(b, w, hud);
+    INFO(joined(b));
+    for (const char* k :
+         {"p, ESC", "pause", "quit", "seek to a tick", "100 ticks back", "watch: faster", "pane"}) {
+        CHECK(contains(b, k));
+    }
+    // Neither moving, throwing and the next match (the recording plays them), nor the
+    // session's keys, nor the pane's step mode (the game's only).
+    for (const char* k :
+         {"move one cell", "throw the way", "next match", "cycle the NPC", "step mode"}) {
+        CHECK_FALSE(contains(b, k));
     }
 }
 

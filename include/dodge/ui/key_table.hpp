@@ -78,4 +78,9 @@ ReplayCommand replayCommand(int key);
 /** The help lines of one context, in table order. */
 std::vector<HelpLine> keyHelp(KeyContext context);
 
+/** The help lines of `dodgeball replay`: the game's pause, help and quit, the watch and replay
+ *  keys, and the pane's keys but step mode's (Hud::gameKeys false: the game's keys are not
+ *  listed). */
+std::vector<HelpLine> replayKeyHelp();
+
 } // namespace dodge::ui

@@ -47,8 +47,11 @@ struct Hud {
     std::string mode;                  ///< what drives the NPC (Session::modeName())
     std::vector<std::string> items;    ///< learner status items (Session::statusItems())
     std::vector<HelpLine> sessionKeys; ///< extra help lines (Session::keyHelp())
-    std::string flash;                 ///< a short message on the status line, "" for none
-    double tps = 10.0;                 ///< ticks per second, to show the clock in seconds
+    /** The help lists the game's keys (Renderer::builtinKeys()) before sessionKeys; false: only
+     *  sessionKeys (the replay, whose keys are not the game's: ui::replayKeyHelp()). */
+    bool gameKeys = true;
+    std::string flash; ///< a short message on the status line, "" for none
+    double tps = 10.0; ///< ticks per second, to show the clock in seconds
     bool paused = false;
     bool help = false;
     int helpPage = 0;         ///< which page of the help (when it does not fit the screen at once)

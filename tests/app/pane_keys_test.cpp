@@ -1,0 +1,54 @@
+// The debug pane's view keys, shared by the game and the replay (app/pane_keys.hpp).
+#include "dodge/app/pane_keys.hpp"
+
+#include <doctest/doctest.h>
+
+using dodge::ui::PaneCommand;
+
+namespace {
+
+struct Fixture {
+    dodge::core::World world = dodge::core::makeWorld(dodge::core::GameConfig{});
+    dodge::agent::AgentConfig cfg;
+    std::unique_ptr<dodge::agent::LearningNpc> npc;
+    dodge::agent::DebugView view;
+    explicit Fixture(dodge::agent::StateKind state) {
+        cfg.state = state;
+        npc = std::make_unique<dodge::agent::LearningNpc>(cfg, world.arena, 1);
+    }
+    std::optional<std::string> apply(PaneCommand c) {
+        return dodge::app::applyPaneViewCommand(c, view, *npc, world);
+    }
+};
+
+} // namespace
+
+TEST_CASE("pane view keys: the view's commands are applied, the others left to the caller") {
+    Fixture f(dodge::agent::StateKind::Ego);
+    for (const PaneCommand c : {PaneCommand::None,
+                                PaneCommand::Toggle,
+                                PaneCommand::Step,
+                                PaneCommand::Sweep,
+                                PaneCommand::Converge,
+                                PaneCommand::ResetValues}) {
+        CHECK_FALSE(f.apply(c).has_value());
+    }
+    CHECK(f.apply(PaneCommand::Numbers) == std::string());
+    CHECK(f.view.numbers());
+    CHECK(f.apply(PaneCommand::Visits) == std::string());
+    CHECK(f.view.showVisits());
+    CHECK(f.apply(PaneCommand::Level) == std::string("pane: ego level (cells: how to dodge)"));
+    CHECK(f.view.level() == dodge::agent::ViewLevel::Ego);
+    CHECK(f.apply(PaneCommand::Level) ==
+          std::string("pane: zone level (the paper's state: where to go)"));
+    CHECK(f.apply(PaneCommand::Ball) == std::string("slice: no threat"));
+    CHECK(f.view.snapshot(*f.npc, f.world).ball == dodge::agent::BallSlice::Off);
+    CHECK(f.apply(PaneCommand::Follow) == std::string("pane follows the game"));
+    CHECK(f.view.snapshot(*f.npc, f.world).ball == dodge::agent::BallSlice::Live);
+}
+
+TEST_CASE("pane view keys: the paper's state has no ego level to switch to") {
+    Fixture f(dodge::agent::StateKind::Paper);
+    CHECK(f.apply(PaneCommand::Level) == std::string("the paper's state has only the zone level"));
+    CHECK(f.view.level() == dodge::agent::ViewLevel::Zone);
+}
