@@ -189,6 +189,38 @@ TEST_CASE("a save made for other zones, state or arena: Mismatch naming both, fi
                          "--new to learn with the new ones)");
 }
 
+TEST_CASE("a save made with other hold ticks keeps its own and says so (the option counts)") {
+    // The option zone level's segments (and its OptionStats' duration bins) were recorded with
+    // the save's --hold-ticks: the save's value is kept, and the note names it.
+    test::ScratchDir dir("session_hold");
+    const std::string path = dir.file("h.dbsave");
+    persist::SaveConfig config = smallConfig();
+    config.agent.state = agent::StateKind::Ego; // the option zone level (record option)
+    config.agent.holdTicks = 5;
+    {
+        auto a = SaveSession::open(path, config, false, fixedClock);
+        REQUIRE_MESSAGE(a.ok(), a.error->message());
+        playSome(*a.npc, config.game, 300);
+        REQUIRE_FALSE(a.session->saveNow(*a.npc, 300).has_value());
+    }
+    {
+        persist::SaveConfig asked = config;
+        asked.agent.holdTicks = 9;
+        auto r = SaveSession::open(path, asked, false, fixedClock);
+        REQUIRE_MESSAGE(r.ok(), r.error->message());
+        CHECK(r.npc->config().holdTicks == 5);
+        CHECK(r.npc->zoneLevel().optionStats().maxTicks() == 5U);
+        REQUIRE(r.notes.size() == 1);
+        CHECK(r.notes[0] ==
+              "keeping the save's learner settings: hold-ticks 5 (asked 9) (start with "
+              "--new to learn with the new ones)");
+    } // (the save is free again)
+    // The same value: no note.
+    auto same = SaveSession::open(path, config, false, fixedClock);
+    REQUIRE_MESSAGE(same.ok(), same.error->message());
+    CHECK(same.notes.empty());
+}
+
 TEST_CASE("without obstacles the seed does not change the arena, so the save still fits") {
     test::ScratchDir dir("session_seed");
     const std::string path = dir.file("o.dbsave");

@@ -482,7 +482,8 @@ inline constexpr std::array kAgentSettings{
                  .flagSlot = 7,
                  .minor = 2,
                  .countsDepend = true,
-                 .withSave = WithSave::Silent, // the option segments depend on it: could be Kept
+                 // The option segments (and the duration bins) were recorded with it: the save's
+                 // value is kept, and the kept note says so (Kept, the default).
                  .use = kAgentFlag | kAgentSave},
     AgentSetting{.name = "reward-line",
                  .type = AgentSettingType::Real,
