@@ -1,12 +1,17 @@
 // The debug pane's view keys (pane_keys.hpp), shared by the play loop and the replay viewer.
 #include "dodge/app/pane_keys.hpp"
 
+#include <optional>
+
 namespace dodge::app {
 
-std::optional<std::string> applyPaneViewCommand(ui::PaneCommand command,
-                                                agent::DebugView& view,
-                                                const agent::LearningNpc& npc,
-                                                const core::World& world) {
+namespace {
+
+/** The message of a view command ("" for none), or nullopt when it is not a view command. */
+std::optional<std::string> viewCommand(ui::PaneCommand command,
+                                       agent::DebugView& view,
+                                       const agent::LearningNpc& npc,
+                                       const core::World& world) {
     using ui::PaneCommand;
     switch (command) {
     case PaneCommand::Level:
@@ -23,16 +28,15 @@ std::optional<std::string> applyPaneViewCommand(ui::PaneCommand command,
         view.toggleVisits();
         return "";
     case PaneCommand::CursorN:
-        view.moveCursor(core::Dir::N, npc, world);
-        return "";
     case PaneCommand::CursorE:
-        view.moveCursor(core::Dir::E, npc, world);
-        return "";
     case PaneCommand::CursorS:
-        view.moveCursor(core::Dir::S, npc, world);
-        return "";
     case PaneCommand::CursorW:
-        view.moveCursor(core::Dir::W, npc, world);
+        view.moveCursor(command == PaneCommand::CursorN   ? core::Dir::N
+                        : command == PaneCommand::CursorE ? core::Dir::E
+                        : command == PaneCommand::CursorS ? core::Dir::S
+                                                          : core::Dir::W,
+                        npc,
+                        world);
         return "";
     case PaneCommand::PinPlayer:
         return view.pinPlayer(npc, world) ? "slice: the player stands at the cursor (f follows)"
@@ -58,6 +62,20 @@ std::optional<std::string> applyPaneViewCommand(ui::PaneCommand command,
         break;
     }
     return std::nullopt;
+}
+
+} // namespace
+
+bool applyPaneViewCommand(ui::PaneCommand command,
+                          agent::DebugView& view,
+                          const agent::LearningNpc& npc,
+                          const core::World& world,
+                          const std::function<void(std::string)>& flash) {
+    std::optional<std::string> message = viewCommand(command, view, npc, world);
+    if (message && !message->empty()) {
+        flash(std::move(*message));
+    }
+    return message.has_value();
 }
 
 } // namespace dodge::app

@@ -323,10 +323,8 @@ bool Loop::handlePaneKey(int key, Clock::time_point now) {
         return true;
     };
     const PaneCommand command = ui::paneCommand(key, paneOpen_);
-    if (std::optional<std::string> msg = applyPaneViewCommand(command, view_, npc, world)) {
-        if (!msg->empty()) {
-            flash(std::move(*msg), now);
-        }
+    if (applyPaneViewCommand(
+            command, view_, npc, world, [&](std::string m) { flash(std::move(m), now); })) {
         return true;
     }
     switch (command) {

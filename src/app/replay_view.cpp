@@ -109,10 +109,8 @@ bool ReplayLoop::handlePaneKey(int key, Clock::time_point now) {
     const agent::LearningNpc& npc = *replay_->session().npc();
     const core::World& world = replay_->session().world();
     const PaneCommand command = ui::paneCommand(key, paneOpen_);
-    if (std::optional<std::string> msg = applyPaneViewCommand(command, view_, npc, world)) {
-        if (!msg->empty()) {
-            flash(std::move(*msg), now);
-        }
+    if (applyPaneViewCommand(
+            command, view_, npc, world, [&](std::string m) { flash(std::move(m), now); })) {
         return true;
     }
     switch (command) {

@@ -16,8 +16,18 @@ struct Fixture {
         cfg.state = state;
         npc = std::make_unique<dodge::agent::LearningNpc>(cfg, world.arena, 1);
     }
+    /** The flashed message ("" when none), or nullopt when the command was not applied. */
     std::optional<std::string> apply(PaneCommand c) {
-        return dodge::app::applyPaneViewCommand(c, view, *npc, world);
+        std::string flashed;
+        int flashes = 0;
+        const bool applied =
+            dodge::app::applyPaneViewCommand(c, view, *npc, world, [&](std::string m) {
+                flashed = std::move(m);
+                ++flashes;
+            });
+        CHECK(flashes <= 1);
+        CHECK((flashes == 0 || !flashed.empty())); // nothing to say: no flash at all
+        return applied ? std::optional<std::string>(flashed) : std::nullopt;
     }
 };
 
