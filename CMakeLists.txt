@@ -90,11 +90,17 @@ target_compile_definitions(dodge_tests PRIVATE DODGE_TEST_DATA="${PROJECT_SOURCE
                                                DODGE_EXAMPLE_BOT="$<TARGET_FILE:example_bot>"
                                                DODGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(dodge_tests dodgeball example_bot)
-# A test case's doctest suite becomes its CTest label: `* doctest::test_suite("slow")` marks the
-# heavy statistical tests, which tools/test runs in the Release build and skips under the
-# sanitizers (ctest -LE slow). A slow test's name must not contain a comma: doctest's label lookup
-# (doctestAddTests.cmake) does not escape it and the label is lost.
-doctest_discover_tests(dodge_tests ADD_LABELS 1)
+# The doctest suite "slow" (`* doctest::test_suite("slow")`) marks the heavy statistical tests,
+# which tools/test runs in the Release build and skips under the sanitizers (ctest -LE slow): its
+# test cases get the CTest label slow from tests/slow_labels.cmake, which ctest runs after the
+# discovered tests (one listing; ADD_LABELS would start the binary once per test case at build
+# time, minutes under the sanitizers).
+doctest_discover_tests(dodge_tests)
+file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/dodge_tests_slow.cmake
+     CONTENT "set(DODGE_TESTS_EXE [==[$<TARGET_FILE:dodge_tests>]==])
+include([==[${PROJECT_SOURCE_DIR}/tests/slow_labels.cmake]==])
+")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_BINARY_DIR}/dodge_tests_slow.cmake)
 
 # End-to-end tests of the real binary in a real terminal (tmux); see tests/e2e/.
 file(GLOB e2e_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/e2e/*.sh)
