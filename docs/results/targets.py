@@ -215,11 +215,11 @@ def main():
         (v, load(os.path.join(HERE, "ablations", v, "summary.csv")))
         for v in ("moves-greedy", "options-greedy", "moves-soft", "value-loss-0.005",
                   "value-loss-0.1", "beta-0", "beta-2", "line-0", "no-return-fire",
-                  "engage-0", "mistakes-0.03")]
+                  "engage-0", "mistakes-0.03", "no-calm-style", "no-persistence")]
     for name, src in variants:
         if not src:
             continue
-        for d in ("sidestepper", "kiter", "lefty", "brawler"):
+        for d in ("sidestepper", "kiter", "lefty", "brawler", "sniper", "wallrunner"):
             if name == "default":
                 g = lambda c: ci(col(SHIPPED, d, c).values())[0]
             else:

@@ -230,3 +230,38 @@ TEST_CASE("engagement: after engageTicks without a throw the FSM moves, until so
     }
     CHECK(never.fallbackMoves() == 0);
 }
+
+TEST_CASE("engagement: the walk reaches a throwing line against a standing player") {
+    agent::AgentConfig cfg;
+    cfg.mistakes = 0;
+    cfg.fallback = false;
+    cfg.engageTicks = 1;
+    // The player stands off every line the NPC has; an obstacle blocks the row between them.
+    core::World w = test::worldFromAscii({"............",
+                                          "..@.........",
+                                          "............",
+                                          "............",
+                                          "..........#.",
+                                          "............",
+                                          "...........N"});
+    agent::LearningNpc npc(cfg, w.arena, 7);
+    npc.computePolicy(0);
+    npc.setMode(agent::Mode::Mdp);
+    int reached = -1;
+    for (int t = 0; t < 30 && reached < 0; ++t) {
+        core::Command c = npc.decide(w, core::kNpc);
+        c.throwDir = Dir::None; // keep it calm: no throw ends the engagement
+        core::step(w, {core::Command{}, c});
+        const core::Vec2 me = w.chars[core::kNpc].pos;
+        const core::Vec2 them = w.chars[core::kPlayer].pos;
+        const int d = core::manhattan(me, them);
+        if ((me.x == them.x || me.y == them.y) && d >= cfg.fsm.nearDistance &&
+            d <= cfg.fsm.throwRange && core::clearLine(w.arena, me, them)) {
+            reached = t;
+        }
+    }
+    CHECK(reached >= 0);
+    // The nearest such cell, (11, 1), is 5 steps away, after one calm tick: no dithering.
+    CHECK(reached <= 8);
+    CHECK(npc.lastSource() == agent::LearningNpc::MoveSource::Engage);
+}
