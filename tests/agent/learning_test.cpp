@@ -83,8 +83,8 @@ std::vector<double> hitRates(agent::AgentConfig cfg, std::optional<agent::Mode> 
 } // namespace
 
 // Measured (5 seeds, 20 000 training + 10 000 evaluation ticks, sidestepper, default rules; the
-// MESSAGE lines print them; at edf57b2): random 0.433 hits per ball; ego mdp 0.023, ego hybrid
-// 0.029; ego mdp learned from the human's moves alone 0.069. The assertions leave wide margins: the
+// MESSAGE lines print them; the figures of the last run are in docs/LEARNING.md, their one
+// place). The assertions leave wide margins: the
 // target of the learning issue (<= 0.03 in the best mode), and Welch t < -8 against random (with 5
 // + 5 seeds, |t| > 4.6 is already p < 0.002).
 TEST_CASE("learning: the ego NPC learns to dodge far better than random (statistical)" *
@@ -110,9 +110,10 @@ TEST_CASE("learning: dodging is learned purely by watching the human (role-swapp
     const Sample random = summarise(hitRates(cfg, std::nullopt));
     const Sample mdp = summarise(hitRates(cfg, agent::Mode::Mdp));
     MESSAGE("human-only ego mdp " << mdp.mean << " vs random " << random.mean);
-    // Measured 0.069 (5 seeds, at edf57b2) since the poised-opponent states (format 1.3): the NPC's
-    // own close-range situations are seen only through the player's, so it falls back to the FSM
-    // there more often. The claim is "far below random" (0.43); 0.12 leaves a margin.
+    // Higher than learning from both sides (docs/LEARNING.md) since the poised-opponent states
+    // (format 1.3): the NPC's own close-range situations are seen only through the player's, so it
+    // falls back to the FSM there more often. The claim is "far below random" (0.43); 0.12 leaves a
+    // margin.
     CHECK(mdp.mean < 0.12);
     CHECK(welch(mdp, random) < -8.0);
 }
@@ -139,10 +140,9 @@ TEST_CASE("learning: an untrained table does not dodge (it is learning that help
     CHECK(u.mean > 0.1);
 }
 
-// Measured (same runs as above): random 0.433, paper state with our prior and fallback mdp 0.225,
-// hybrid 0.219, the pure paper (alpha 1, no fallback) 0.401, ego mdp 0.023. Asserted with wide
-// margins: the paper's state dodges better than a random walker (Welch t well below -3), and the
-// egocentric state is hit at least five times less than the paper's.
+// Measured in the same runs as above (docs/LEARNING.md). Asserted with wide margins: the paper's
+// state dodges better than a random walker (Welch t well below -3), and the egocentric state is hit
+// at least five times less than the paper's.
 TEST_CASE("learning: the paper's state beats random and the ego state beats it far" *
           doctest::test_suite("slow")) {
     agent::AgentConfig cfg;
