@@ -202,6 +202,9 @@ DebugSnapshot DebugView::snapshot(const LearningNpc& npc, const core::World& wor
     snap.numbers = numbers_;
     snap.showVisits = visits_;
     snap.zones = zones.G();
+    if (npc.effectiveMode() != Mode::Fsm) {
+        snap.moveRule = moveSourceName(npc.lastSource());
+    }
 
     // The stepper belongs to the level it was made for; after a level switch it is rebuilt.
     const ValueStepper* stepper =

@@ -187,6 +187,9 @@ Dir LearningNpc::holdMove(const core::World& world, int self, int zone) {
             }
         }
     }
+    if (source_ == MoveSource::Hold) {
+        source_ = MoveSource::Patrol;
+    }
     // Else a patrol inside the zone: keep going the way it last went while that stays in the zone
     // and clear of balls; at the zone's edge (or an obstacle) turn, a perpendicular first in random
     // order, back only when boxed in; stand when nothing is safe. It covers the zone's cells and
@@ -466,6 +469,37 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
     }
     // Fair throwing: only the way it faces, after the difficulty's reaction delay (issue 12).
     return {move, fsm_.throwFor(world, self, move, config_->reactionTicks())};
+}
+
+const char* moveSourceName(LearningNpc::MoveSource s) {
+    using S = LearningNpc::MoveSource;
+    switch (s) {
+    case S::Fsm:
+        return "fsm";
+    case S::Policy:
+        return "policy";
+    case S::Fallback:
+        return "fsm fallback (state barely seen)";
+    case S::ReturnFire:
+        return "return fire (stands to throw)";
+    case S::Aim:
+        return "aim (turns to throw)";
+    case S::KeepLine:
+        return "keep line (a throw ripens)";
+    case S::Engage:
+        return "engage (walks to a line)";
+    case S::Go:
+        return "go (to the next zone)";
+    case S::Hold:
+        return "hold (calm style)";
+    case S::Goal:
+        return "goal zone";
+    case S::Mistake:
+        return "mistake (difficulty)";
+    case S::Patrol:
+        return "hold (patrols the zone)";
+    }
+    return "?";
 }
 
 } // namespace dodge::agent

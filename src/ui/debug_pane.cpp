@@ -676,6 +676,9 @@ void DebugPane::draw(FrameBuffer& buf,
             lines.push_back(line(5, {{c.description, kDimText}}));
         }
     }
+    if (!snap.moveRule.empty()) {
+        lines.push_back(line(7, {{"moved by: " + snap.moveRule, kText}}));
+    }
     lines.push_back(line(6, {{"N npc  @ player  dim FSM", kDimText}}));
     if (extras.online) {
         // What the D line measures: the model's change since the policy was solved (a re-solve

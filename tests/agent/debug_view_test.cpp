@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <doctest/doctest.h>
+#include <set>
+#include <string>
 
 using namespace dodge;
 using agent::BallSlice;
@@ -345,4 +347,32 @@ TEST_CASE("The ego map: V(encode(world with the NPC at c)), obstacles and the pl
     DebugView pv;
     CHECK_FALSE(pv.toggleLevel(paper));
     CHECK(pv.level() == ViewLevel::Zone);
+}
+
+TEST_CASE("debug view: the snapshot says which rule moved the NPC, nothing while the FSM trains") {
+    agent::AgentConfig cfg;
+    cfg.mistakes = 0;
+    cfg.fallback = false; // no data: without this the FSM falls back everywhere
+    core::World w = test::worldFromAscii({"@...........",
+                                          "............",
+                                          "............",
+                                          "............",
+                                          "............",
+                                          "..........N."});
+    agent::LearningNpc npc(cfg, w.arena, 3);
+    npc.setMode(agent::Mode::Mdp);
+    (void)npc.decide(w, core::kNpc);
+    CHECK(DebugView().snapshot(npc, w).moveRule.empty()); // no policy yet: the FSM trains
+    npc.computePolicy(0);
+    std::set<std::string> seen;
+    for (int t = 0; t < 40; ++t) {
+        const core::Command c = npc.decide(w, core::kNpc);
+        const std::string rule = DebugView().snapshot(npc, w).moveRule;
+        CHECK(rule == agent::moveSourceName(npc.lastSource()));
+        seen.insert(rule);
+        core::step(w, {core::Command{}, c});
+    }
+    // Calm, no style seen yet: the options' hold patrols, or a go; never the training FSM's.
+    CHECK_FALSE(seen.count("fsm"));
+    CHECK((seen.count("hold (patrols the zone)") || seen.count("go (to the next zone)")));
 }

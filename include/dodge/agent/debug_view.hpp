@@ -108,6 +108,8 @@ struct DebugSnapshot {
     bool numbers = false;
     bool showVisits = false;
     int zones = 0; ///< G
+    /** What moved the NPC last (moveSourceName), empty while the FSM trains. */
+    std::string moveRule;
 };
 
 /**

@@ -41,6 +41,7 @@ public:
         Hold,       ///< option: moving about inside the zone
         Goal,       ///< the one-tick zone level's goal zone, walked to
         Mistake,    ///< the difficulty's random move replaced the decided one
+        Patrol,     ///< option: a hold before the player's calm style is known (or it is off)
     };
 
     LearningNpc(const AgentConfig& config, const core::Arena& arena, std::uint64_t seed);
@@ -150,5 +151,8 @@ private:
     std::int64_t fallbackMoves_ = 0;
     double decayPerTick_ = 1.0;
 };
+
+/** The rule's name for the debug pane: "hold (calm style)", "engage (walk to a line)", ... */
+const char* moveSourceName(LearningNpc::MoveSource s);
 
 } // namespace dodge::agent
