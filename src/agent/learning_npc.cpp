@@ -108,9 +108,8 @@ void LearningNpc::beginTick(const core::World& world) {
     // The player's calm moves feed the style (role-swapped: its situation relative to the NPC).
     // Calm = what the NPC's own takeover rule would call calm for it.
     playerPos_ = world.chars[core::kPlayer].pos;
-    const bool calm =
-        ego_ ? !ego_->encoder().threatened(ego_->encoder().encode(world, core::kPlayer))
-             : !core::nearestThreat(world, core::kPlayer, 8, 0).found;
+    const bool calm = ego_ ? !ego_->encoder().threatened(ego_->stateBefore(core::kPlayer))
+                           : !core::nearestThreat(world, core::kPlayer, 8, 0).found;
     playerSituation_ = calm ? CalmStyle::situationOf(world, core::kPlayer) : -1;
 }
 
@@ -158,22 +157,24 @@ int LearningNpc::pickGoal(const core::World& world, int self) {
 }
 
 Dir LearningNpc::holdMove(const core::World& world, int self, int zone) {
+    const auto& zones = zoneEncoder().zones();
+    const core::Vec2 pos = world.chars[static_cast<std::size_t>(self)].pos;
+    const auto inZone = [&](Dir d) {
+        return d != Dir::None && core::canMove(world, self, d) &&
+               zones.zoneOf(core::stepFrom(pos, d)) == zone &&
+               !core::inBallPath(world, self, core::stepFrom(pos, d), 2);
+    };
     // The player's calm style, where enough of it has been seen: its move for this situation and
     // last move, among those that stay in the zone clear of balls and do not turn straight back
     // (standing always may): moving about, never jittering between two cells.
     if (config_->calmStyle && style_.total() >= kStyleMinimum) {
-        const auto& zones = zoneEncoder().zones();
-        const core::Vec2 pos = world.chars[static_cast<std::size_t>(self)].pos;
         std::array<double, CalmStyle::kMoves> p =
             style_.distribution(CalmStyle::situationOf(world, self), selfPrevious_);
         double z = 0;
         for (int m = 0; m < CalmStyle::kMoves; ++m) {
             if (m != CalmStyle::kStand) {
                 const Dir d = core::dirFromIndex(m);
-                const core::Vec2 to = core::stepFrom(pos, d);
-                if (!core::canMove(world, self, d) || zones.zoneOf(to) != zone ||
-                    core::inBallPath(world, self, to, 2) ||
-                    (selfMoved_ != Dir::None && d == core::opposite(selfMoved_))) {
+                if (!inZone(d) || (selfMoved_ != Dir::None && d == core::opposite(selfMoved_))) {
                     p[static_cast<std::size_t>(m)] = 0;
                 }
             }
@@ -195,13 +196,6 @@ Dir LearningNpc::holdMove(const core::World& world, int self, int zone) {
     // order, back only when boxed in; stand when nothing is safe. It covers the zone's cells and
     // turns back only at its edges (the FSM's wander inside a 5 x 3 zone reversed 20-35% of its
     // moves, a third to half of all the NPC's reversals against the sniper and the kiter).
-    const auto& zones = zoneEncoder().zones();
-    const core::Vec2 pos = world.chars[static_cast<std::size_t>(self)].pos;
-    const auto inZone = [&](Dir d) {
-        return d != Dir::None && core::canMove(world, self, d) &&
-               zones.zoneOf(core::stepFrom(pos, d)) == zone &&
-               !core::inBallPath(world, self, core::stepFrom(pos, d), 2);
-    };
     if (inZone(lastMove_)) {
         return lastMove_;
     }

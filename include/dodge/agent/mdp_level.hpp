@@ -188,6 +188,8 @@ public:
 
     /** Call before core::step with the world as it is. */
     void beginTick(const core::World& world);
+    /** The state of `side` that beginTick encoded (-1 before the first). */
+    int stateBefore(int side) const { return before_[static_cast<std::size_t>(side)]; }
     /** Call after core::step; `moves` are this tick's moves of player and NPC. */
     void endTick(const core::World& world,
                  const std::array<core::Dir, 2>& moves,
