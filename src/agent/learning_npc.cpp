@@ -50,6 +50,8 @@ void LearningNpc::reset() {
     playerSituation_ = -1;
     playerPrevious_ = CalmStyle::kStand;
     selfPos_.reset();
+    opponentPos_.reset();
+    opponentStill_ = 0;
     selfPrevious_ = CalmStyle::kStand;
     selfMoved_ = Dir::None;
     zone_->breakSegments();
@@ -213,6 +215,34 @@ Dir LearningNpc::holdMove(const core::World& world, int self, int zone) {
     return Dir::None;
 }
 
+Dir LearningNpc::keepOffPointBlank(const core::World& world, int self, Dir move) const {
+    // Throws from within one tick's flight were the close-range styles' hits (a brawler: every
+    // ball thrown from 1 cell hit, 1 in 5 from 2, none from 3), and calm walks led into them.
+    const auto& me = world.chars[static_cast<std::size_t>(self)];
+    const auto& them = world.chars[static_cast<std::size_t>(core::other(self))];
+    const int reach = std::max(1, world.config.ballSpeed);
+    if (them.cooldown > 1) { // it cannot throw before self could step away again
+        return move;
+    }
+    const auto lands = [&](Dir d) {
+        return d != Dir::None && core::canMove(world, self, d) ? core::stepFrom(me.pos, d) : me.pos;
+    };
+    // The opponent steps as self does: one cell more than the ball's reach.
+    const auto clear = [&](Dir d) { return core::manhattan(lands(d), them.pos) > reach + 1; };
+    if (clear(move)) {
+        return move;
+    }
+    if (clear(Dir::None)) {
+        return Dir::None;
+    }
+    for (const Dir d : core::kDirs) {
+        if (clear(d) && control::safeMove(world, self, d, 2)) {
+            return d;
+        }
+    }
+    return move;
+}
+
 Dir LearningNpc::engageMove(const core::World& world, int self) {
     // Line up: walk to the nearest free cell that shares a row or column with the opponent, with
     // a clear path, between the FSM's near distance and its throwing range (the FSM's approach
@@ -223,6 +253,15 @@ Dir LearningNpc::engageMove(const core::World& world, int self) {
     const core::Vec2 them = world.chars[static_cast<std::size_t>(core::other(self))].pos;
     const int lo = config_->fsm.nearDistance;
     const int hi = config_->fsm.throwRange;
+    const int apart = core::manhattan(me.pos, them);
+    const bool standPhase = ((calmTicks_ - config_->engageTicks) / 30) % 2 == 1;
+    if (standPhase && opponentStill_ < kStillTicks && apart >= lo) {
+        // An opponent on the move does not stay on a line walked to (a circling style steps off
+        // it every tick), but it crosses the lines of one who stands in range: stand, and let
+        // it come into line (it throws, or the chance ripens).
+        engageTarget_.reset();
+        return Dir::None;
+    }
     const auto good = [&](core::Vec2 c) {
         if (!world.arena.free(c)) {
             return false;
@@ -284,7 +323,7 @@ bool LearningNpc::holdFire(const core::World& world, int self) const {
     if (aim == Dir::None || me.facing != aim) {
         return false;
     }
-    const int toDue = std::max(0, config_->reactionTicks() - fsm_.chanceTicks());
+    const int toDue = std::max(0, reaction_ - fsm_.chanceTicks());
     const int speed = std::max(1, world.config.ballSpeed);
     const int window = (toDue + 2) * speed;
     const core::Threat ball = core::nearestThreat(world, self, window, 0);
@@ -294,6 +333,11 @@ bool LearningNpc::holdFire(const core::World& world, int self) const {
     // And the ball the opponent could throw now, judged the same way (a looser rule, leaving
     // only a tick to see that ball, cost hits against close-range styles in a 4-seed trial).
     const core::Threat poised = core::poisedOpponent(world, self, window);
+    if (calmTicks_ > config_->engageTicks && poised.found && poised.eta >= 2) {
+        // Nobody has thrown for a while, and both wait in line for a chance: dodging a throw
+        // not yet made is a stalemate. Its ball would still be seen a tick before it arrives.
+        return true;
+    }
     return !(poised.found && poised.offset == 0 && poised.eta <= toDue + 1);
 }
 
@@ -406,9 +450,9 @@ Dir LearningNpc::learnedMove(const core::World& world, int self) {
             goalZone_ = -1;
             ++fallbackMoves_;
             source_ = MoveSource::Engage;
-            return engageMove(world, self);
+            return keepOffPointBlank(world, self, engageMove(world, self));
         }
-        return optionMove(world, self);
+        return keepOffPointBlank(world, self, optionMove(world, self));
     }
     return zoneGoalMove(world, self);
 }
@@ -425,7 +469,23 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
     selfPrevious_ = CalmStyle::moveIndex(moved);
     selfMoved_ = moved != Dir::None ? moved : selfMoved_;
     selfPos_ = here;
+    const core::Vec2 there = world.chars[static_cast<std::size_t>(core::other(self))].pos;
+    opponentStill_ = opponentPos_ && *opponentPos_ == there ? opponentStill_ + 1 : 0;
+    opponentPos_ = there;
     const Mode m = effectiveMode();
+    // Dynamic difficulty (on while `mistakes` > 0, in the learned modes): the further the NPC
+    // leads the match, the more it eases off. Its moves get the difficulty's mistakes (below)
+    // and its FSM helper (fallback, engagement, steering) the FSM's own, each share doubled per
+    // point of lead and halved per point behind (the helper's never above the FSM's), and its
+    // throws wait a tick longer per point of lead. A player who leads must earn the win, one who
+    // trails gets a way back. With `mistakes` 0 there is no difficulty: no mistakes of its own,
+    // the helper is the FSM as it is (the paper's setting).
+    const int lead = world.chars[static_cast<std::size_t>(self)].score -
+                     world.chars[static_cast<std::size_t>(core::other(self))].score;
+    const bool difficulty = m != Mode::Fsm && config_->mistakes > 0;
+    const double ease = std::exp2(static_cast<double>(std::clamp(lead, -10, 10)));
+    reaction_ = config_->reactionTicks() + (difficulty ? std::max(0, lead) : 0);
+    fsm_.params().mistakeRate = config_->fsm.mistakeRate * (difficulty ? std::min(1.0, ease) : 1.0);
     Dir move = Dir::None;
     source_ = MoveSource::Fsm;
     switch (m) {
@@ -454,15 +514,15 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
                                               : fsm_.chooseMove(world, self);
         break;
     }
-    if (m != Mode::Fsm && config_->mistakes > 0 && rng_.chance(config_->mistakes)) {
+    if (difficulty && rng_.chance(std::min(1.0, config_->mistakes * ease))) {
         move = core::kDirs[static_cast<std::size_t>(rng_.below(4))];
         source_ = MoveSource::Mistake;
     }
     if (move != Dir::None) {
         lastMove_ = move;
     }
-    // Fair throwing: only the way it faces, after the difficulty's reaction delay (issue 12).
-    return {move, fsm_.throwFor(world, self, move, config_->reactionTicks())};
+    // Fair throwing: only the way it faces, after the reaction delay (issue 12), eased above.
+    return {move, fsm_.throwFor(world, self, move, reaction_)};
 }
 
 const char* moveSourceName(LearningNpc::MoveSource s) {

@@ -265,3 +265,49 @@ TEST_CASE("engagement: the walk reaches a throwing line against a standing playe
     CHECK(reached <= 8);
     CHECK(npc.lastSource() == agent::LearningNpc::MoveSource::Engage);
 }
+
+TEST_CASE("engagement: an opponent on the move, in range, is waited for in alternate phases") {
+    agent::AgentConfig cfg;
+    cfg.mistakes = 0;
+    cfg.fallback = false;
+    cfg.engageTicks = 1;
+    // The player paces between two cells of a pocket no line of 4 or more cells leaves: the walk
+    // finds no line-up cell, so what the NPC does in the stand phase is the rule under test.
+    core::World w = test::worldFromAscii({".#..........",
+                                          ".@#.........",
+                                          "..#.........",
+                                          ".#..........",
+                                          "............",
+                                          "........N...",
+                                          "............"});
+    agent::LearningNpc npc(cfg, w.arena, 9);
+    npc.computePolicy(0);
+    npc.setMode(agent::Mode::Mdp);
+    int walkMoves = 0;
+    int standTicks = 0;
+    int stood = 0;
+    for (int t = 0; t < 90; ++t) {
+        core::Command c = npc.decide(w, core::kNpc);
+        c.throwDir = Dir::None; // keep it calm
+        const int calm = t + 1; // decide() counts this tick as calm
+        const bool standPhase = ((calm - cfg.engageTicks) / 30) % 2 == 1;
+        const int d = core::manhattan(w.chars[core::kNpc].pos, w.chars[core::kPlayer].pos);
+        const bool inRange = d >= cfg.fsm.nearDistance && d <= cfg.fsm.throwRange;
+        if (calm > cfg.engageTicks && t > 0) { // t > 0: the opponent's first move seen
+            if (standPhase && inRange) {
+                ++standTicks;
+                stood += c.move == Dir::None &&
+                                 npc.lastSource() == agent::LearningNpc::MoveSource::Engage
+                             ? 1
+                             : 0;
+            } else if (!standPhase) {
+                walkMoves += c.move != Dir::None ? 1 : 0;
+            }
+        }
+        const core::Command pace{t % 2 == 0 ? Dir::S : Dir::N, Dir::None};
+        core::step(w, {pace, c});
+    }
+    CHECK(standTicks > 20);
+    CHECK(stood == standTicks); // every stand-phase tick in range: stands, by the engage rule
+    CHECK(walkMoves > 10);      // and in the walk phases it moves
+}

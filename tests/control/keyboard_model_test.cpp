@@ -143,3 +143,60 @@ TEST_CASE("fair throwing: the learning NPC's reaction delay grows with its diffi
         CHECK(first == reaction + 1);
     }
 }
+
+TEST_CASE("dynamic difficulty: the learned NPC's mistakes double per point of lead, halve per "
+          "point behind") {
+    dodge::agent::AgentConfig config;
+    config.mistakes = 0.2;
+    World w = dodge::core::makeWorld({});
+    dodge::agent::LearningNpc npc(config, w.arena, 3);
+    npc.computePolicy(0);
+    npc.setMode(dodge::agent::Mode::Mdp);
+    constexpr int kDecisions = 2000;
+    const auto share = [&](int npcScore, int playerScore) {
+        w.chars[kNpc].score = npcScore;
+        w.chars[kPlayer].score = playerScore;
+        int n = 0;
+        for (int t = 0; t < kDecisions; ++t) {
+            (void)npc.decide(w, kNpc);
+            n += npc.lastSource() == dodge::agent::LearningNpc::MoveSource::Mistake ? 1 : 0;
+        }
+        return static_cast<double>(n) / kDecisions;
+    };
+    // Binomial standard errors at 2000 decisions: 0.009 at 0.2, 0.005 at 0.05.
+    CHECK(share(0, 0) == doctest::Approx(0.2).epsilon(0.2));  // level: the difficulty's share
+    CHECK(share(2, 1) == doctest::Approx(0.4).epsilon(0.15)); // one point up: twice
+    CHECK(share(1, 3) == doctest::Approx(0.05).epsilon(0.4)); // two behind: a quarter
+    CHECK(share(9, 0) == 1.0);                                // capped at every move
+    npc.setMode(dodge::agent::Mode::Fsm);
+    CHECK(share(0, 0) == 0.0); // the FSM has its own mistake rate, not the difficulty's
+}
+
+TEST_CASE("dynamic difficulty: a lead of the learned NPC delays its throws a tick per point") {
+    // The player stands 6 cells west on the NPC's row, the NPC faces it with a ball ready: the
+    // first throw comes once the chance has been in sight for more than the reaction delay.
+    const auto firstThrow = [](int npcScore, int playerScore) {
+        dodge::agent::AgentConfig config;
+        config.mistakes = 1e-9; // the difficulty on (0 is none), without a mistake in 30 ticks
+        World w = worldFromAscii(
+            {"............", "............", ".@.....N....", "............", "............"});
+        w.chars[kNpc].facing = Dir::W;
+        w.chars[kNpc].score = npcScore;
+        w.chars[kPlayer].score = playerScore;
+        dodge::agent::LearningNpc npc(config, w.arena, 5);
+        npc.computePolicy(0);
+        npc.setMode(dodge::agent::Mode::Mdp);
+        for (int t = 1; t <= 30; ++t) {
+            const Command c = npc.decide(w, kNpc); // the world is not stepped: the chance stays
+            if (c.throwDir != Dir::None) {
+                CHECK(c.throwDir == Dir::W);
+                return t;
+            }
+        }
+        return -1;
+    };
+    const int reaction = dodge::agent::AgentConfig{}.fsm.reactionTicks; // + round(10 * 1e-9)
+    CHECK(firstThrow(0, 0) == reaction + 1);
+    CHECK(firstThrow(1, 4) == reaction + 1); // behind: no delay added
+    CHECK(firstThrow(3, 1) == reaction + 3); // two points up: two ticks later
+}

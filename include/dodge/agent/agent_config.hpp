@@ -80,11 +80,13 @@ struct AgentConfig {
     int confidence = 3;    ///< visits of a state before its policy is trusted
     int replan = 20;       ///< ticks between zone goals (mdp-fsm, and ego's zone level)
     double mdpShare = 0.9; ///< hybrid: share of ticks the MDP steers
-    /** Share of learned-mode moves replaced by random ones (difficulty). 0.049 by default: under
-     *  the shared throwing rules, return fire and the engagement rule, the keyboard-model bot
-     *  then wins 35-65% of first matches (tests/control/keyboard_model_test.cpp); at 0.03 the
-     *  learned NPC won too often, and from 0.05 reactionTicks() adds a tick, which loses nearly
-     *  every duel (`dodgeball --headless --player keyboard --seed S --mistakes M`, S = 1..100). */
+    /** Share of learned-mode moves replaced by random ones (difficulty) at a level score; the
+     *  dynamic difficulty doubles it per point the NPC leads the match and halves it per point
+     *  behind, scales the FSM helper's own mistake rate the same way (never above it), and
+     *  delays the NPC's throws a tick per point of lead (LearningNpc::decide). 0 = no difficulty
+     *  at all. 0.049: the keyboard-model bot then wins at least 35% of its first matches
+     *  (tests/control/keyboard_model_test.cpp prints the record); from 0.05 reactionTicks()
+     *  adds a tick. */
     double mistakes = 0.049;
     RewardWeights rewards;
     control::FsmController::Params fsm;

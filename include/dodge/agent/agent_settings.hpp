@@ -323,7 +323,8 @@ inline constexpr std::array kAgentSettings{
                  .r = DODGE_AGENT_FIELD(double, mistakes),
                  .lo = 0,
                  .hi = 1,
-                 .help = "Difficulty: share of the learned NPC's moves replaced by random ones",
+                 .help = "Difficulty: share of the learned NPC's moves replaced by random ones "
+                         "at a level score (doubled per point it leads, halved per point behind)",
                  .label = "mistakes",
                  .infoRow = "play",
                  .info = "mistakes {}",

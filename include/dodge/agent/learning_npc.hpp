@@ -104,6 +104,8 @@ public:
     CalmStyle& calmStyle() { return style_; }
     /** Calm moves the style needs before the hold follows it (else the hold patrols). */
     static constexpr double kStyleMinimum = 100;
+    /** The engagement walk counts an opponent as on the move until it has stood this long. */
+    static constexpr int kStillTicks = 10;
     /** The rule behind the last decide()'s move. */
     MoveSource lastSource() const { return source_; }
 
@@ -120,6 +122,9 @@ private:
     core::Dir holdMove(const core::World& world, int self, int zone);
     /** The engagement rule's walk: to a cell in line with the opponent, in throwing range. */
     core::Dir engageMove(const core::World& world, int self);
+    /** `move`, unless it ends within point-blank range of an opponent who can throw (a ball
+     *  from there hits before any dodge): then a move that stays out of it, or standing. */
+    core::Dir keepOffPointBlank(const core::World& world, int self, core::Dir move) const;
     static constexpr int kFsmOption = -2; ///< option_: the FSM moves (fallback) until it ends
 
     std::unique_ptr<AgentConfig> config_; // stable address: levels keep a pointer to it
@@ -145,7 +150,10 @@ private:
     int selfPrevious_ = CalmStyle::kStand;   ///< self's last tick's move
     core::Dir selfMoved_ = core::Dir::None;  ///< self's last actual move (standing skipped)
     int calmTicks_ = 0;                      ///< ticks since either side last threw
-    std::array<int, 2> lastCooldown_{};      ///< cooldowns seen last tick (a rise is a throw)
+    std::optional<core::Vec2> opponentPos_;  ///< the opponent's cell at the last decide()
+    int opponentStill_ = 0;                  ///< ticks the opponent has not moved
+    int reaction_ = 0; ///< this tick's throw reaction delay (the difficulty's, plus the lead)
+    std::array<int, 2> lastCooldown_{}; ///< cooldowns seen last tick (a rise is a throw)
     std::int64_t ticksObserved_ = 0;
     std::int64_t policyMoves_ = 0;
     std::int64_t fallbackMoves_ = 0;
