@@ -311,3 +311,67 @@ TEST_CASE("engagement: an opponent on the move, in range, is waited for in alter
     CHECK(stood == standTicks); // every stand-phase tick in range: stands, by the engage rule
     CHECK(walkMoves > 10);      // and in the walk phases it moves
 }
+
+TEST_CASE("return fire: in a stalemate, a chance is kept against an opponent merely poised") {
+    agent::AgentConfig cfg;
+    cfg.mistakes = 0;
+    cfg.engageTicks = 5;
+    // The player waits in line 4 cells west with a ball ready (poised: its throw would arrive in
+    // 2 ticks), the NPC faces it. The world is not stepped: the same moment, ever calmer.
+    const core::World w = row(4);
+    agent::EgoEncoder ego;
+    REQUIRE(ego.threatened(ego.encode(w, core::kNpc)));
+    agent::LearningNpc npc(cfg, w.arena, 5);
+    npc.computePolicy(0);
+    npc.setMode(agent::Mode::Mdp);
+    for (int calm = 1; calm <= cfg.engageTicks; ++calm) {
+        CAPTURE(calm);
+        CHECK(npc.decide(w, core::kNpc).move != Dir::None); // dodges the throw it could make
+        CHECK(npc.lastSource() != agent::LearningNpc::MoveSource::ReturnFire);
+    }
+    const core::Command c = npc.decide(w, core::kNpc); // calm for longer than engageTicks
+    CHECK(c.move == Dir::None);
+    CHECK(npc.lastSource() == agent::LearningNpc::MoveSource::ReturnFire);
+    // Closer, where its ball would arrive next tick, the NPC still leaves the line.
+    agent::LearningNpc near(cfg, w.arena, 5);
+    near.computePolicy(0);
+    near.setMode(agent::Mode::Mdp);
+    const core::World w2 = row(2);
+    for (int calm = 1; calm <= cfg.engageTicks + 3; ++calm) {
+        CHECK(near.decide(w2, core::kNpc).move != Dir::None);
+    }
+}
+
+TEST_CASE("calm moves keep out of point-blank range of an opponent who can throw") {
+    agent::AgentConfig cfg;
+    cfg.mistakes = 0;
+    cfg.engageTicks = 0; // the option level moves, never the engagement rule
+    core::World w = test::worldFromAscii({"............",
+                                          "............",
+                                          "............",
+                                          "..@.........",
+                                          "............",
+                                          "............",
+                                          "........N..."});
+    agent::LearningNpc npc(cfg, w.arena, 11);
+    npc.computePolicy(0);
+    npc.setMode(agent::Mode::Mdp);
+    const int reach = w.config.ballSpeed + 1; // the ball's reach plus the opponent's own step
+    int calmMoves = 0;
+    for (int t = 0; t < 200; ++t) {
+        core::Command c = npc.decide(w, core::kNpc);
+        c.throwDir = Dir::None;
+        const auto src = npc.lastSource();
+        const bool optionMove = src == agent::LearningNpc::MoveSource::Go ||
+                                src == agent::LearningNpc::MoveSource::Hold ||
+                                src == agent::LearningNpc::MoveSource::Patrol;
+        const int before = core::manhattan(w.chars[core::kNpc].pos, w.chars[core::kPlayer].pos);
+        core::step(w, {core::Command{}, c}); // the player stands, a ball always ready
+        const int after = core::manhattan(w.chars[core::kNpc].pos, w.chars[core::kPlayer].pos);
+        if (optionMove && before > reach) {
+            ++calmMoves;
+            CHECK(after > reach);
+        }
+    }
+    CHECK(calmMoves > 50);
+}
