@@ -1,7 +1,9 @@
 // The one key table (ui/key_table.hpp) and the lookups made from it.
 #include "dodge/ui/key_table.hpp"
 
+#include <algorithm>
 #include <array>
+#include <fmt/format.h>
 
 namespace dodge::ui {
 
@@ -156,6 +158,66 @@ std::vector<HelpLine> keyHelp(KeyContext context) {
         }
     }
     return out;
+}
+
+bool liveTogether(KeyContext a, KeyContext b) {
+    const auto is = [&](C x, C y) { return (a == x && b == y) || (a == y && b == x); };
+    return !is(C::Session, C::Replay);
+}
+
+namespace {
+
+/** The words of a help line's keys: "p, ESC" -> p, ESC; "+ / -" -> +, -. */
+std::vector<std::string_view> helpWords(std::string_view keys) {
+    std::vector<std::string_view> words;
+    std::size_t i = 0;
+    while (i < keys.size()) {
+        const std::size_t end = keys.find_first_of(" ,/", i);
+        const std::size_t stop = end == std::string_view::npos ? keys.size() : end;
+        if (stop > i) {
+            words.push_back(keys.substr(i, stop - i));
+        }
+        i = stop + 1;
+    }
+    return words;
+}
+
+bool isArrow(int k) {
+    return k == key::kUp || k == key::kDown || k == key::kLeft || k == key::kRight;
+}
+
+} // namespace
+
+std::vector<std::string> keyTableProblems(std::span<const KeyBinding> table) {
+    std::vector<std::string> problems;
+    for (std::size_t i = 0; i < table.size(); ++i) {
+        const KeyBinding& b = table[i];
+        for (std::size_t j = i + 1; j < table.size(); ++j) {
+            if (table[j].key == b.key && liveTogether(b.context, table[j].context)) {
+                problems.push_back(
+                    fmt::format("key {} is bound twice (rows {} and {})", keyName(b.key), i, j));
+            }
+        }
+        if (b.context == C::Game && b.action == Action::Resize) {
+            continue;
+        }
+        std::string_view line = b.helpKeys;
+        for (std::size_t j = i; line.empty() && j-- > 0;) {
+            if (table[j].context == b.context) {
+                line = table[j].helpKeys;
+            }
+        }
+        const std::string name = isArrow(b.key) ? std::string("arrows") : keyName(b.key);
+        const std::vector<std::string_view> words = helpWords(line);
+        if (std::find(words.begin(), words.end(), name) == words.end()) {
+            problems.push_back(fmt::format(
+                "key {} (row {}) has no help line{}",
+                keyName(b.key),
+                i,
+                line.empty() ? std::string() : fmt::format(" (\"{}\" does not name it)", line)));
+        }
+    }
+    return problems;
 }
 
 std::vector<HelpLine> replayKeyHelp() {

@@ -66,16 +66,86 @@ TEST_CASE("Key names") {
 }
 
 TEST_CASE("key table: no key is bound twice where both bindings are live") {
-    // Game, Session and Pane keys are all live at once, and PaneOpen keys on top of them: so no
-    // key may appear twice in the table, whatever the contexts.
     const auto table = dodge::ui::keyTable();
     REQUIRE(table.size() > 30);
-    for (std::size_t i = 0; i < table.size(); ++i) {
-        for (std::size_t j = i + 1; j < table.size(); ++j) {
-            CAPTURE(dodge::ui::keyName(table[i].key));
-            CHECK(table[i].key != table[j].key);
-        }
+    const std::vector<std::string> problems = dodge::ui::keyTableProblems(table);
+    for (const std::string& p : problems) {
+        MESSAGE(p);
     }
+    CHECK(problems.empty());
+}
+
+TEST_CASE("key table: the check finds a collision and a key without help") {
+    using dodge::ui::KeyBinding;
+    using dodge::ui::KeyContext;
+    using dodge::ui::PaneCommand;
+    using dodge::ui::SessionCommand;
+    // The real table plus one row: what keyTableProblems says of it.
+    const auto with = [](KeyBinding extra) {
+        std::vector<KeyBinding> t(dodge::ui::keyTable().begin(), dodge::ui::keyTable().end());
+        t.push_back(extra);
+        return dodge::ui::keyTableProblems(t);
+    };
+    KeyBinding b;
+    // 'c' (the session's solve) bound again for the pane, with its own help line: a collision.
+    b = {};
+    b.key = 'c';
+    b.context = KeyContext::PaneOpen;
+    b.pane = PaneCommand::Numbers;
+    b.helpKeys = "c";
+    b.helpWhat = "pane: numbers";
+    std::vector<std::string> p = with(b);
+    REQUIRE(p.size() == 1);
+    CHECK(p[0].find("key c is bound twice") != std::string::npos);
+    // 'q' (quit) again as a watch key: Game and Watch are live together.
+    b = {};
+    b.key = 'q';
+    b.context = KeyContext::Watch;
+    b.watch = dodge::ui::WatchCommand::Step;
+    b.helpKeys = "q";
+    b.helpWhat = "watch: step";
+    CHECK(with(b).size() == 1);
+    // 'g' (the replay's seek) as a session key: the two are never read at once, so no problem.
+    b = {};
+    b.key = 'g';
+    b.context = KeyContext::Session;
+    b.session = SessionCommand::Solve;
+    b.helpKeys = "g";
+    b.helpWhat = "solve";
+    CHECK(with(b).empty());
+    CHECK_FALSE(dodge::ui::liveTogether(KeyContext::Session, KeyContext::Replay));
+    CHECK(dodge::ui::liveTogether(KeyContext::Pane, KeyContext::PaneOpen));
+    // A new session key with no help line: it would share "+ / -", which does not name it.
+    b = {};
+    b.key = 'r';
+    b.context = KeyContext::Session;
+    b.session = SessionCommand::Reset;
+    p = with(b);
+    REQUIRE(p.size() == 1);
+    CHECK(p[0].find("key r") != std::string::npos);
+    CHECK(p[0].find("has no help line") != std::string::npos);
+    // A first row of a context without help: no line above it at all.
+    const KeyBinding lone[] = {b};
+    p = dodge::ui::keyTableProblems(lone);
+    REQUIRE(p.size() == 1);
+    CHECK(p[0].find("has no help line") != std::string::npos);
+    // The same key with help naming it is fine; "arrows" names the arrow keys.
+    b.helpKeys = "r";
+    b.helpWhat = "reset";
+    const KeyBinding named[] = {b};
+    CHECK(dodge::ui::keyTableProblems(named).empty());
+    KeyBinding up;
+    up.key = key::kUp;
+    up.action = Action::Move;
+    up.dir = Dir::N;
+    up.helpKeys = "arrows";
+    up.helpWhat = "move";
+    KeyBinding down = up;
+    down.key = key::kDown;
+    down.dir = Dir::S;
+    down.helpKeys = {};
+    const KeyBinding arrows[] = {up, down};
+    CHECK(dodge::ui::keyTableProblems(arrows).empty());
 }
 
 TEST_CASE("key table: every lookup and every help line comes from it") {

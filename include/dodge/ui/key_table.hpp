@@ -4,7 +4,8 @@
  * app::Session::handleKey (the session's, through sessionCommand) and Renderer::builtinKeys /
  * paneKeyHelp / Session::keyHelp (the help overlay), the watch mode's keys (watchCommand) and
  * the replay's (replayCommand) all read this table, and
- * tests/ui/key_map_test.cpp checks that no key is bound twice where both bindings are live.
+ * tests/ui/key_map_test.cpp checks (keyTableProblems) that no key is bound twice where both
+ * bindings are live, and that every key is named by a help line.
  */
 #pragma once
 
@@ -13,6 +14,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -77,6 +79,21 @@ ReplayCommand replayCommand(int key);
 
 /** The help lines of one context, in table order. */
 std::vector<HelpLine> keyHelp(KeyContext context);
+
+/** Whether keys of contexts `a` and `b` are read at the same moment, so that one key bound in both
+ *  would be ambiguous. Everything is live together but the session's keys and the replay's: the
+ *  game does not read replay keys, and the replay reads its own keys before it turns the session's
+ *  away. */
+bool liveTogether(KeyContext a, KeyContext b);
+
+/**
+ * What is wrong with `table`, one line each (empty when nothing is): a key bound twice in
+ * contexts that are live together, and a binding no help line names. A binding's help line is
+ * its own (helpKeys), or for one without, the last line above it in the same context; it names
+ * the key when one of its words (split at spaces, commas and slashes) is keyName(key), or
+ * "arrows" for an arrow key. Resize is not a key anyone presses and needs no line.
+ */
+std::vector<std::string> keyTableProblems(std::span<const KeyBinding> table);
 
 /** The help lines of `dodgeball replay`: the game's pause, help and quit, the watch and replay
  *  keys, and the pane's keys but step mode's (Hud::gameKeys false: the game's keys are not
