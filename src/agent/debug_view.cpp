@@ -346,6 +346,7 @@ DebugSnapshot DebugView::snapshot(const LearningNpc& npc, const core::World& wor
     } else if (solved) {
         st.available = true;
         st.sweeps = solved->sweeps;
+        st.stopRule = solved->stopRule;
         st.residual = solved->residual;
         st.bound = solved->bound;
         st.converged = solved->converged;
@@ -353,7 +354,7 @@ DebugSnapshot DebugView::snapshot(const LearningNpc& npc, const core::World& wor
         st.tickAtSolve = solved->tickAtSolve;
         st.observationsAtSolve = solved->observationsAtSolve;
     } else {
-        st.bound = learning::valueBound(settings.epsilon, settings.gamma);
+        st.bound = learning::stopBound(st.stopRule, settings.epsilon, settings.gamma);
     }
     return snap;
 }

@@ -525,8 +525,9 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
         p.q = std::move(sol.q);
         p.policy = std::move(sol.policy);
         p.sweeps = sol.sweeps;
+        p.stopRule = learning::StopRule::MaxNorm;
         p.residual = sol.residual;
-        p.bound = 2 * config.epsilon * config.gamma / (1 - config.gamma);
+        p.bound = learning::stopBound(p.stopRule, config.epsilon, config.gamma);
         p.converged = sol.converged;
     } else if (fast) {
         learning::PolicySolverSettings settings;
@@ -538,8 +539,9 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
         p.values = std::move(sol.values);
         p.policy = std::move(sol.policy);
         p.sweeps = sol.sweeps;
+        p.stopRule = learning::StopRule::Span;
         p.residual = sol.span;
-        p.bound = 2 * config.epsilon * config.gamma / (1 - config.gamma);
+        p.bound = learning::stopBound(p.stopRule, config.epsilon, config.gamma);
         p.converged = sol.converged;
     } else {
         learning::ValueIterationSettings settings;
@@ -551,6 +553,7 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
         p.q = vi.q();
         p.policy = vi.policy();
         p.sweeps = vi.sweeps();
+        p.stopRule = learning::StopRule::MaxNorm;
         p.residual = vi.residual();
         p.bound = vi.bound();
         p.converged = vi.converged();

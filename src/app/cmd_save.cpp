@@ -4,8 +4,10 @@
 #include "dodge/app/commands.hpp"
 #include "dodge/app/save_session.hpp"
 #include "dodge/core/settings.hpp"
+#include "dodge/learning/value_iteration.hpp"
 #include "dodge/persist/atomic_file.hpp"
 #include "dodge/persist/save_codec.hpp"
+#include "dodge/persist/save_data.hpp"
 #include "dodge/persist/save_export.hpp"
 #include "dodge/persist/save_store.hpp"
 #include "dodge/version.hpp"
@@ -51,19 +53,35 @@ std::string levelLine(const persist::SavedLevel& l) {
                        l.human.size());
 }
 
-std::string policyLine(const persist::SavedLevel& l) {
+/** What the saved solve's residual is and what its bound bounds (persist::savedStopRule). */
+std::string stopLine(const persist::SavedPolicy& p, const agent::AgentConfig& a) {
+    const learning::StopRule rule = persist::savedStopRule(p);
+    const double threshold = learning::stopThreshold(rule, a.epsilon, a.gamma);
+    const double bound = learning::stopBound(rule, a.epsilon, a.gamma);
+    if (rule == learning::StopRule::Span) {
+        return fmt::format("span {} (the span rule: stops below {:.2g}; the policy is then "
+                           "within {:.2g} of optimal, V only up to an offset)",
+                           num(p.residual),
+                           threshold,
+                           bound);
+    }
+    return fmt::format("max-norm residual {} (stops at <= {:.2g}; |V - V*| < {:.2g})",
+                       num(p.residual),
+                       threshold,
+                       bound);
+}
+
+std::string policyLine(const persist::SavedLevel& l, const agent::AgentConfig& a) {
     if (!l.solved) {
         return "none";
     }
     const persist::SavedPolicy& p = *l.solved;
-    std::string line =
-        fmt::format("solved at tick {} from {} observations: {} sweeps, residual {}, "
-                    "{}",
-                    p.tickAtSolve,
-                    p.observationsAtSolve,
-                    p.sweeps,
-                    num(p.residual),
-                    p.converged ? "converged" : "not converged");
+    std::string line = fmt::format("solved at tick {} from {} observations: {} sweeps, {}, {}",
+                                   p.tickAtSolve,
+                                   p.observationsAtSolve,
+                                   p.sweeps,
+                                   stopLine(p, a),
+                                   p.converged ? "converged" : "not converged");
     if (l.records > p.observationsAtSolve) {
         line += fmt::format(" ({} observations since)", l.records - p.observationsAtSolve);
     }
@@ -179,7 +197,7 @@ int runSaveInfo(const std::string& path, std::ostream& out, std::ostream& err) {
     for (const persist::SavedLevel& l : d.levels) {
         const char* name = l.kind == persist::LevelKind::Zone ? "level zone" : "level ego";
         row(name, levelLine(l));
-        row("  policy", policyLine(l));
+        row("  policy", policyLine(l, a));
     }
     out << s;
     out.flush();

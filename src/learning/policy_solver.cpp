@@ -1,6 +1,7 @@
 /** @file solvePolicy: Jacobi or Gauss-Seidel value iteration with the span stopping rule. */
 #include "dodge/learning/policy_solver.hpp"
 
+#include "dodge/learning/value_iteration.hpp"
 #include "learning/csr_kernel.hpp"
 #include "learning/jacobi_engine.hpp"
 
@@ -60,7 +61,7 @@ PolicySolution solvePolicy(const LaplaceModel& model,
     assert(static_cast<std::size_t>(R.rows()) == S && static_cast<std::size_t>(R.cols()) == A);
     assert(warmStart.size() == 0 || static_cast<std::size_t>(warmStart.size()) == S);
     const double gamma = settings.gamma;
-    const double threshold = settings.epsilon * (1.0 - gamma) / gamma;
+    const double threshold = spanThreshold(settings.epsilon, gamma);
 
     PolicySolution sol;
     sol.values =

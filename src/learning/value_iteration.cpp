@@ -45,6 +45,18 @@ double valueBound(double epsilon, double gamma) {
     return gamma >= 1.0 ? kInf : 2.0 * epsilon * gamma / (1.0 - gamma);
 }
 
+double spanThreshold(double epsilon, double gamma) {
+    return epsilon * (1.0 - gamma) / gamma;
+}
+
+double stopThreshold(StopRule rule, double epsilon, double gamma) {
+    return rule == StopRule::Span ? spanThreshold(epsilon, gamma) : epsilon;
+}
+
+double stopBound(StopRule rule, double epsilon, double gamma) {
+    return rule == StopRule::Span ? epsilon : valueBound(epsilon, gamma);
+}
+
 double ValueIteration::bound() const {
     return valueBound(settings_.epsilon, settings_.gamma);
 }

@@ -160,8 +160,9 @@ void restoreLevel(const SavedLevel& in, agent::MdpLevel& level, const agent::Age
             e.value;
     }
     out.sweeps = static_cast<std::size_t>(p.sweeps);
+    out.stopRule = savedStopRule(p);
     out.residual = p.residual;
-    out.bound = learning::valueBound(config.epsilon, config.gamma); // ValueIteration::bound()
+    out.bound = learning::stopBound(out.stopRule, config.epsilon, config.gamma);
     out.converged = p.converged;
     out.solveMs = p.solveMs;
     out.observationsAtSolve = p.observationsAtSolve;
@@ -267,6 +268,24 @@ restore(const SaveData& data, const core::Arena& arena, std::uint64_t seed) {
     assert(styleOk && persistOk);
     npc->setTicksObserved(data.meta.ticksObserved);
     return npc;
+}
+
+learning::StopRule savedStopRule(const SavedPolicy& p) {
+    if (p.acting) {
+        return learning::StopRule::MaxNorm;
+    }
+    const std::size_t S = p.values.size();
+    const std::size_t A = S > 0 ? p.q.size() / S : 0;
+    for (std::size_t s = 0; s < S && A > 0; ++s) {
+        double best = p.q[s * A];
+        for (std::size_t a = 1; a < A; ++a) {
+            best = p.q[s * A + a] > best ? p.q[s * A + a] : best;
+        }
+        if (best != p.values[s]) {
+            return learning::StopRule::Span;
+        }
+    }
+    return learning::StopRule::MaxNorm;
 }
 
 } // namespace dodge::persist

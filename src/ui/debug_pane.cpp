@@ -573,9 +573,11 @@ void DebugPane::draw(FrameBuffer& buf,
         }
         lines.push_back(line(1, {{parts.empty() ? "res: . sweeps once" : hist, kText}}));
     } else if (st.available) {
+        // What the number is: the max change (the paper's rule) or the span (a background solve).
+        const bool span = st.stopRule == learning::StopRule::Span;
         lines.push_back(line(0,
                              {{"sweep " + std::to_string(st.sweeps), kBoldText},
-                              {"  res " + sig2(st.residual), kText}}));
+                              {(span ? "  span " : "  res ") + sig2(st.residual), kText}}));
     } else {
         lines.push_back(
             line(0,
@@ -606,10 +608,11 @@ void DebugPane::draw(FrameBuffer& buf,
         }
     }
     if (st.available) {
-        lines.push_back(
-            line(2,
-                 {{st.converged ? "converged" : "not conv.", st.converged ? kGood : kWarn},
-                  {"  bound " + sig2(st.bound), kText}}));
+        lines.push_back(line(
+            2,
+            {{st.converged ? "converged" : "not conv.", st.converged ? kGood : kWarn},
+             {(st.stopRule == learning::StopRule::Span ? "  loss<" : "  |V-V*|<") + sig2(st.bound),
+              kText}}));
     }
     {
         // This level's observations (the status line's `obs` counts every level's).

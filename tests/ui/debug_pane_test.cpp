@@ -175,9 +175,28 @@ TEST_CASE("Zone heat map at 80x24: shading ranks zones by value, arrows are the 
     // Status: the last solve.
     CHECK(contains(buf, "sweep " + std::to_string(snap.solver.sweeps)));
     CHECK(contains(buf, "converged"));
-    CHECK(contains(buf, "bound 3.8e-5"));
+    CHECK(contains(buf, "|V-V*|<3.8e-5")); // the paper's solve: the max norm and its bound
+    CHECK(contains(buf, "  res "));
     CHECK(contains(buf, "value zone 5x5"));
     CHECK(contains(buf, "live"));
+}
+
+TEST_CASE("Status: a background solve shows its span and the policy's bound, not the paper's") {
+    Fixture f;
+    agent::MdpLevel& level = f.npc.zoneLevel();
+    // What the background worker installs: solvePolicy, stopped by the span rule.
+    level.setSolved(agent::solveExperience(
+        level.experience(), level.humanActions(), f.npc.config(), true, nullptr, 0));
+    const agent::DebugSnapshot snap = f.view.snapshot(f.npc, f.world);
+    REQUIRE(snap.solver.available);
+    CHECK(snap.solver.stopRule == learning::StopRule::Span);
+    CHECK(snap.solver.bound == f.npc.config().epsilon); // the policy's loss, not 2 eps g / (1-g)
+    FrameBuffer buf(25, 22);
+    DebugPane(false, false).draw(buf, buf.bounds(), snap, {});
+    CHECK(contains(buf, "  span "));
+    CHECK(contains(buf, "loss<1e-6"));
+    CHECK_FALSE(contains(buf, "|V-V*|"));
+    CHECK_FALSE(contains(buf, "  res "));
 }
 
 TEST_CASE("Colour: a background ramp, dark for low values and bright for high") {

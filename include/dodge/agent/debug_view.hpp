@@ -82,8 +82,12 @@ struct SolverStatus {
     bool available = false; ///< a solve exists, or step mode is on
     bool stepping = false;
     std::size_t sweeps = 0; ///< t
-    double residual = 0;    ///< max_s |V_t - V_t-1| (+inf before the first sweep)
-    double bound = 0;       ///< 2 epsilon gamma / (1 - gamma)
+    /** MaxNorm: residual is max_s |V_t - V_t-1| (+inf before the first sweep) and bound is on
+     *  |V - V*|; Span (a background solve): residual is span(V_t - V_t-1) and bound is on the
+     *  policy's loss. bound = learning::stopBound(stopRule, epsilon, gamma). */
+    learning::StopRule stopRule = learning::StopRule::MaxNorm;
+    double residual = 0;
+    double bound = 0;
     double epsilon = 0;
     double gamma = 0;
     bool converged = false;

@@ -51,6 +51,9 @@ struct SolvedPolicy {
     learning::StateActionMatrix q;
     learning::Policy policy;
     std::size_t sweeps = 0;
+    /** Which rule stopped the solve: residual is the last sweep's max change (MaxNorm) or span
+     *  (Span), and bound = learning::stopBound(stopRule, epsilon, gamma). */
+    learning::StopRule stopRule = learning::StopRule::MaxNorm;
     double residual = 0;
     double bound = 0;
     bool converged = false;

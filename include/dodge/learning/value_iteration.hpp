@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace dodge::learning {
@@ -14,6 +15,27 @@ namespace dodge::learning {
 /** The paper's bound on max_s |V(s) - V*(s)| once value iteration stops at a max change of
  *  `epsilon`: 2 epsilon gamma / (1 - gamma); +inf at gamma = 1. The one copy of the formula. */
 double valueBound(double epsilon, double gamma);
+
+/** Which rule stopped a solve: what its residual is, and what its bound bounds. */
+enum class StopRule : std::uint8_t {
+    /** max_s |V_t(s) - V_{t-1}(s)| <= epsilon: ValueIteration (the paper's) and solveActing.
+     *  The residual is that max change; the bound, valueBound(), is on max_s |V(s) - V*(s)|. */
+    MaxNorm,
+    /** span(V_t - V_{t-1}) < spanThreshold(): solvePolicy, the background solver. The residual
+     *  is that span; the bound, epsilon, is on the greedy policy's loss (Puterman, Thm 6.6.6).
+     *  V itself is known only up to a near-constant offset. */
+    Span,
+};
+
+/** solvePolicy()'s span threshold: epsilon (1 - gamma) / gamma (0 at gamma = 1). */
+double spanThreshold(double epsilon, double gamma);
+
+/** What the residual of a solve stopped by `rule` was held to: epsilon (MaxNorm, <=) or
+ *  spanThreshold() (Span, <). */
+double stopThreshold(StopRule rule, double epsilon, double gamma);
+
+/** The bound of a solve stopped by `rule` (see StopRule): the one place that says which. */
+double stopBound(StopRule rule, double epsilon, double gamma);
 
 /** Solver settings; gamma in (0, 1], epsilon > 0. */
 struct ValueIterationSettings {

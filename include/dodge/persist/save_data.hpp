@@ -4,6 +4,7 @@
 #include "dodge/agent/agent_config.hpp"
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/core/world.hpp"
+#include "dodge/learning/value_iteration.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -113,6 +114,16 @@ struct SaveData {
     /** Observations over all levels (LearningNpc::observations()). */
     std::uint64_t observations() const;
 };
+
+/**
+ * Which rule stopped the saved solve. The save does not store it (its format predates the rule);
+ * it follows from what it does store. The acting solver stops on the max norm (`acting`). Of the
+ * others, the paper's value iteration keeps its last sweep's V_t(s) = max_a Q(s, a), bit for bit,
+ * while solvePolicy (the span rule) keeps Q = bellmanQ(V_t), whose row maxima are the next
+ * sweep's V_{t+1}: they equal V_t only at an exact fixed point, where V_t = V* and the max-norm
+ * reading holds too.
+ */
+learning::StopRule savedStopRule(const SavedPolicy& p);
 
 /** Every field of two AgentConfigs equal (AgentConfig's own == is deleted: Params has none). */
 bool sameAgentConfig(const agent::AgentConfig& a, const agent::AgentConfig& b);
