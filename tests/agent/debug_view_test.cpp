@@ -44,10 +44,8 @@ agent::AgentConfig paperConfig() {
  * neighbouring zone (or stays at the edge), recorded 5 times, with reward 1 when it starts in the
  * good zone. So V falls with the distance to the good zone and the policy walks there.
  */
-void teach(agent::LearningNpc& npc, int playerZone) {
-    const agent::PaperEncoder& enc = npc.zoneEncoder();
+void teachInto(learning::Experience& ex, const agent::PaperEncoder& enc, int playerZone) {
     const agent::ZoneGrid& zones = enc.zones();
-    learning::Experience& ex = npc.zoneLevel().experience();
     for (int z = 0; z < zones.count(); ++z) {
         for (Dir d : core::kDirs) {
             const int n = zones.neighbour(z, d);
@@ -59,6 +57,29 @@ void teach(agent::LearningNpc& npc, int playerZone) {
             }
         }
     }
+}
+
+void teach(agent::LearningNpc& npc, int playerZone) {
+    teachInto(npc.zoneLevel().experience(), npc.zoneEncoder(), playerZone);
+}
+
+/**
+ * The experience teach() gives the level, recorded again into the test's own Experience: a
+ * reference solver built from it (the default prior 1 / |S|, mean rewards, the config's gamma and
+ * epsilon) does not read the level's model(), solverRewards() or solverSettings(), so it checks
+ * them instead of repeating them.
+ */
+learning::Experience taught(const agent::LearningNpc& npc, int playerZone) {
+    learning::Experience ex(static_cast<std::size_t>(npc.zoneEncoder().numStates()), 4);
+    teachInto(ex, npc.zoneEncoder(), playerZone);
+    return ex;
+}
+
+learning::ValueIterationSettings configSettings(const agent::AgentConfig& c) {
+    learning::ValueIterationSettings s;
+    s.gamma = c.gamma;
+    s.epsilon = c.epsilon;
+    return s;
 }
 
 int distanceToGood(const agent::ZoneGrid& zones, int z) {
@@ -201,9 +222,11 @@ TEST_CASE("Stepping: after k sweeps the view shows V_k of a separately run solve
     const core::World w = smallWorld();
     agent::LearningNpc npc(paperConfig(), w.arena, 1);
     teach(npc, 4);
-    const agent::MdpLevel& level = npc.zoneLevel();
+    const learning::Experience ex = taught(npc, 4);
     learning::ValueIteration reference(
-        level.model(), level.solverRewards(), level.solverSettings());
+        learning::LaplaceModel(ex, 1.0 / static_cast<double>(ex.stateCount())),
+        learning::meanRewards(ex),
+        configSettings(npc.config()));
 
     DebugView view;
     view.enterStep(npc);

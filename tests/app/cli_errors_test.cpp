@@ -1,5 +1,6 @@
 /** @file The real binary's parser errors (issue 12, item 7): the `dodgeball:` prefix, and the
  *  wording of the flags whose range has an open end. */
+#include "dodge/agent/agent_settings.hpp"
 #include "dodge/app/options.hpp"
 
 #include <CLI/CLI.hpp>
@@ -61,4 +62,36 @@ TEST_CASE("cli: --gamma 0 says that 0 is excluded") {
     CHECK_NOTHROW(cli.parse(std::vector<std::string>{"1", "--gamma"}));
     CHECK(o.agent.gamma == 1.0);
     CHECK_THROWS_AS(cli.parse(std::vector<std::string>{"1.5", "--gamma"}), CLI::ValidationError);
+}
+
+// Commit 4a73144: `dodgeball experiment` had its own copy of the learner flags, without the NaN
+// and inf checks (--gamma nan was accepted). Both commands now register them once
+// (app::addLearnerFlags): every real-valued learner flag refuses nan and inf in both, naming
+// itself, and exits 2 before anything runs.
+TEST_CASE("cli: the game and experiment refuse nan and inf for every real learner flag") {
+    int checked = 0;
+    for (const std::size_t i : dodge::agent::agentFlagOrder()) {
+        const dodge::agent::AgentSetting& s = dodge::agent::kAgentSettings[i];
+        if (s.type != dodge::agent::AgentSettingType::Real &&
+            s.type != dodge::agent::AgentSettingType::Auto) {
+            continue;
+        }
+        const std::string flag = "--" + std::string(dodge::agent::agentFlagName(s));
+        for (const char* value : {"nan", "inf"}) {
+            for (const char* command : {"", "experiment -q -o /nonexistent/dodge "}) {
+                const std::string args = command + flag + " " + value;
+                CAPTURE(args);
+                const Run r = runBinary(args);
+                CHECK(r.code == 2);
+                CHECK(r.err.rfind("dodgeball", 0) == 0);
+                CHECK(r.err.find(flag) != std::string::npos);
+            }
+        }
+        ++checked;
+    }
+    CHECK(checked >= 8); // gamma, epsilon, alpha, the rewards, half-life, ...
+    // The game's own online flag too.
+    const Run kl = runBinary("--kl-threshold nan");
+    CHECK(kl.code == 2);
+    CHECK(kl.err.find("--kl-threshold") != std::string::npos);
 }

@@ -42,10 +42,8 @@ agent::AgentConfig paperConfig() {
 
 /** Every move to the neighbouring zone, 5 times each, reward 1 in the good corner (see the
  *  DebugView tests): V falls with the distance to zone 0 and the policy walks there. */
-void teach(agent::LearningNpc& npc, int playerZone) {
-    const agent::PaperEncoder& enc = npc.zoneEncoder();
+void teachInto(learning::Experience& ex, const agent::PaperEncoder& enc, int playerZone) {
     const agent::ZoneGrid& zones = enc.zones();
-    learning::Experience& ex = npc.zoneLevel().experience();
     for (int z = 0; z < zones.count(); ++z) {
         for (Dir d : core::kDirs) {
             const int n = zones.neighbour(z, d);
@@ -57,6 +55,29 @@ void teach(agent::LearningNpc& npc, int playerZone) {
             }
         }
     }
+}
+
+void teach(agent::LearningNpc& npc, int playerZone) {
+    teachInto(npc.zoneLevel().experience(), npc.zoneEncoder(), playerZone);
+}
+
+/**
+ * The experience teach() gives the level, recorded again into the test's own Experience: a
+ * reference solver built from it (the default prior 1 / |S|, mean rewards, the config's gamma and
+ * epsilon) does not read the level's model(), solverRewards() or solverSettings(), so it checks
+ * them instead of repeating them.
+ */
+learning::Experience taught(const agent::LearningNpc& npc, int playerZone) {
+    learning::Experience ex(static_cast<std::size_t>(npc.zoneEncoder().numStates()), 4);
+    teachInto(ex, npc.zoneEncoder(), playerZone);
+    return ex;
+}
+
+learning::ValueIterationSettings configSettings(const agent::AgentConfig& c) {
+    learning::ValueIterationSettings s;
+    s.gamma = c.gamma;
+    s.epsilon = c.epsilon;
+    return s;
 }
 
 std::string joined(const FrameBuffer& b) {
@@ -230,9 +251,11 @@ TEST_CASE("Before a policy: the visits heat map, no arrows, a hint") {
 
 TEST_CASE("Step mode: the sweep counter is k after k sweeps and the map shows the solver's V_k") {
     Fixture f;
-    const agent::MdpLevel& level = f.npc.zoneLevel();
+    const learning::Experience ex = taught(f.npc, 12);
     learning::ValueIteration reference(
-        level.model(), level.solverRewards(), level.solverSettings());
+        learning::LaplaceModel(ex, 1.0 / static_cast<double>(ex.stateCount())),
+        learning::meanRewards(ex),
+        configSettings(f.npc.config()));
     f.view.enterStep(f.npc);
     const DebugPane pane(false, false);
     FrameBuffer buf(25, 22);
