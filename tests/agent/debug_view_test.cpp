@@ -4,6 +4,7 @@
 #include "dodge/agent/ego_encoder.hpp"
 #include "dodge/agent/paper_encoder.hpp"
 #include "support/board.hpp"
+#include "support/zone_teaching.hpp"
 
 #include <cmath>
 #include <doctest/doctest.h>
@@ -39,47 +40,9 @@ agent::AgentConfig paperConfig() {
     return c;
 }
 
-/**
- * For the slice (player in `playerZone`, no threat): every move from every zone goes to the
- * neighbouring zone (or stays at the edge), recorded 5 times, with reward 1 when it starts in the
- * good zone. So V falls with the distance to the good zone and the policy walks there.
- */
-void teachInto(learning::Experience& ex, const agent::PaperEncoder& enc, int playerZone) {
-    const agent::ZoneGrid& zones = enc.zones();
-    for (int z = 0; z < zones.count(); ++z) {
-        for (Dir d : core::kDirs) {
-            const int n = zones.neighbour(z, d);
-            const int z1 = n < 0 ? z : n;
-            const auto s = static_cast<std::size_t>(enc.compose({z, playerZone, false}));
-            const auto s1 = static_cast<std::size_t>(enc.compose({z1, playerZone, false}));
-            for (int k = 0; k < 5; ++k) {
-                ex.record(s, static_cast<std::size_t>(core::index(d)), s1, z == kGood ? 1.0 : 0.0);
-            }
-        }
-    }
-}
-
+/** teachZones() into the NPC's zone level, the reward in kGood. */
 void teach(agent::LearningNpc& npc, int playerZone) {
-    teachInto(npc.zoneLevel().experience(), npc.zoneEncoder(), playerZone);
-}
-
-/**
- * The experience teach() gives the level, recorded again into the test's own Experience: a
- * reference solver built from it (the default prior 1 / |S|, mean rewards, the config's gamma and
- * epsilon) does not read the level's model(), solverRewards() or solverSettings(), so it checks
- * them instead of repeating them.
- */
-learning::Experience taught(const agent::LearningNpc& npc, int playerZone) {
-    learning::Experience ex(static_cast<std::size_t>(npc.zoneEncoder().numStates()), 4);
-    teachInto(ex, npc.zoneEncoder(), playerZone);
-    return ex;
-}
-
-learning::ValueIterationSettings configSettings(const agent::AgentConfig& c) {
-    learning::ValueIterationSettings s;
-    s.gamma = c.gamma;
-    s.epsilon = c.epsilon;
-    return s;
+    test::teachZones(npc.zoneLevel().experience(), npc.zoneEncoder(), playerZone, kGood);
 }
 
 int distanceToGood(const agent::ZoneGrid& zones, int z) {
@@ -222,11 +185,11 @@ TEST_CASE("Stepping: after k sweeps the view shows V_k of a separately run solve
     const core::World w = smallWorld();
     agent::LearningNpc npc(paperConfig(), w.arena, 1);
     teach(npc, 4);
-    const learning::Experience ex = taught(npc, 4);
+    const learning::Experience ex = test::taughtZones(npc, 4, kGood);
     learning::ValueIteration reference(
         learning::LaplaceModel(ex, 1.0 / static_cast<double>(ex.stateCount())),
         learning::meanRewards(ex),
-        configSettings(npc.config()));
+        test::configSettings(npc.config()));
 
     DebugView view;
     view.enterStep(npc);

@@ -6,6 +6,7 @@
 #include "dodge/persist/atomic_file.hpp"
 #include "dodge/persist/save_store.hpp"
 #include "persist/persist_support.hpp"
+#include "support/session_ticks.hpp"
 
 #include <doctest/doctest.h>
 #include <filesystem>
@@ -13,6 +14,7 @@
 
 using namespace dodge;
 using app::SaveSession;
+using test::tickSome;
 
 namespace {
 
@@ -27,16 +29,6 @@ app::GameOptions smallOptions() {
     o.agent.zones = 3;
     o.trainTicks = 100;
     return o;
-}
-
-/** Tick a session `n` times, starting the next match whenever one ends. */
-void tickSome(app::Session& s, int n) {
-    for (int i = 0; i < n; ++i) {
-        if (s.world().matchOver) {
-            s.startNextMatch();
-        }
-        s.tick();
-    }
 }
 
 } // namespace

@@ -6,11 +6,13 @@
 #include "dodge/control/simple_controllers.hpp"
 #include "dodge/ui/key_table.hpp"
 #include "support/board.hpp"
+#include "support/session_ticks.hpp"
 
 #include <doctest/doctest.h>
 #include <string>
 
 using namespace dodge;
+using test::tickSome;
 
 namespace {
 
@@ -25,15 +27,6 @@ app::Session::Options smallSession(bool background = false) {
     o.trainTicks = 100;
     o.background = background;
     return o;
-}
-
-void tickSome(app::Session& s, int n) {
-    for (int i = 0; i < n; ++i) {
-        if (s.world().matchOver) {
-            s.startNextMatch();
-        }
-        s.tick();
-    }
 }
 
 } // namespace

@@ -5,6 +5,7 @@
 #include "dodge/ui/key_map.hpp"
 #include "dodge/ui/layout.hpp"
 #include "dodge/ui/renderer.hpp"
+#include "support/zone_teaching.hpp"
 
 #include <algorithm>
 #include <doctest/doctest.h>
@@ -40,44 +41,9 @@ agent::AgentConfig paperConfig() {
     return c;
 }
 
-/** Every move to the neighbouring zone, 5 times each, reward 1 in the good corner (see the
- *  DebugView tests): V falls with the distance to zone 0 and the policy walks there. */
-void teachInto(learning::Experience& ex, const agent::PaperEncoder& enc, int playerZone) {
-    const agent::ZoneGrid& zones = enc.zones();
-    for (int z = 0; z < zones.count(); ++z) {
-        for (Dir d : core::kDirs) {
-            const int n = zones.neighbour(z, d);
-            const auto s = static_cast<std::size_t>(enc.compose({z, playerZone, false}));
-            const auto s1 =
-                static_cast<std::size_t>(enc.compose({n < 0 ? z : n, playerZone, false}));
-            for (int k = 0; k < 5; ++k) {
-                ex.record(s, static_cast<std::size_t>(core::index(d)), s1, z == kGood ? 1.0 : 0.0);
-            }
-        }
-    }
-}
-
+/** teachZones() into the NPC's zone level, the reward in kGood. */
 void teach(agent::LearningNpc& npc, int playerZone) {
-    teachInto(npc.zoneLevel().experience(), npc.zoneEncoder(), playerZone);
-}
-
-/**
- * The experience teach() gives the level, recorded again into the test's own Experience: a
- * reference solver built from it (the default prior 1 / |S|, mean rewards, the config's gamma and
- * epsilon) does not read the level's model(), solverRewards() or solverSettings(), so it checks
- * them instead of repeating them.
- */
-learning::Experience taught(const agent::LearningNpc& npc, int playerZone) {
-    learning::Experience ex(static_cast<std::size_t>(npc.zoneEncoder().numStates()), 4);
-    teachInto(ex, npc.zoneEncoder(), playerZone);
-    return ex;
-}
-
-learning::ValueIterationSettings configSettings(const agent::AgentConfig& c) {
-    learning::ValueIterationSettings s;
-    s.gamma = c.gamma;
-    s.epsilon = c.epsilon;
-    return s;
+    test::teachZones(npc.zoneLevel().experience(), npc.zoneEncoder(), playerZone, kGood);
 }
 
 std::string joined(const FrameBuffer& b) {
@@ -251,11 +217,11 @@ TEST_CASE("Before a policy: the visits heat map, no arrows, a hint") {
 
 TEST_CASE("Step mode: the sweep counter is k after k sweeps and the map shows the solver's V_k") {
     Fixture f;
-    const learning::Experience ex = taught(f.npc, 12);
+    const learning::Experience ex = test::taughtZones(f.npc, 12, kGood);
     learning::ValueIteration reference(
         learning::LaplaceModel(ex, 1.0 / static_cast<double>(ex.stateCount())),
         learning::meanRewards(ex),
-        configSettings(f.npc.config()));
+        test::configSettings(f.npc.config()));
     f.view.enterStep(f.npc);
     const DebugPane pane(false, false);
     FrameBuffer buf(25, 22);

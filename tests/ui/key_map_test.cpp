@@ -86,40 +86,31 @@ TEST_CASE("key table: the check finds a collision and a key without help") {
         t.push_back(extra);
         return dodge::ui::keyTableProblems(t);
     };
-    KeyBinding b;
+    // A row of `context` for `k` with a help line naming it ("" for none).
+    const auto row = [](int k, KeyContext context, std::string_view help) {
+        KeyBinding r;
+        r.key = k;
+        r.context = context;
+        r.pane = context == KeyContext::PaneOpen ? PaneCommand::Numbers : PaneCommand::None;
+        r.watch = context == KeyContext::Watch ? dodge::ui::WatchCommand::Step
+                                               : dodge::ui::WatchCommand::None;
+        r.session = context == KeyContext::Session ? SessionCommand::Solve : SessionCommand::None;
+        r.helpKeys = help;
+        r.helpWhat = help.empty() ? "" : "something";
+        return r;
+    };
     // 'c' (the session's solve) bound again for the pane, with its own help line: a collision.
-    b = {};
-    b.key = 'c';
-    b.context = KeyContext::PaneOpen;
-    b.pane = PaneCommand::Numbers;
-    b.helpKeys = "c";
-    b.helpWhat = "pane: numbers";
-    std::vector<std::string> p = with(b);
+    std::vector<std::string> p = with(row('c', KeyContext::PaneOpen, "c"));
     REQUIRE(p.size() == 1);
     CHECK(p[0].find("key c is bound twice") != std::string::npos);
     // 'q' (quit) again as a watch key: Game and Watch are live together.
-    b = {};
-    b.key = 'q';
-    b.context = KeyContext::Watch;
-    b.watch = dodge::ui::WatchCommand::Step;
-    b.helpKeys = "q";
-    b.helpWhat = "watch: step";
-    CHECK(with(b).size() == 1);
+    CHECK(with(row('q', KeyContext::Watch, "q")).size() == 1);
     // 'g' (the replay's seek) as a session key: the two are never read at once, so no problem.
-    b = {};
-    b.key = 'g';
-    b.context = KeyContext::Session;
-    b.session = SessionCommand::Solve;
-    b.helpKeys = "g";
-    b.helpWhat = "solve";
-    CHECK(with(b).empty());
+    CHECK(with(row('g', KeyContext::Session, "g")).empty());
     CHECK_FALSE(dodge::ui::liveTogether(KeyContext::Session, KeyContext::Replay));
     CHECK(dodge::ui::liveTogether(KeyContext::Pane, KeyContext::PaneOpen));
     // A new session key with no help line: it would share "+ / -", which does not name it.
-    b = {};
-    b.key = 'r';
-    b.context = KeyContext::Session;
-    b.session = SessionCommand::Reset;
+    KeyBinding b = row('r', KeyContext::Session, "");
     p = with(b);
     REQUIRE(p.size() == 1);
     CHECK(p[0].find("key r") != std::string::npos);
