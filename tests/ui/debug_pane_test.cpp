@@ -5,6 +5,7 @@
 #include "dodge/ui/key_map.hpp"
 #include "dodge/ui/layout.hpp"
 #include "dodge/ui/renderer.hpp"
+#include "support/zone_teaching.hpp"
 
 #include <algorithm>
 #include <doctest/doctest.h>
@@ -40,23 +41,9 @@ agent::AgentConfig paperConfig() {
     return c;
 }
 
-/** Every move to the neighbouring zone, 5 times each, reward 1 in the good corner (see the
- *  DebugView tests): V falls with the distance to zone 0 and the policy walks there. */
+/** teachZones() into the NPC's zone level, the reward in kGood. */
 void teach(agent::LearningNpc& npc, int playerZone) {
-    const agent::PaperEncoder& enc = npc.zoneEncoder();
-    const agent::ZoneGrid& zones = enc.zones();
-    learning::Experience& ex = npc.zoneLevel().experience();
-    for (int z = 0; z < zones.count(); ++z) {
-        for (Dir d : core::kDirs) {
-            const int n = zones.neighbour(z, d);
-            const auto s = static_cast<std::size_t>(enc.compose({z, playerZone, false}));
-            const auto s1 =
-                static_cast<std::size_t>(enc.compose({n < 0 ? z : n, playerZone, false}));
-            for (int k = 0; k < 5; ++k) {
-                ex.record(s, static_cast<std::size_t>(core::index(d)), s1, z == kGood ? 1.0 : 0.0);
-            }
-        }
-    }
+    test::teachZones(npc.zoneLevel().experience(), npc.zoneEncoder(), playerZone, kGood);
 }
 
 std::string joined(const FrameBuffer& b) {
@@ -175,9 +162,28 @@ TEST_CASE("Zone heat map at 80x24: shading ranks zones by value, arrows are the 
     // Status: the last solve.
     CHECK(contains(buf, "sweep " + std::to_string(snap.solver.sweeps)));
     CHECK(contains(buf, "converged"));
-    CHECK(contains(buf, "bound 3.8e-5"));
+    CHECK(contains(buf, "|V-V*|<3.8e-5")); // the paper's solve: the max norm and its bound
+    CHECK(contains(buf, "  res "));
     CHECK(contains(buf, "value zone 5x5"));
     CHECK(contains(buf, "live"));
+}
+
+TEST_CASE("Status: a background solve shows its span and the policy's bound, not the paper's") {
+    Fixture f;
+    agent::MdpLevel& level = f.npc.zoneLevel();
+    // What the background worker installs: solvePolicy, stopped by the span rule.
+    level.setSolved(agent::solveExperience(
+        level.experience(), level.humanActions(), f.npc.config(), true, nullptr, 0));
+    const agent::DebugSnapshot snap = f.view.snapshot(f.npc, f.world);
+    REQUIRE(snap.solver.available);
+    CHECK(snap.solver.stopRule == learning::StopRule::Span);
+    CHECK(snap.solver.bound == f.npc.config().epsilon); // the policy's loss, not 2 eps g / (1-g)
+    FrameBuffer buf(25, 22);
+    DebugPane(false, false).draw(buf, buf.bounds(), snap, {});
+    CHECK(contains(buf, "  span "));
+    CHECK(contains(buf, "loss<1e-6"));
+    CHECK_FALSE(contains(buf, "|V-V*|"));
+    CHECK_FALSE(contains(buf, "  res "));
 }
 
 TEST_CASE("Colour: a background ramp, dark for low values and bright for high") {
@@ -211,9 +217,11 @@ TEST_CASE("Before a policy: the visits heat map, no arrows, a hint") {
 
 TEST_CASE("Step mode: the sweep counter is k after k sweeps and the map shows the solver's V_k") {
     Fixture f;
-    const agent::MdpLevel& level = f.npc.zoneLevel();
+    const learning::Experience ex = test::taughtZones(f.npc, 12, kGood);
     learning::ValueIteration reference(
-        level.model(), level.solverRewards(), level.solverSettings());
+        learning::LaplaceModel(ex, 1.0 / static_cast<double>(ex.stateCount())),
+        learning::meanRewards(ex),
+        test::configSettings(f.npc.config()));
     f.view.enterStep(f.npc);
     const DebugPane pane(false, false);
     FrameBuffer buf(25, 22);
