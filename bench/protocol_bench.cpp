@@ -7,9 +7,10 @@
  *
  * `ProtocolPipeFloor` is the machine's floor for any bot: no game and no JSON, only the
  * round trip the protocol makes per tick (a 330-byte line out, a 24-byte line back, through two
- * pipes, with the game side's write, poll and read), against a forked child that answers every
- * line at once. A bot cannot exceed it; how close the bots come to it says how much of a tick
- * is the transport.
+ * pipes, with the game side's write, spin, poll and read), against a forked child that answers
+ * every line at once. A bot cannot exceed it; how close the bots come to it says how much of a
+ * tick is the transport. `spin:1` spins on both sides as the game and the C++ example do by
+ * default, `spin:0` sleeps in poll() at once (the game and bot with `--spin 0`).
  */
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/agent/simulation.hpp"
@@ -17,8 +18,10 @@
 #include "dodge/control/external_controller.hpp"
 
 #include <benchmark/benchmark.h>
+#include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <fcntl.h>
 #include <memory>
 #include <poll.h>
 #include <string>
@@ -66,11 +69,13 @@ void BM_ProtocolBuiltin(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * kChunk);
 }
 
-void botBenchmark(benchmark::State& state, const std::string& command) {
+/** `spin`: the game's spin (BotConfig::spinMicros; -1 = the default). */
+void botBenchmark(benchmark::State& state, const std::string& command, int spin = -1) {
     control::BotConfig cfg;
     cfg.command = command;
     cfg.name = "bench";
     cfg.logPath = "/dev/null";
+    cfg.spinMicros = spin;
     control::ExternalController bot(cfg, 2);
     Game g(1);
     g.run(bot, 1); // the hello and the process start, outside the timing
@@ -84,13 +89,43 @@ void botBenchmark(benchmark::State& state, const std::string& command) {
     state.SetItemsProcessed(ticks);
     // After the timed loop: the built-in demonstrator for as many ticks, in the same run.
     state.counters["vs_builtin"] = (static_cast<double>(ticks) / s) / builtinTicksPerSecond(ticks);
+    // How often the game's spin found the answer (0 when it did not spin).
+    if (const control::BotProcess* p = bot.process(); p != nullptr) {
+        const long spun = p->spinHits() + p->spinMisses();
+        state.counters["spin_hits"] =
+            spun > 0 ? static_cast<double>(p->spinHits()) / static_cast<double>(spun) : 0.0;
+    }
 }
 
-/** The round trip alone: see the file comment. */
+/** A read of what is there, after a spin of up to `spinMicros` of non-blocking reads (the fd is
+ *  non-blocking) while `policy` says so, then poll(): what BotProcess::readLine and the C++
+ *  example bot do. */
+ssize_t spinRead(int fd, char* to, std::size_t room, int spinMicros, control::SpinPolicy& policy) {
+    if (spinMicros > 0 && policy.shouldSpin()) {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(spinMicros);
+        do {
+            const ssize_t n = read(fd, to, room);
+            if (n >= 0 || errno != EAGAIN) {
+                policy.record(true);
+                return n;
+            }
+        } while (std::chrono::steady_clock::now() < until);
+        policy.record(false);
+    }
+    pollfd pfd{fd, POLLIN, 0};
+    if (poll(&pfd, 1, 1000) != 1) {
+        return -1;
+    }
+    return read(fd, to, room);
+}
+
+/** The round trip alone: see the file comment. Arg: the spin of both sides (0: none; 1: the
+ *  default, BotProcess::defaultSpin(), 50 us with more than one CPU). */
 void BM_ProtocolPipeFloor(benchmark::State& state) {
+    const int spin = state.range(0) != 0 ? control::BotProcess::defaultSpin() : 0;
     int toChild[2];
     int fromChild[2];
-    if (pipe(toChild) != 0 || pipe(fromChild) != 0) {
+    if (pipe2(toChild, O_NONBLOCK) != 0 || pipe2(fromChild, O_NONBLOCK) != 0) {
         state.SkipWithError("pipe failed");
         return;
     }
@@ -99,12 +134,13 @@ void BM_ProtocolPipeFloor(benchmark::State& state) {
         state.SkipWithError("fork failed");
         return;
     }
-    if (pid == 0) { // the child: read a line's worth, answer; only async-signal-safe calls
+    if (pid == 0) { // the child: read a line's worth, answer (writes block little: 24 bytes)
         close(toChild[1]);
         close(fromChild[0]);
         static const char answer[] = "{\"move\":\"n\",\"throw\":null}\n";
         char in[4096];
-        while (read(toChild[0], in, sizeof in) > 0) {
+        control::SpinPolicy policy;
+        while (spinRead(toChild[0], in, sizeof in, spin, policy) > 0) {
             if (write(fromChild[1], answer, sizeof answer - 1) < 0) {
                 break;
             }
@@ -116,6 +152,7 @@ void BM_ProtocolPipeFloor(benchmark::State& state) {
     std::string message(329, 'x');
     message.push_back('\n');
     char in[4096];
+    control::SpinPolicy policy;
     std::int64_t trips = 0;
     for (auto _ : state) {
         for (std::int64_t i = 0; i < kChunk; ++i) {
@@ -123,8 +160,7 @@ void BM_ProtocolPipeFloor(benchmark::State& state) {
                 state.SkipWithError("write failed");
                 break;
             }
-            pollfd pfd{fromChild[0], POLLIN, 0};
-            if (poll(&pfd, 1, 1000) != 1 || read(fromChild[0], in, sizeof in) <= 0) {
+            if (spinRead(fromChild[0], in, sizeof in, spin, policy) <= 0) {
                 state.SkipWithError("no answer");
                 break;
             }
@@ -138,8 +174,10 @@ void BM_ProtocolPipeFloor(benchmark::State& state) {
     state.SetItemsProcessed(trips);
 }
 
+/** Arg 1: both sides spin by default (50 us with more than one CPU); arg 0: neither spins. */
 void BM_ProtocolCppBot(benchmark::State& state) {
-    botBenchmark(state, DODGE_EXAMPLE_BOT);
+    const bool spin = state.range(0) != 0;
+    botBenchmark(state, std::string(DODGE_EXAMPLE_BOT) + (spin ? "" : " --spin 0"), spin ? -1 : 0);
 }
 
 void BM_ProtocolPythonBot(benchmark::State& state) {
@@ -149,6 +187,16 @@ void BM_ProtocolPythonBot(benchmark::State& state) {
 } // namespace
 
 BENCHMARK(BM_ProtocolBuiltin)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ProtocolPipeFloor)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ProtocolCppBot)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ProtocolPipeFloor)
+    ->ArgName("spin")
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_ProtocolCppBot)
+    ->ArgName("spin")
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_ProtocolPythonBot)->Unit(benchmark::kMillisecond)->UseRealTime();

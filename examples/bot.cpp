@@ -9,16 +9,32 @@
 //
 // Fast enough not to be the bottleneck at tens of thousands of ticks per second: the tick
 // messages are read with nlohmann-json's SAX interface (only the fields it uses, no DOM), the
-// obstacles are a grid, and an answer is one write.
+// obstacles are a grid, nothing is allocated per tick, and an answer is one write(2). While it
+// waits for the next message it spins on a non-blocking read for up to 50 us before it sleeps
+// in poll(2) (only when it may run on more than one CPU; `--spin US` sets it, 0 = never): on a
+// VM a sleep and wake-up costs more than the whole round trip.
+//
+// It asks for compact tick messages (docs/PROTOCOL.md, "Compact ticks"): a fifth of the bytes,
+// and parsing them is most of what a bot does per tick; `--object` keeps the JSON objects.
+// Arguments other than `--spin US` and `--object` are ignored.
 #include <algorithm>
 #include <array>
+#include <cerrno>
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <fcntl.h>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <poll.h>
 #include <random>
+#include <sched.h>
 #include <string>
+#include <string_view>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <utility>
 #include <vector>
 
@@ -162,6 +178,103 @@ private:
     bool ballIsOpponent_ = false;
 };
 
+/** Up to four directions, without allocating. */
+struct Dirs {
+    std::array<int, 4> d{};
+    std::size_t n = 0;
+    void push_back(int v) { d[n++] = v; }
+    bool empty() const { return n == 0; }
+    std::size_t size() const { return n; }
+    int operator[](std::size_t i) const { return d[i]; }
+    const int* begin() const { return d.data(); }
+    const int* end() const { return d.data() + n; }
+};
+
+/**
+ * Fills an Observation from a compact tick (docs/PROTOCOL.md, "Compact ticks"): one array of
+ * integers, [tick, match, match_tick, self x, y, facing, cooldown, score, hit, opponent (the
+ * same six), [balls: id, x, y, dir, mine...], [events]].
+ */
+class CompactReader final : public nlohmann::json_sax<nlohmann::json> {
+public:
+    explicit CompactReader(Observation& obs) : obs_(obs) {
+        obs_.type = "tick";
+        obs_.threats.clear();
+    }
+    bool null() override { return false; }
+    bool boolean(bool /*value*/) override { return false; }
+    bool number_integer(number_integer_t v) override { return number(v); }
+    bool number_unsigned(number_unsigned_t v) override {
+        return number(static_cast<number_integer_t>(v));
+    }
+    bool number_float(number_float_t /*value*/, const string_t& /*text*/) override { return false; }
+    bool binary(binary_t& /*value*/) override { return false; }
+    bool string(string_t& /*value*/) override { return false; }
+    bool start_object(std::size_t /*elements*/) override { return false; }
+    bool key(string_t& /*key*/) override { return false; }
+    bool end_object() override { return false; }
+    bool start_array(std::size_t /*elements*/) override {
+        ++depth_;
+        inner_ = 0;
+        return true;
+    }
+    bool end_array() override {
+        if (--depth_ == 1) {
+            ++index_; // the balls or the events array was one element of the outer one
+        }
+        return true;
+    }
+    bool parse_error(std::size_t position,
+                     const std::string& /*token*/,
+                     const nlohmann::detail::exception& e) override {
+        std::cerr << "example_bot: bad compact tick at byte " << position << ": " << e.what()
+                  << '\n';
+        return false;
+    }
+
+private:
+    bool number(number_integer_t n) {
+        const int v = static_cast<int>(n);
+        if (depth_ == 1) {
+            switch (index_++) {
+            case 3:
+                obs_.pos.first = v;
+                break;
+            case 4:
+                obs_.pos.second = v;
+                break;
+            case 5:
+                obs_.facing = v < 4 ? v : -1;
+                break;
+            case 6:
+                obs_.cooldown = v;
+                break;
+            case 9:
+                obs_.other.first = v;
+                break;
+            case 10:
+                obs_.other.second = v;
+                break;
+            default:
+                break;
+            }
+        } else if (depth_ == 2 && index_ == 15) { // a ball: id, x, y, dir, mine
+            ball_[static_cast<std::size_t>(inner_ % 5)] = v;
+            if (inner_ % 5 == 4 && v == 0) {
+                obs_.threats.emplace_back(Cell{ball_[1], ball_[2]}, ball_[3] < 4 ? ball_[3] : -1);
+            }
+            ++inner_;
+        }
+        return true;
+    }
+
+    Observation& obs_;
+    int depth_ = 0;
+    int index_ = 0; ///< the element of the outer array
+    int inner_ = 0; ///< the element of the current inner array
+    std::array<int, 5> ball_{};
+};
+
 class Bot {
 public:
     explicit Bot(const nlohmann::json& hello)
@@ -176,8 +289,8 @@ public:
         }
     }
 
-    /** The answer to a tick (one JSON line, without its newline). */
-    std::string tick(const Observation& obs) {
+    /** The answer to a tick (one JSON line and its newline) into `answer`. */
+    void tick(const Observation& obs, std::string& answer) {
         const Cell pos = obs.pos;
         const Cell other = obs.other;
         const auto& threats = obs.threats;
@@ -190,7 +303,7 @@ public:
             }
             return false;
         };
-        std::vector<int> options;
+        Dirs options;
         for (int d = 0; d < 4; ++d) {
             const Cell q = step(pos, d);
             if (free(q) && q != other) {
@@ -199,7 +312,7 @@ public:
         }
         int move = -1;
         if (threatened(pos)) {
-            std::vector<int> safe;
+            Dirs safe;
             for (int d : options) {
                 if (!threatened(step(pos, d))) {
                     safe.push_back(d);
@@ -235,7 +348,7 @@ public:
                 for (int d : options) {
                     best = std::min(best, offset(d));
                 }
-                std::vector<int> ties;
+                Dirs ties;
                 for (int d : options) {
                     if (offset(d) == best) {
                         ties.push_back(d);
@@ -252,14 +365,13 @@ public:
             move = obs.facing == *aim ? -1 : *aim; // face it this tick, or stand if already
             throwDir = *aim;
         }
-        std::string answer = R"({"move":")";
+        answer = R"({"move":")";
         answer += move < 0 ? "none" : kNames[static_cast<std::size_t>(move)];
         if (throwDir >= 0) {
             answer += R"(","throw":")";
             answer += kNames[static_cast<std::size_t>(throwDir)];
         }
-        answer += "\"}";
-        return answer;
+        answer += "\"}\n";
     }
 
 private:
@@ -292,33 +404,182 @@ private:
     std::mt19937_64 rng_;
 };
 
+/**
+ * Lines from a file descriptor, read into one reused buffer. With a spin, a read first tries
+ * non-blocking reads for that long before it sleeps in poll().
+ */
+class LineReader {
+public:
+    LineReader(int fd, int spinMicros) : fd_(fd), spin_(spinMicros) {
+        struct stat st {};
+        // Only a pipe is made non-blocking: a terminal's flags are shared with the shell.
+        if (spin_ > 0 && fstat(fd_, &st) == 0 && S_ISFIFO(st.st_mode)) {
+            fcntl(fd_, F_SETFL, fcntl(fd_, F_GETFL) | O_NONBLOCK);
+        } else {
+            spin_ = 0;
+        }
+        buffer_.resize(1 << 16);
+    }
+    /** The next line without its newline; false at the end of input. Valid until the next call. */
+    bool next(std::string_view& line) {
+        for (;;) {
+            if (const void* nl = std::memchr(buffer_.data() + begin_, '\n', end_ - begin_)) {
+                const std::size_t at = static_cast<const char*>(nl) - buffer_.data();
+                line = std::string_view(buffer_.data() + begin_, at - begin_);
+                begin_ = at + 1;
+                return true;
+            }
+            if (begin_ > 0) { // keep the partial line at the front
+                std::memmove(buffer_.data(), buffer_.data() + begin_, end_ - begin_);
+                end_ -= begin_;
+                begin_ = 0;
+            }
+            if (end_ == buffer_.size()) {
+                buffer_.resize(buffer_.size() * 2);
+            }
+            const ssize_t n = fill();
+            if (n <= 0) {
+                return false;
+            }
+            end_ += static_cast<std::size_t>(n);
+        }
+    }
+
+private:
+    ssize_t fill() {
+        char* to = buffer_.data() + end_;
+        const std::size_t room = buffer_.size() - end_;
+        if (spin_ > 0 && shouldSpin()) {
+            const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(spin_);
+            do {
+                const ssize_t n = ::read(fd_, to, room);
+                if (n >= 0 || (errno != EAGAIN && errno != EINTR)) {
+                    record(true);
+                    return n;
+                }
+            } while (std::chrono::steady_clock::now() < until);
+            record(false);
+        }
+        for (;;) {
+            pollfd pfd{fd_, POLLIN, 0};
+            if (poll(&pfd, 1, -1) < 0 && errno != EINTR) {
+                return -1;
+            }
+            const ssize_t n = ::read(fd_, to, room);
+            if (n >= 0 || (errno != EAGAIN && errno != EINTR)) {
+                return n;
+            }
+        }
+    }
+
+    // Spin only while spins find the message (as the game's dodge::control::SpinPolicy): in
+    // probes of 8 reads; two misses in a probe pause the spin for 16 reads, doubling up to
+    // 4096 while probes keep failing (the game is slow, or shares this CPU).
+    bool shouldSpin() {
+        if (pause_ > 0) {
+            --pause_;
+            return false;
+        }
+        return true;
+    }
+    void record(bool hit) {
+        ++probeReads_;
+        probeMisses_ += hit ? 0 : 1;
+        if (probeMisses_ >= 2) {
+            pauseLength_ = std::clamp(pauseLength_ * 2, 16, 4096);
+            pause_ = pauseLength_;
+            probeReads_ = probeMisses_ = 0;
+        } else if (probeReads_ >= 8) {
+            pauseLength_ = 0;
+            probeReads_ = probeMisses_ = 0;
+        }
+    }
+
+    int fd_;
+    int spin_;
+    int probeReads_ = 0;
+    int probeMisses_ = 0;
+    int pause_ = 0;
+    int pauseLength_ = 0;
+    std::vector<char> buffer_;
+    std::size_t begin_ = 0;
+    std::size_t end_ = 0;
+};
+
+bool writeAll(std::string_view s) {
+    while (!s.empty()) {
+        const ssize_t n = ::write(1, s.data(), s.size());
+        if (n < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            return false;
+        }
+        s.remove_prefix(static_cast<std::size_t>(n));
+    }
+    return true;
+}
+
+/** 50 us when this process may run on more than one CPU, else 0; `--spin US` overrides. */
+int spinMicros(int argc, char** argv) {
+    for (int i = 1; i + 1 < argc; ++i) {
+        if (std::string_view(argv[i]) == "--spin") {
+            return std::max(0, std::atoi(argv[i + 1]));
+        }
+    }
+    cpu_set_t cpus;
+    CPU_ZERO(&cpus);
+    return sched_getaffinity(0, sizeof cpus, &cpus) == 0 && CPU_COUNT(&cpus) > 1 ? 50 : 0;
+}
+
 } // namespace
 
-int main() {
-    std::ios::sync_with_stdio(false);
+bool hasArg(int argc, char** argv, std::string_view arg) {
+    for (int i = 1; i < argc; ++i) {
+        if (arg == argv[i]) {
+            return true;
+        }
+    }
+    return false;
+}
+
+int main(int argc, char** argv) {
+    // Compact ticks unless `--object` (the same games: only the encoding differs).
+    const bool compact = !hasArg(argc, argv, "--object");
     std::optional<Bot> bot;
-    std::string line;
+    LineReader in(0, spinMicros(argc, argv));
+    std::string_view line;
     std::string answer;
+    answer.reserve(64);
     Observation obs;
-    while (std::getline(std::cin, line)) {
-        ObservationReader reader(obs);
-        if (!nlohmann::json::sax_parse(line, &reader)) {
+    while (in.next(line)) {
+        bool ok = false;
+        if (!line.empty() && line.front() == '[') { // a compact tick
+            CompactReader reader(obs);
+            ok = nlohmann::json::sax_parse(line.begin(), line.end(), &reader);
+        } else {
+            ObservationReader reader(obs);
+            ok = nlohmann::json::sax_parse(line.begin(), line.end(), &reader);
+        }
+        if (!ok) {
             return 1;
         }
         if (obs.type == "hello") {
             bot.emplace(nlohmann::json::parse(line)); // once: the arena, the obstacles, the seed
-            answer = R"({"protocol":1,"name":"example-cpp"})";
+            answer = compact ? R"({"protocol":1,"name":"example-cpp","ticks":"compact"})"
+                             : R"({"protocol":1,"name":"example-cpp"})";
+            answer += '\n';
         } else if (obs.type == "reset") {
             continue; // no answer to a reset
         } else if (!bot) {
             std::cerr << "example_bot: a tick before the hello\n";
             return 1;
         } else {
-            answer = bot->tick(obs);
+            bot->tick(obs, answer);
         }
-        answer += '\n';
-        std::cout.write(answer.data(), static_cast<std::streamsize>(answer.size()));
-        std::cout.flush(); // one write per answer
+        if (!writeAll(answer)) { // one write per answer
+            return 1;
+        }
     }
     return 0;
 }

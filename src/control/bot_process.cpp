@@ -9,6 +9,7 @@
 #include <optional>
 #include <poll.h>
 #include <pthread.h>
+#include <sched.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <thread>
@@ -174,6 +175,7 @@ BotProcess::start(const std::string& command, const std::string& logPath, std::s
     p->pid_ = pid;
     p->toChild_ = in[1];
     p->fromChild_ = out[0];
+    p->spinMicros_ = defaultSpin();
     fcntl(p->toChild_, F_SETFL, fcntl(p->toChild_, F_GETFL) | O_NONBLOCK);
     fcntl(p->fromChild_, F_SETFL, fcntl(p->fromChild_, F_GETFL) | O_NONBLOCK);
     return p;
@@ -233,8 +235,22 @@ BotProcess::Status BotProcess::writeLine(std::string_view line, double timeoutSe
     return Status::Ok;
 }
 
+int BotProcess::defaultSpin() {
+    cpu_set_t cpus;
+    CPU_ZERO(&cpus);
+    if (sched_getaffinity(0, sizeof cpus, &cpus) != 0) {
+        return 0;
+    }
+    return CPU_COUNT(&cpus) > 1 ? kDefaultSpinMicros : 0;
+}
+
 BotProcess::Status BotProcess::readLine(std::string& line, double timeoutSeconds) {
-    const auto deadline = deadlineIn(timeoutSeconds);
+    const auto start = Clock::now();
+    const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(std::max(0.0, timeoutSeconds)));
+    // Spin at most once per line, and only while spins find the answer (SpinPolicy).
+    bool mayspin = spinMicros_ > 0 && spinPolicy_.shouldSpin();
+    char chunk[8192];
     for (;;) {
         const std::size_t nl = buffer_.find('\n', scanned_);
         if (nl != std::string::npos) {
@@ -253,20 +269,36 @@ BotProcess::Status BotProcess::readLine(std::string& line, double timeoutSeconds
         if (fromChild_ < 0) {
             return Status::Closed;
         }
-        // Wait first: right after a message the answer is never there yet (saves a read).
-        pollfd pfd{fromChild_, POLLIN, 0};
-        const int ready = poll(&pfd, 1, msLeft(deadline));
-        if (ready == 0) {
-            return Status::Timeout;
+        ssize_t n = -1;
+        if (mayspin) {
+            // Non-blocking reads until the answer is there or the spin is over.
+            mayspin = false;
+            const auto until = std::min(deadline, start + std::chrono::microseconds(spinMicros_));
+            do {
+                n = ::read(fromChild_, chunk, sizeof chunk);
+            } while (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) &&
+                     Clock::now() < until);
+            const bool hit =
+                !(n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR));
+            (hit ? spinHits_ : spinMisses_) += 1;
+            spinPolicy_.record(hit);
         }
-        if (ready < 0) {
-            if (errno == EINTR) {
-                continue;
+        if (n < 0) {
+            // Sleep until the answer comes. Right after a message the answer is never there
+            // yet without a spin, so there is no read before the poll.
+            pollfd pfd{fromChild_, POLLIN, 0};
+            const int ready = poll(&pfd, 1, msLeft(deadline));
+            if (ready == 0) {
+                return Status::Timeout;
             }
-            return Status::Error;
+            if (ready < 0) {
+                if (errno == EINTR) {
+                    continue;
+                }
+                return Status::Error;
+            }
+            n = ::read(fromChild_, chunk, sizeof chunk);
         }
-        char chunk[8192];
-        const ssize_t n = ::read(fromChild_, chunk, sizeof chunk);
         if (n > 0) {
             buffer_.append(chunk, static_cast<std::size_t>(n));
             continue;

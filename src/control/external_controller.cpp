@@ -85,7 +85,11 @@ ExternalController::ExternalController(BotConfig config, std::uint64_t seed)
         throw BotError(fmt::format("bot '{}': {}", config_.name, error));
     }
     pid_ = process_->pid();
+    if (config_.spinMicros >= 0) {
+        process_->setSpin(config_.spinMicros);
+    }
     out_.reserve(1024);
+    answer_.reserve(256);
 }
 
 void ExternalController::fail(std::int64_t tick, const std::string& what) {
@@ -105,10 +109,10 @@ void ExternalController::failClosed(std::int64_t tick, const std::string& when) 
     fail(tick, fmt::format("it {} {}", process_->describeExit(0.2), when));
 }
 
-std::string ExternalController::exchange(const std::string& message,
-                                         std::int64_t tick,
-                                         const char* phase,
-                                         double timeout) {
+const std::string& ExternalController::exchange(const std::string& message,
+                                                std::int64_t tick,
+                                                const char* phase,
+                                                double timeout) {
     if (!process_) {
         fail(tick, "the bot was already stopped by an earlier error");
     }
@@ -128,7 +132,7 @@ std::string ExternalController::exchange(const std::string& message,
     if (w != BotProcess::Status::Ok) {
         fail(tick, fmt::format("writing the {} failed: {}", phase, std::strerror(errno)));
     }
-    std::string line;
+    std::string& line = answer_;
     const BotProcess::Status r = process_->readLine(line, left());
     if (r == BotProcess::Status::Closed) {
         failClosed(tick, fmt::format("before answering the {}", phase));
@@ -174,7 +178,7 @@ void ExternalController::hello(const core::World& world, int self) {
                   {"score_limit", g.scoreLimit},
                   {"time_limit", g.timeLimit}};
     // The hello also waits for the process to start (an interpreter on a busy machine).
-    const std::string line =
+    const std::string& line =
         exchange(j.dump(), world.tick, "hello", std::max(config_.timeout, kHelloTimeout));
     const auto a = nlohmann::json::parse(line, nullptr, false);
     if (a.is_discarded() || !a.is_object()) {
@@ -195,8 +199,18 @@ void ExternalController::hello(const core::World& world, int self) {
                 fail(world.tick, "'name' in its hello answer is not a string");
             }
             botName_ = value.get<std::string>();
+        } else if (key == "ticks") {
+            // The opt-in tick encoding (docs/PROTOCOL.md, "Compact ticks").
+            if (value != "object" && value != "compact") {
+                fail(world.tick,
+                     fmt::format("'ticks' in its hello answer is {}, not \"object\" or "
+                                 "\"compact\"",
+                                 shown(value.dump())));
+            }
+            compact_ = value == "compact";
         } else {
-            fail(world.tick, "unknown field '" + key + "' in its hello answer (protocol, name)");
+            fail(world.tick,
+                 "unknown field '" + key + "' in its hello answer (protocol, name, ticks)");
         }
     }
     if (!sawProtocol) {
@@ -219,15 +233,91 @@ void ExternalController::sendReset(const core::World& world) {
 }
 
 const std::string& ExternalController::tickMessage(const core::World& world, int self) {
+    // The last tick's events, from the difference between then and now (none across a match
+    // start).
+    const bool events = prevTick_ >= 0 && prevTick_ + 1 == world.tick;
+    const auto s = static_cast<std::size_t>(self);
+    const auto o = static_cast<std::size_t>(core::other(self));
+    std::array<bool, 2> threw{};
+    ended_.clear();
+    if (events) {
+        for (std::size_t i = 0; i < 2; ++i) {
+            const int cd = world.chars[i].cooldown;
+            threw[i] = world.config.throwCooldown > 1 && prevCooldown_[i] == 0 &&
+                       cd == world.config.throwCooldown - 1;
+        }
+        for (const core::Ball& b : world.balls) {
+            if (b.id >= prevNextBallId_) {
+                threw[static_cast<std::size_t>(b.owner)] = true;
+            }
+        }
+        auto live = [&](int id) {
+            return std::any_of(world.balls.begin(), world.balls.end(), [id](const core::Ball& b) {
+                return b.id == id;
+            });
+        };
+        for (int id : prevBalls_) {
+            if (!live(id)) {
+                ended_.push_back(id);
+            }
+        }
+        for (int id = prevNextBallId_; id < world.nextBallId; ++id) {
+            if (!live(id)) {
+                ended_.push_back(id); // thrown and ended within the tick
+            }
+        }
+    }
     out_.clear();
     auto it = std::back_inserter(out_);
+    if (compact_) {
+        // docs/PROTOCOL.md, "Compact ticks": one array of integers, in the object's order.
+        fmt::format_to(it, FMT_COMPILE("[{},{},{}"), world.tick, world.match, world.matchTick);
+        for (const std::size_t who : {s, o}) {
+            const core::Character& c = world.chars[who];
+            fmt::format_to(it,
+                           FMT_COMPILE(",{},{},{},{},{},{}"),
+                           c.pos.x,
+                           c.pos.y,
+                           static_cast<int>(c.facing),
+                           c.cooldown,
+                           c.score,
+                           c.hit ? 1 : 0);
+        }
+        out_ += ",[";
+        bool first = true;
+        for (const core::Ball& b : world.balls) {
+            fmt::format_to(it,
+                           FMT_COMPILE("{}{},{},{},{},{}"),
+                           first ? "" : ",",
+                           b.id,
+                           b.pos.x,
+                           b.pos.y,
+                           static_cast<int>(b.dir),
+                           b.owner == self ? 1 : 0);
+            first = false;
+        }
+        out_ += "],[";
+        if (events) {
+            fmt::format_to(it,
+                           FMT_COMPILE("{},{},{},{}"),
+                           world.chars[s].hit ? 1 : 0,
+                           world.chars[o].hit ? 1 : 0,
+                           threw[s] ? 1 : 0,
+                           threw[o] ? 1 : 0);
+            for (const int id : ended_) {
+                fmt::format_to(it, FMT_COMPILE(",{}"), id);
+            }
+        }
+        out_ += "]]";
+        return out_;
+    }
     fmt::format_to(it,
                    FMT_COMPILE(R"({{"type":"tick","tick":{},"match":{},"match_tick":{})"),
                    world.tick,
                    world.match,
                    world.matchTick);
-    auto character = [&](const char* key, int who) {
-        const core::Character& c = world.chars[static_cast<std::size_t>(who)];
+    auto character = [&](const char* key, std::size_t who) {
+        const core::Character& c = world.chars[who];
         fmt::format_to(
             it,
             FMT_COMPILE(
@@ -240,8 +330,8 @@ const std::string& ExternalController::tickMessage(const core::World& world, int
             c.score,
             c.hit);
     };
-    character("self", self);
-    character("opponent", core::other(self));
+    character("self", s);
+    character("opponent", o);
     out_ += R"(,"balls":[)";
     bool first = true;
     for (const core::Ball& b : world.balls) {
@@ -256,21 +346,7 @@ const std::string& ExternalController::tickMessage(const core::World& world, int
         first = false;
     }
     out_ += R"(],"events":{)";
-    if (prevTick_ >= 0 && prevTick_ + 1 == world.tick) {
-        // The last tick's events, from the difference between then and now.
-        std::array<bool, 2> threw{};
-        for (std::size_t i = 0; i < 2; ++i) {
-            const int cd = world.chars[i].cooldown;
-            threw[i] = world.config.throwCooldown > 1 && prevCooldown_[i] == 0 &&
-                       cd == world.config.throwCooldown - 1;
-        }
-        for (const core::Ball& b : world.balls) {
-            if (b.id >= prevNextBallId_) {
-                threw[static_cast<std::size_t>(b.owner)] = true;
-            }
-        }
-        const auto s = static_cast<std::size_t>(self);
-        const auto o = static_cast<std::size_t>(core::other(self));
+    if (events) {
         fmt::format_to(
             it,
             FMT_COMPILE(
@@ -281,24 +357,9 @@ const std::string& ExternalController::tickMessage(const core::World& world, int
             threw[o]);
         out_ += R"("ended":[)";
         first = true;
-        auto live = [&](int id) {
-            return std::any_of(world.balls.begin(), world.balls.end(), [id](const core::Ball& b) {
-                return b.id == id;
-            });
-        };
-        auto ended = [&](int id) {
+        for (const int id : ended_) {
             fmt::format_to(it, FMT_COMPILE("{}{}"), first ? "" : ",", id);
             first = false;
-        };
-        for (int id : prevBalls_) {
-            if (!live(id)) {
-                ended(id);
-            }
-        }
-        for (int id = prevNextBallId_; id < world.nextBallId; ++id) {
-            if (!live(id)) {
-                ended(id); // thrown and ended within the tick
-            }
         }
         out_ += "]";
     }
@@ -369,7 +430,7 @@ core::Command ExternalController::decide(const core::World& world, int self) {
     if (world.match != match_) {
         sendReset(world);
     }
-    const std::string line =
+    const std::string& line =
         exchange(tickMessage(world, self), world.tick, "tick message", config_.timeout);
     const core::Command c = parseAnswer(line, world.tick);
     remember(world);

@@ -233,7 +233,9 @@ TEST_CASE("protocol: every bad answer is a BotError naming the bot, side, tick a
         {"crash", "exited with status 3 before answering"},
         {"segv", "killed by signal 11"},
         {"longline", "longer than 65536 bytes"},
+        {"exit", "exited with status 0 before answering the tick message"},
         {"badprotocol", "speaks protocol 2"},
+        {"badticks", "'ticks' in its hello answer is \"binary\""},
         {"nohello", "exited with status 0 before"},
     };
     for (const Case& c : cases) {
@@ -250,8 +252,8 @@ TEST_CASE("protocol: every bad answer is a BotError naming the bot, side, tick a
         CHECK(error.find(c.expect) != std::string::npos);
         CHECK(error.find(std::string("bot 'fake-") + c.mode + "' (player side)") !=
               std::string::npos);
-        const bool atHello =
-            std::string(c.mode) == "badprotocol" || std::string(c.mode) == "nohello";
+        const std::string mode = c.mode;
+        const bool atHello = mode == "badprotocol" || mode == "nohello" || mode == "badticks";
         CHECK(error.find(atHello ? "tick 0:" : "tick 5:") != std::string::npos);
         CHECK(error.find(dir.file("bot.log")) != std::string::npos);
         CHECK(seconds < 10.0);
@@ -259,6 +261,89 @@ TEST_CASE("protocol: every bad answer is a BotError naming the bot, side, tick a
         CHECK(readFile(dir.file("bot.log")).find("fake bot: mode " + std::string(c.mode)) !=
               std::string::npos); // its stderr went to the log
     }
+}
+
+TEST_CASE("protocol: compact ticks, asked for in the hello answer, carry what object ticks do") {
+    // The same game twice (the same moves), one bot with object ticks, one with compact ticks:
+    // every compact tick is the object tick's values in the documented order.
+    auto fromName = [](const json& s) {
+        const std::string names[] = {"n", "e", "s", "w", "none"};
+        for (int i = 0; i < 5; ++i) {
+            if (s == names[i]) {
+                return i;
+            }
+        }
+        return -1;
+    };
+    auto compactOf = [&](const json& m) {
+        json a = json::array({m["tick"], m["match"], m["match_tick"]});
+        for (const char* k : {"self", "opponent"}) {
+            const json& c = m[k];
+            for (const json& v : {c["pos"][0],
+                                  c["pos"][1],
+                                  json(fromName(c["facing"])),
+                                  c["cooldown"],
+                                  c["score"],
+                                  json(c["hit"].get<bool>() ? 1 : 0)}) {
+                a.push_back(v);
+            }
+        }
+        json balls = json::array();
+        for (const json& b : m["balls"]) {
+            for (const json& v : {b["id"],
+                                  b["pos"][0],
+                                  b["pos"][1],
+                                  json(fromName(b["dir"])),
+                                  json(b["owner"] == "self" ? 1 : 0)}) {
+                balls.push_back(v);
+            }
+        }
+        a.push_back(balls);
+        json events = json::array();
+        if (!m["events"].empty()) {
+            const json& e = m["events"];
+            for (const json& v : {e["hit"]["self"],
+                                  e["hit"]["opponent"],
+                                  e["threw"]["self"],
+                                  e["threw"]["opponent"]}) {
+                events.push_back(v.get<bool>() ? 1 : 0);
+            }
+            for (const json& id : e["ended"]) {
+                events.push_back(id);
+            }
+        }
+        a.push_back(events);
+        return a;
+    };
+    std::vector<std::vector<json>> runs;
+    for (const char* mode : {"walk", "compact"}) {
+        TempDir d;
+        control::ExternalController bot(fakeBot(d, mode), 1234);
+        core::World w = core::makeWorld(smallGame());
+        auto npc = control::makeDemonstrator("sidestepper", 5); // throws: balls of both owners
+        agent::play(w, bot, *npc, nullptr, 70);
+        CHECK(bot.compactTicks() == (std::string(mode) == "compact"));
+        std::vector<json> ticks;
+        for (const json& m : transcript(d.file("transcript"))) {
+            if (m.is_array() || m["type"] == "tick") {
+                ticks.push_back(m);
+            }
+        }
+        runs.push_back(ticks);
+    }
+    REQUIRE(runs[0].size() == 70);
+    REQUIRE(runs[1].size() == 70);
+    bool sawBall = false;
+    bool sawEnded = false;
+    for (std::size_t i = 0; i < 70; ++i) {
+        CAPTURE(i);
+        REQUIRE(runs[1][i].is_array());
+        CHECK(runs[1][i] == compactOf(runs[0][i]));
+        sawBall = sawBall || !runs[1][i][15].empty();
+        sawEnded = sawEnded || runs[1][i][16].size() > 4;
+    }
+    CHECK(sawBall);
+    CHECK(sawEnded);
 }
 
 TEST_CASE("protocol: the whole process group ends with the controller") {
@@ -437,4 +522,75 @@ TEST_CASE(
     CHECK(err.find("tick 3: 'move' is \"x\", not a move") != std::string::npos);
     CHECK(w.chars[0].facing == core::Dir::S); // ticks 0..2 obeyed the remembered "s"
     CHECK(w.chars[0].pos.y >= start.y);
+}
+
+TEST_CASE("protocol: the spin policy spins while spins hit, and pauses longer while they miss") {
+    control::SpinPolicy p;
+    for (int i = 0; i < 100; ++i) { // hits: it always spins
+        REQUIRE(p.shouldSpin());
+        p.record(true);
+    }
+    auto pauseAfterTwoMisses = [&p] {
+        REQUIRE(p.shouldSpin());
+        p.record(false);
+        REQUIRE(p.shouldSpin()); // one miss is not enough
+        p.record(false);
+        int skipped = 0;
+        while (!p.shouldSpin()) {
+            ++skipped;
+        }
+        return skipped; // the read that spins again was taken: give its outcome next
+    };
+    CHECK(pauseAfterTwoMisses() == 16);
+    p.record(false);
+    p.record(false); // the probe that ends a pause fails again: the pause doubles
+    int skipped = 0;
+    while (!p.shouldSpin()) {
+        ++skipped;
+    }
+    CHECK(skipped == 32);
+    for (int i = 0; i < control::SpinPolicy::kProbe; ++i) { // a good probe resets the pause
+        p.record(true);
+        REQUIRE(p.shouldSpin());
+    }
+    p.record(true);
+    CHECK(pauseAfterTwoMisses() == 16);
+    for (int round = 0; round < 20; ++round) { // capped
+        p.record(false);
+        p.record(false);
+        skipped = 0;
+        while (!p.shouldSpin()) {
+            ++skipped;
+        }
+        CHECK(skipped <= control::SpinPolicy::kMaxPause);
+    }
+    CHECK(skipped == control::SpinPolicy::kMaxPause);
+}
+
+TEST_CASE("protocol: lines arrive with and without the spin; a spin counts its reads") {
+    TempDir dir;
+    for (const int spin : {0, 200}) {
+        CAPTURE(spin);
+        std::string error;
+        auto p = control::BotProcess::start(
+            "while read -r line; do echo \"got $line\"; done", dir.file("bot.log"), error);
+        REQUIRE(p);
+        p->setSpin(spin);
+        CHECK(p->spin() == spin);
+        for (int i = 0; i < 20; ++i) {
+            std::string message = std::string{"m"};
+            message.append(std::to_string(i));
+            REQUIRE(p->writeLine(message, 5.0) == control::BotProcess::Status::Ok);
+            std::string line;
+            REQUIRE(p->readLine(line, 5.0) == control::BotProcess::Status::Ok);
+            CHECK(line == std::string{"got "}.append(message));
+        }
+        const long spun = p->spinHits() + p->spinMisses();
+        if (spin == 0) {
+            CHECK(spun == 0);
+        } else {
+            CHECK(spun > 0);
+            CHECK(spun <= 20); // at most one spin per line
+        }
+    }
 }

@@ -4,6 +4,9 @@
 fake_bot.py MODE TRANSCRIPT [TICK]
 Appends every message it receives to TRANSCRIPT (one line each) and answers by MODE:
   walk          move "n" every tick, throw "e" whenever its cooldown is 0 (never fails)
+  compact       walk, with compact ticks asked for in the hello answer
+  exit          at tick TICK exit with status 0 (an early exit, not a crash)
+  badticks      answer the hello with "ticks": "binary"
   malformed     at tick TICK answer '{"move": ' (not JSON)
   unknown       at tick TICK answer {"move": "n", "jump": true}
   badmove       at tick TICK answer {"move": "up"}
@@ -47,17 +50,26 @@ for line in sys.stdin:
     log.write(line)
     log.flush()
     msg = json.loads(line)
-    kind = msg.get("type")
+    kind = None if isinstance(msg, list) else msg.get("type")
+    if isinstance(msg, list):  # a compact tick: [tick, match, match_tick, self x, y, facing,
+        kind = "tick"          # cooldown, ...]
+        tick, cooldown = msg[0], msg[6]
+    elif kind == "tick":
+        tick, cooldown = msg["tick"], msg["self"]["cooldown"]
     if kind == "hello":
-        answer({"protocol": 2 if mode == "badprotocol" else 1, "name": "fake-" + mode})
+        hello = {"protocol": 2 if mode == "badprotocol" else 1, "name": "fake-" + mode}
+        if mode == "compact":
+            hello["ticks"] = "compact"
+        elif mode == "badticks":
+            hello["ticks"] = "binary"
+        answer(hello)
         continue
     if kind == "reset":
         continue
-    tick = msg["tick"]
     ok = {"move": "n"}
-    if msg["self"]["cooldown"] == 0:
+    if cooldown == 0:
         ok["throw"] = "e"
-    if tick != at or mode == "walk":
+    if tick != at or mode in ("walk", "compact"):
         answer(ok)
     elif mode == "malformed":
         answer('{"move": ')
@@ -73,6 +85,8 @@ for line in sys.stdin:
         time.sleep(30)
     elif mode == "crash":
         sys.exit(3)
+    elif mode == "exit":
+        sys.exit(0)
     elif mode == "segv":
         os.kill(os.getpid(), signal.SIGSEGV)
     elif mode == "longline":

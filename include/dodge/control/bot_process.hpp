@@ -1,6 +1,7 @@
 /** A child process spoken to in lines over pipes: the transport of the external player protocol. */
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -8,6 +9,46 @@
 #include <thread>
 
 namespace dodge::control {
+
+/**
+ * When a read should spin before it sleeps: while the spins find what they wait for. Spins go
+ * in probes of kProbe reads; a probe with two misses ends at once and starts a pause of reads
+ * that do not spin, 16 reads long and doubling (up to kMaxPause) while probes keep failing; a
+ * probe with at most one miss resets the pause. So a peer that answers within the spin (on
+ * another CPU) is met spinning, and a slow peer, or one that shares our CPU (where a spin only
+ * keeps it from running), costs one failed probe every kMaxPause reads at most.
+ */
+class SpinPolicy {
+public:
+    static constexpr int kProbe = 8;
+    static constexpr int kMaxPause = 4096;
+    /** Whether this read spins (call once per read; record() its outcome if it did). */
+    bool shouldSpin() {
+        if (pause_ > 0) {
+            --pause_;
+            return false;
+        }
+        return true;
+    }
+    void record(bool hit) {
+        ++reads_;
+        misses_ += hit ? 0 : 1;
+        if (misses_ >= 2) {
+            pauseLength_ = std::clamp(pauseLength_ * 2, 16, kMaxPause);
+            pause_ = pauseLength_;
+            reads_ = misses_ = 0;
+        } else if (reads_ >= kProbe) {
+            pauseLength_ = 0;
+            reads_ = misses_ = 0;
+        }
+    }
+
+private:
+    int reads_ = 0;
+    int misses_ = 0;
+    int pause_ = 0;
+    int pauseLength_ = 0;
+};
 
 /**
  * Runs `/bin/sh -c COMMAND` in its own process group, with its stdin and stdout as pipes to us
@@ -33,8 +74,25 @@ public:
      * raised meanwhile by other writes is delivered when the count drops to 0).
      */
     Status writeLine(std::string_view line, double timeoutSeconds);
-    /** Reads one line (without its newline) into `line`. Closed: end of file before a newline. */
+    /**
+     * Reads one line (without its newline) into `line`. Closed: end of file before a newline.
+     * With a spin (setSpin), it first tries non-blocking reads for up to that long (never past
+     * the timeout) before it sleeps in poll(): an answer that comes within microseconds is then
+     * taken without the sleep and wake-up, which on a VM cost more than the round trip itself.
+     * A spin that keeps missing (the bot is slow, or shares our CPU) is skipped for a while
+     * (SpinPolicy), so a slow bot costs next to no CPU.
+     */
     Status readLine(std::string& line, double timeoutSeconds);
+    /** Sets the spin before each read's poll(), in microseconds (0: none). */
+    void setSpin(int micros) { spinMicros_ = std::max(0, micros); }
+    int spin() const { return spinMicros_; }
+    /** The default spin: kDefaultSpinMicros when this process may run on more than one CPU,
+     *  else 0 (on one CPU a spin only delays the bot it waits for). */
+    static int defaultSpin();
+    static constexpr int kDefaultSpinMicros = 50;
+    /** Reads that spun and found the answer, and reads that spun in vain (for the benchmark). */
+    long spinHits() const { return spinHits_; }
+    long spinMisses() const { return spinMisses_; }
     /** After Closed: how the process ended ("exited with status 3", "was killed by signal 11"),
      *  waiting up to `graceSeconds` for it; "closed its output" when it is still running. */
     std::string describeExit(double graceSeconds);
@@ -57,6 +115,10 @@ private:
     std::string buffer_; ///< bytes read past the last returned line
     std::size_t scanned_ = 0;
     std::string out_; ///< the line being written, reused
+    int spinMicros_ = 0;
+    SpinPolicy spinPolicy_;
+    long spinHits_ = 0;
+    long spinMisses_ = 0;
     bool pipeBlocked_ = false;
     std::thread::id pipeBlockThread_;
     bool tryReap(double seconds);

@@ -44,6 +44,9 @@ struct BotConfig {
     std::string name;                          ///< shown in messages and experiment tables
     double timeout = 1.0;                      ///< seconds per exchange (hello, each tick)
     std::string logPath = "dodgeball-bot.log"; ///< the bot's stderr is appended here
+    /** Microseconds each read of an answer spins before it sleeps (BotProcess::setSpin);
+     *  -1: BotProcess::defaultSpin(). Transport only: the messages do not change. */
+    int spinMicros = -1;
 };
 
 /** True for a "cmd:..." player spec. */
@@ -65,16 +68,21 @@ public:
     core::Command decide(const core::World& world, int self) override;
     std::string_view name() const override { return config_.name; }
     void reset() override {}
+    /** True when the bot asked for compact tick messages in its hello answer. */
+    bool compactTicks() const { return compact_; }
     /** The name the bot gave in its hello answer ("" if none). */
     const std::string& botName() const { return botName_; }
     const BotConfig& config() const { return config_; }
     /** The bot process's id (it stays known after the process was ended). */
     pid_t pid() const { return pid_; }
+    /** The bot's process while it runs (nullptr after an error). */
+    const BotProcess* process() const { return process_.get(); }
 
 private:
     [[noreturn]] void fail(std::int64_t tick, const std::string& what);
     [[noreturn]] void failClosed(std::int64_t tick, const std::string& when);
-    std::string
+    /** Sends `message`, returns the answer line (in a buffer reused by the next exchange). */
+    const std::string&
     exchange(const std::string& message, std::int64_t tick, const char* phase, double timeout);
     void hello(const core::World& world, int self);
     void sendReset(const core::World& world);
@@ -94,7 +102,10 @@ private:
     int prevNextBallId_ = 0;
     std::vector<int> prevBalls_;
     std::array<int, 2> prevCooldown_{};
-    std::string out_; ///< message buffer, reused
+    std::string out_;        ///< message buffer, reused
+    std::string answer_;     ///< answer buffer, reused
+    std::vector<int> ended_; ///< the balls whose flight ended in the last tick, reused
+    bool compact_ = false;   ///< the bot asked for compact ticks in its hello answer
     /** Answers that parsed, and their commands: at most kKnownMax lines of <= kKnownLineMax. */
     std::unordered_map<std::string, core::Command> known_;
     static constexpr std::size_t kKnownMax = 256;
