@@ -1,7 +1,8 @@
 /** @file Ticks per second through the external player protocol (docs/PROTOCOL.md).
  *
  * The headless loop (the player's controller, the learning NPC deciding and watching both sides,
- * the engine) with the player a built-in demonstrator, the C++ example bot, or the Python one.
+ * the engine) with the player a built-in demonstrator, the C++ example bot (compact ticks, with
+ * and without the spin; object ticks), or the Python one (object ticks).
  * Each bot benchmark also runs the built-in demonstrator for as many ticks, and reports
  * `vs_builtin` = bot ticks/s / built-in ticks/s, measured in the same run.
  *
@@ -9,8 +10,9 @@
  * round trip the protocol makes per tick (a 330-byte line out, a 24-byte line back, through two
  * pipes, with the game side's write, spin, poll and read), against a forked child that answers
  * every line at once. A bot cannot exceed it; how close the bots come to it says how much of a
- * tick is the transport. `spin:1` spins on both sides as the game and the C++ example do by
- * default, `spin:0` sleeps in poll() at once (the game and bot with `--spin 0`).
+ * tick is the transport. `spin:1` spins on both sides (50 us, SpinPolicy) as the game with
+ * BotConfig::spinMicros and the C++ example with `--spin 50` do; `spin:0` sleeps in poll() at
+ * once, as both do by default.
  */
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/agent/simulation.hpp"
@@ -69,8 +71,8 @@ void BM_ProtocolBuiltin(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * kChunk);
 }
 
-/** `spin`: the game's spin (BotConfig::spinMicros; -1 = the default). */
-void botBenchmark(benchmark::State& state, const std::string& command, int spin = -1) {
+/** `spin`: the game's spin (BotConfig::spinMicros; 0, the default: none). */
+void botBenchmark(benchmark::State& state, const std::string& command, int spin = 0) {
     control::BotConfig cfg;
     cfg.command = command;
     cfg.name = "bench";
@@ -102,14 +104,23 @@ void botBenchmark(benchmark::State& state, const std::string& command, int spin 
  *  example bot do. */
 ssize_t spinRead(int fd, char* to, std::size_t room, int spinMicros, control::SpinPolicy& policy) {
     if (spinMicros > 0 && policy.shouldSpin()) {
-        const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(spinMicros);
-        do {
+        auto last = std::chrono::steady_clock::now();
+        const auto until = last + std::chrono::microseconds(spinMicros);
+        bool descheduled = false;
+        for (;;) {
             const ssize_t n = read(fd, to, room);
             if (n >= 0 || errno != EAGAIN) {
-                policy.record(true);
+                policy.record(!descheduled);
                 return n;
             }
-        } while (std::chrono::steady_clock::now() < until);
+            const auto now = std::chrono::steady_clock::now();
+            descheduled = descheduled ||
+                          now - last > std::chrono::microseconds(control::BotProcess::kSpinGap);
+            last = now;
+            if (now >= until) {
+                break;
+            }
+        }
         policy.record(false);
     }
     pollfd pfd{fd, POLLIN, 0};
@@ -119,10 +130,12 @@ ssize_t spinRead(int fd, char* to, std::size_t room, int spinMicros, control::Sp
     return read(fd, to, room);
 }
 
-/** The round trip alone: see the file comment. Arg: the spin of both sides (0: none; 1: the
- *  default, BotProcess::defaultSpin(), 50 us with more than one CPU). */
+/** The round trip alone: see the file comment. Arg: the spin of both sides (0: none; 1: 50 us
+ *  with more than one CPU). */
 void BM_ProtocolPipeFloor(benchmark::State& state) {
-    const int spin = state.range(0) != 0 ? control::BotProcess::defaultSpin() : 0;
+    const int spin = state.range(0) != 0
+                         ? control::BotProcess::spinOnThisMachine(control::BotProcess::kSpinMicros)
+                         : 0;
     int toChild[2];
     int fromChild[2];
     if (pipe2(toChild, O_NONBLOCK) != 0 || pipe2(fromChild, O_NONBLOCK) != 0) {
@@ -174,10 +187,20 @@ void BM_ProtocolPipeFloor(benchmark::State& state) {
     state.SetItemsProcessed(trips);
 }
 
-/** Arg 1: both sides spin by default (50 us with more than one CPU); arg 0: neither spins. */
+/** Args: whether the game spins (50 us with more than one CPU; off by default), whether the
+ *  bot does (`--spin 50`; off by default). */
 void BM_ProtocolCppBot(benchmark::State& state) {
-    const bool spin = state.range(0) != 0;
-    botBenchmark(state, std::string(DODGE_EXAMPLE_BOT) + (spin ? "" : " --spin 0"), spin ? -1 : 0);
+    const int spin = control::BotProcess::kSpinMicros;
+    const bool game = state.range(0) != 0;
+    const bool bot = state.range(1) != 0;
+    botBenchmark(state,
+                 std::string(DODGE_EXAMPLE_BOT) + (bot ? " --spin " + std::to_string(spin) : ""),
+                 game ? spin : 0);
+}
+
+/** The C++ example with object ticks (`--object`), no spin: what compact ticks save. */
+void BM_ProtocolCppBotObjectTicks(benchmark::State& state) {
+    botBenchmark(state, std::string(DODGE_EXAMPLE_BOT) + " --object");
 }
 
 void BM_ProtocolPythonBot(benchmark::State& state) {
@@ -194,9 +217,12 @@ BENCHMARK(BM_ProtocolPipeFloor)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_ProtocolCppBot)
-    ->ArgName("spin")
-    ->Arg(1)
-    ->Arg(0)
+    ->ArgNames({"game_spin", "bot_spin"})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Args({0, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(BM_ProtocolCppBotObjectTicks)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ProtocolPythonBot)->Unit(benchmark::kMillisecond)->UseRealTime();

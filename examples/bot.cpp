@@ -9,10 +9,9 @@
 //
 // Fast enough not to be the bottleneck at tens of thousands of ticks per second: the tick
 // messages are read with nlohmann-json's SAX interface (only the fields it uses, no DOM), the
-// obstacles are a grid, nothing is allocated per tick, and an answer is one write(2). While it
-// waits for the next message it spins on a non-blocking read for up to 50 us before it sleeps
-// in poll(2) (only when it may run on more than one CPU; `--spin US` sets it, 0 = never): on a
-// VM a sleep and wake-up costs more than the whole round trip.
+// obstacles are a grid, nothing is allocated per tick, and an answer is one write(2). With
+// `--spin US` (and more than one CPU) it waits for the next message by non-blocking reads for
+// up to US microseconds before it sleeps in poll(2); off by default (docs/PROTOCOL.md, "Speed").
 //
 // It asks for compact tick messages (docs/PROTOCOL.md, "Compact ticks"): a fifth of the bytes,
 // and parsing them is most of what a bot does per tick; `--object` keeps the JSON objects.
@@ -450,15 +449,33 @@ private:
         char* to = buffer_.data() + end_;
         const std::size_t room = buffer_.size() - end_;
         if (spin_ > 0 && shouldSpin()) {
-            const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(spin_);
-            do {
+            // A long gap between two reads: descheduled while spinning, the game most likely ran
+            // on this CPU (where a spin only delays it). That spin counts as a miss.
+            auto last = std::chrono::steady_clock::now();
+            const auto until = last + std::chrono::microseconds(spin_);
+            bool descheduled = false;
+            for (;;) {
                 const ssize_t n = ::read(fd_, to, room);
                 if (n >= 0 || (errno != EAGAIN && errno != EINTR)) {
-                    record(true);
+                    record(!descheduled);
                     return n;
                 }
-            } while (std::chrono::steady_clock::now() < until);
+                const auto now = std::chrono::steady_clock::now();
+                descheduled = descheduled || now - last > std::chrono::microseconds(15);
+                last = now;
+                if (now >= until) {
+                    break;
+                }
+            }
             record(false);
+        }
+        if (spin_ == 0) { // a blocking descriptor: one read(2) per message, no poll
+            for (;;) {
+                const ssize_t n = ::read(fd_, to, room);
+                if (n >= 0 || errno != EINTR) {
+                    return n;
+                }
+            }
         }
         for (;;) {
             pollfd pfd{fd_, POLLIN, 0};
@@ -520,16 +537,17 @@ bool writeAll(std::string_view s) {
     return true;
 }
 
-/** 50 us when this process may run on more than one CPU, else 0; `--spin US` overrides. */
+/** `--spin US`: US when this process may run on more than one CPU, else 0; 0 without it. */
 int spinMicros(int argc, char** argv) {
+    int spin = 0;
     for (int i = 1; i + 1 < argc; ++i) {
         if (std::string_view(argv[i]) == "--spin") {
-            return std::max(0, std::atoi(argv[i + 1]));
+            spin = std::max(0, std::atoi(argv[i + 1]));
         }
     }
     cpu_set_t cpus;
     CPU_ZERO(&cpus);
-    return sched_getaffinity(0, sizeof cpus, &cpus) == 0 && CPU_COUNT(&cpus) > 1 ? 50 : 0;
+    return sched_getaffinity(0, sizeof cpus, &cpus) == 0 && CPU_COUNT(&cpus) > 1 ? spin : 0;
 }
 
 } // namespace

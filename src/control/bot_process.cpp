@@ -175,7 +175,6 @@ BotProcess::start(const std::string& command, const std::string& logPath, std::s
     p->pid_ = pid;
     p->toChild_ = in[1];
     p->fromChild_ = out[0];
-    p->spinMicros_ = defaultSpin();
     fcntl(p->toChild_, F_SETFL, fcntl(p->toChild_, F_GETFL) | O_NONBLOCK);
     fcntl(p->fromChild_, F_SETFL, fcntl(p->fromChild_, F_GETFL) | O_NONBLOCK);
     return p;
@@ -235,13 +234,13 @@ BotProcess::Status BotProcess::writeLine(std::string_view line, double timeoutSe
     return Status::Ok;
 }
 
-int BotProcess::defaultSpin() {
+int BotProcess::spinOnThisMachine(int micros) {
     cpu_set_t cpus;
     CPU_ZERO(&cpus);
     if (sched_getaffinity(0, sizeof cpus, &cpus) != 0) {
         return 0;
     }
-    return CPU_COUNT(&cpus) > 1 ? kDefaultSpinMicros : 0;
+    return CPU_COUNT(&cpus) > 1 ? std::max(0, micros) : 0;
 }
 
 BotProcess::Status BotProcess::readLine(std::string& line, double timeoutSeconds) {
@@ -274,14 +273,27 @@ BotProcess::Status BotProcess::readLine(std::string& line, double timeoutSeconds
             // Non-blocking reads until the answer is there or the spin is over.
             mayspin = false;
             const auto until = std::min(deadline, start + std::chrono::microseconds(spinMicros_));
-            do {
+            // A gap between two reads much longer than a read means we were descheduled while
+            // spinning: the bot most likely ran on our CPU, where a spin only delays it. Such a
+            // spin counts as a miss for the policy even when it found the answer.
+            bool descheduled = false;
+            auto last = Clock::now();
+            for (;;) {
                 n = ::read(fromChild_, chunk, sizeof chunk);
-            } while (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) &&
-                     Clock::now() < until);
+                if (!(n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR))) {
+                    break;
+                }
+                const auto now = Clock::now();
+                descheduled = descheduled || now - last > std::chrono::microseconds(kSpinGap);
+                last = now;
+                if (now >= until) {
+                    break;
+                }
+            }
             const bool hit =
                 !(n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR));
             (hit ? spinHits_ : spinMisses_) += 1;
-            spinPolicy_.record(hit);
+            spinPolicy_.record(hit && !descheduled);
         }
         if (n < 0) {
             // Sleep until the answer comes. Right after a message the answer is never there

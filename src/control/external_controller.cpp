@@ -85,9 +85,7 @@ ExternalController::ExternalController(BotConfig config, std::uint64_t seed)
         throw BotError(fmt::format("bot '{}': {}", config_.name, error));
     }
     pid_ = process_->pid();
-    if (config_.spinMicros >= 0) {
-        process_->setSpin(config_.spinMicros);
-    }
+    process_->setSpin(BotProcess::spinOnThisMachine(config_.spinMicros));
     out_.reserve(1024);
     answer_.reserve(256);
 }

@@ -79,17 +79,21 @@ public:
      * With a spin (setSpin), it first tries non-blocking reads for up to that long (never past
      * the timeout) before it sleeps in poll(): an answer that comes within microseconds is then
      * taken without the sleep and wake-up, which on a VM cost more than the round trip itself.
-     * A spin that keeps missing (the bot is slow, or shares our CPU) is skipped for a while
-     * (SpinPolicy), so a slow bot costs next to no CPU.
+     * A spin that keeps missing (the bot is slow, or shares our CPU: a spin during which we were
+     * descheduled counts as a miss) is skipped for a while (SpinPolicy), so a slow bot costs
+     * next to no CPU.
      */
     Status readLine(std::string& line, double timeoutSeconds);
-    /** Sets the spin before each read's poll(), in microseconds (0: none). */
+    /** Sets the spin before each read's poll(), in microseconds (0, the default: none). */
     void setSpin(int micros) { spinMicros_ = std::max(0, micros); }
     int spin() const { return spinMicros_; }
-    /** The default spin: kDefaultSpinMicros when this process may run on more than one CPU,
-     *  else 0 (on one CPU a spin only delays the bot it waits for). */
-    static int defaultSpin();
-    static constexpr int kDefaultSpinMicros = 50;
+    /** `micros` when this process may run on more than one CPU, else 0 (on one CPU a spin only
+     *  delays the bot it waits for). */
+    static int spinOnThisMachine(int micros);
+    /** The spin the benchmark and `examples/bot.cpp --spin` use when asked to spin. */
+    static constexpr int kSpinMicros = 50;
+    /** Microseconds between two reads of a spin that say we were descheduled meanwhile. */
+    static constexpr int kSpinGap = 15;
     /** Reads that spun and found the answer, and reads that spun in vain (for the benchmark). */
     long spinHits() const { return spinHits_; }
     long spinMisses() const { return spinMisses_; }

@@ -44,9 +44,10 @@ struct BotConfig {
     std::string name;                          ///< shown in messages and experiment tables
     double timeout = 1.0;                      ///< seconds per exchange (hello, each tick)
     std::string logPath = "dodgeball-bot.log"; ///< the bot's stderr is appended here
-    /** Microseconds each read of an answer spins before it sleeps (BotProcess::setSpin);
-     *  -1: BotProcess::defaultSpin(). Transport only: the messages do not change. */
-    int spinMicros = -1;
+    /** Microseconds each read of an answer spins before it sleeps (BotProcess::setSpin), only
+     *  with more than one CPU; 0 (the default): none. Off by default: on the shared 2-CPU VM it
+     *  was slower under load (docs/PROTOCOL.md, "Speed"). Transport only: same messages. */
+    int spinMicros = 0;
 };
 
 /** True for a "cmd:..." player spec. */
