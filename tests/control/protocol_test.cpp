@@ -428,6 +428,25 @@ TEST_CASE("protocol: headless runs with a bad bot stop, name the tick, and still
     CHECK(info.code == 0);
 }
 
+TEST_CASE("protocol: a headless run with a hung bot times out, saves, and leaves no process") {
+    // The bot starts a child of its own, then stops answering at tick 12: the run stops there,
+    // names the timeout, writes the save, and neither the bot nor its child outlives the game.
+    TempDir dir;
+    const std::string save = dir.file("game.dbsave");
+    const Run r =
+        runBinary(dir,
+                  "--headless --ticks 200 --bot-timeout 0.5 --save '" + save + "' --bot-log '" +
+                      dir.file("bot.log") + "' --player \"cmd:python3 " + kFakeBot +
+                      " grandchild " + dir.file("t") + " 12\"");
+    CAPTURE(r.err);
+    CHECK(r.code == 2);
+    CHECK(r.err.find("tick 12: no answer to the tick message within 0.5 s") != std::string::npos);
+    CHECK(r.err.find("saved in " + save) != std::string::npos);
+    CHECK(fs::exists(save));
+    const pid_t child = std::stoi(readFile(dir.file("t") + ".child"));
+    CHECK(gone(child));
+}
+
 TEST_CASE("protocol: headless --player and --npc bots, and an experiment with the Python bot") {
     TempDir dir;
     const std::string py = "python3 " + kSource + "/examples/bot.py";
