@@ -67,6 +67,8 @@ ablation no-return-fire --state ego --conditions mdp --no-return-fire
 ablation engage-0 --state ego --conditions mdp --engage-after 0
 # The difficulty before the engagement rules (the default became 0.049 for a fair first match).
 ablation mistakes-0.03 --state ego --conditions mdp --mistakes 0.03
+# No difficulty at all (the dynamic difficulty off with it): what the NPC does at full skill.
+ablation mistakes-0 --state ego --conditions mdp --mistakes 0
 # The two movement mechanisms of save format 1.5, one at a time (docs/EXPERIMENTS.md, "Calm movement").
 ablation no-calm-style --state ego --conditions mdp --no-calm-style
 ablation no-persistence --state ego --conditions mdp --no-persistence

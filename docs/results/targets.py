@@ -215,7 +215,7 @@ def main():
         (v, load(os.path.join(HERE, "ablations", v, "summary.csv")))
         for v in ("moves-greedy", "options-greedy", "moves-soft", "value-loss-0.005",
                   "value-loss-0.1", "beta-0", "beta-2", "line-0", "no-return-fire",
-                  "engage-0", "mistakes-0.03", "no-calm-style", "no-persistence")]
+                  "engage-0", "mistakes-0.03", "mistakes-0", "no-calm-style", "no-persistence")]
     for name, src in variants:
         if not src:
             continue
@@ -238,7 +238,8 @@ def main():
     print("| variant | demonstrator | hits per ball | thrown / 1000 | balls faced / 1000 | "
           "stalemates (all seeds) |")
     print("|---|---|---|---|---|---|")
-    for name in ("default", "line-0", "no-return-fire", "engage-0", "mistakes-0.03"):
+    for name in ("default", "line-0", "no-return-fire", "engage-0", "mistakes-0.03",
+                 "mistakes-0"):
         src = load(os.path.join(HERE, "summary.csv") if name == "default" else
                    os.path.join(HERE, "ablations", name, "summary.csv"))
         if not src:

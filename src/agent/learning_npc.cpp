@@ -476,15 +476,17 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
     // Dynamic difficulty (on while `mistakes` > 0, in the learned modes): the further the NPC
     // leads the match, the more it eases off. Its moves get the difficulty's mistakes (below)
     // and its FSM helper (fallback, engagement, steering) the FSM's own, each share doubled per
-    // point of lead and halved per point behind (the helper's never above the FSM's), and its
-    // throws wait a tick longer per point of lead. A player who leads must earn the win, one who
-    // trails gets a way back. With `mistakes` 0 there is no difficulty: no mistakes of its own,
-    // the helper is the FSM as it is (the paper's setting).
+    // point of lead up to kMaxEaseLead and halved per point behind (the helper's never above
+    // the FSM's), and its throws wait a tick longer per point of lead, up to kMaxEaseLead (a
+    // player who stands still for minutes still gets thrown at). A player who leads must earn the
+    // win, one who trails gets a way back. With `mistakes` 0 there is no difficulty: no mistakes of
+    // its own, the helper is the FSM as it is (the paper's setting).
     const int lead = world.chars[static_cast<std::size_t>(self)].score -
                      world.chars[static_cast<std::size_t>(core::other(self))].score;
     const bool difficulty = m != Mode::Fsm && config_->mistakes > 0;
-    const double ease = std::exp2(static_cast<double>(std::clamp(lead, -10, 10)));
-    reaction_ = config_->reactionTicks() + (difficulty ? std::max(0, lead) : 0);
+    const int easeLead = std::clamp(lead, -10, kMaxEaseLead);
+    const double ease = std::exp2(static_cast<double>(easeLead));
+    reaction_ = config_->reactionTicks() + (difficulty ? std::max(0, easeLead) : 0);
     fsm_.params().mistakeRate = config_->fsm.mistakeRate * (difficulty ? std::min(1.0, ease) : 1.0);
     Dir move = Dir::None;
     source_ = MoveSource::Fsm;

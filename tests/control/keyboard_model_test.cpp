@@ -167,7 +167,9 @@ TEST_CASE("dynamic difficulty: the learned NPC's mistakes double per point of le
     CHECK(share(0, 0) == doctest::Approx(0.2).epsilon(0.2));  // level: the difficulty's share
     CHECK(share(2, 1) == doctest::Approx(0.4).epsilon(0.15)); // one point up: twice
     CHECK(share(1, 3) == doctest::Approx(0.05).epsilon(0.4)); // two behind: a quarter
-    CHECK(share(9, 0) == 1.0);                                // capped at every move
+    // Nine up: capped at kMaxEaseLead points (4x), not every move.
+    CHECK(share(9, 0) ==
+          doctest::Approx(0.2 * (1 << dodge::agent::LearningNpc::kMaxEaseLead)).epsilon(0.1));
     npc.setMode(dodge::agent::Mode::Fsm);
     CHECK(share(0, 0) == 0.0); // the FSM has its own mistake rate, not the difficulty's
 }
@@ -199,4 +201,5 @@ TEST_CASE("dynamic difficulty: a lead of the learned NPC delays its throws a tic
     CHECK(firstThrow(0, 0) == reaction + 1);
     CHECK(firstThrow(1, 4) == reaction + 1); // behind: no delay added
     CHECK(firstThrow(3, 1) == reaction + 3); // two points up: two ticks later
+    CHECK(firstThrow(9, 0) == reaction + 1 + dodge::agent::LearningNpc::kMaxEaseLead); // capped
 }

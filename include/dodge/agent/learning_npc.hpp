@@ -106,6 +106,8 @@ public:
     static constexpr double kStyleMinimum = 100;
     /** The engagement walk counts an opponent as on the move until it has stood this long. */
     static constexpr int kStillTicks = 10;
+    /** The dynamic difficulty eases off for a lead of up to this many points (decide()). */
+    static constexpr int kMaxEaseLead = 2;
     /** The rule behind the last decide()'s move. */
     MoveSource lastSource() const { return source_; }
 
