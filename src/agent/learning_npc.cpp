@@ -333,7 +333,8 @@ bool LearningNpc::holdFire(const core::World& world, int self) const {
     // And the ball the opponent could throw now, judged the same way (a looser rule, leaving
     // only a tick to see that ball, cost hits against close-range styles in a 4-seed trial).
     const core::Threat poised = core::poisedOpponent(world, self, window);
-    if (calmTicks_ > config_->engageTicks && poised.found && poised.eta >= 2) {
+    if (config_->engageTicks > 0 && calmTicks_ > config_->engageTicks && poised.found &&
+        poised.eta >= 2) {
         // Nobody has thrown for a while, and both wait in line for a chance: dodging a throw
         // not yet made is a stalemate. Its ball would still be seen a tick before it arrives.
         return true;

@@ -414,11 +414,7 @@ std::vector<ui::HelpLine> Loop::helpLines() const {
     for (const ui::HelpLine& k : ui::paneKeyHelp()) {
         lines.push_back(k);
     }
-    if (session_.watching()) {
-        lines.push_back({"< >", "watch: slower / faster (1x .. max)"});
-        lines.push_back({"o", "watch: one tick while paused"});
-    }
-    return lines;
+    return lines; // the watch keys come with session_.keyHelp() (the key table)
 }
 
 void Loop::draw(Clock::time_point now) {

@@ -313,39 +313,58 @@ TEST_CASE("engagement: an opponent on the move, in range, is waited for in alter
 }
 
 TEST_CASE("return fire: in a stalemate, a chance is kept against an opponent merely poised") {
-    agent::AgentConfig cfg;
-    cfg.mistakes = 0;
-    cfg.engageTicks = 5;
     // The player waits in line 4 cells west with a ball ready (poised: its throw would arrive in
-    // 2 ticks), the NPC faces it. The world is not stepped: the same moment, ever calmer.
+    // 2 ticks), the NPC faces it. The world is not stepped: the same moment, its chance in
+    // sight one tick longer at each decide. At the third, the throw is 1 tick from due: the
+    // rule for a ball (arrives after the throw is due plus a tick to dodge) refuses to stand.
     const core::World w = row(4);
     agent::EgoEncoder ego;
     REQUIRE(ego.threatened(ego.encode(w, core::kNpc)));
-    agent::LearningNpc npc(cfg, w.arena, 5);
-    npc.computePolicy(0);
-    npc.setMode(agent::Mode::Mdp);
-    for (int calm = 1; calm <= cfg.engageTicks; ++calm) {
-        CAPTURE(calm);
-        CHECK(npc.decide(w, core::kNpc).move != Dir::None); // dodges the throw it could make
-        CHECK(npc.lastSource() != agent::LearningNpc::MoveSource::ReturnFire);
+    const auto thirdDecide = [&w](int engageTicks) {
+        agent::AgentConfig cfg;
+        cfg.mistakes = 0;
+        cfg.engageTicks = engageTicks;
+        agent::LearningNpc npc(cfg, w.arena, 5);
+        npc.computePolicy(0);
+        npc.setMode(agent::Mode::Mdp);
+        for (int calm = 1; calm <= 2; ++calm) {
+            CAPTURE(calm);
+            CHECK(npc.decide(w, core::kNpc).move != Dir::None); // dodges the throw it could make
+            CHECK(npc.lastSource() != agent::LearningNpc::MoveSource::ReturnFire);
+        }
+        const core::Command c = npc.decide(w, core::kNpc);
+        return std::pair{c.move, npc.lastSource()};
+    };
+    // Calm for longer than engageTicks (2): a stalemate, and the NPC stands to throw.
+    const auto [stands, why] = thirdDecide(2);
+    CHECK(stands == Dir::None);
+    CHECK(why == agent::LearningNpc::MoveSource::ReturnFire);
+    // Not yet a stalemate (engageTicks 100), or the engagement rules off (0): it still dodges.
+    for (const int engageTicks : {100, 0}) {
+        CAPTURE(engageTicks);
+        const auto [move, source] = thirdDecide(engageTicks);
+        CHECK(move != Dir::None);
+        CHECK(source != agent::LearningNpc::MoveSource::ReturnFire);
     }
-    const core::Command c = npc.decide(w, core::kNpc); // calm for longer than engageTicks
-    CHECK(c.move == Dir::None);
-    CHECK(npc.lastSource() == agent::LearningNpc::MoveSource::ReturnFire);
-    // Closer, where its ball would arrive next tick, the NPC still leaves the line.
+    // Closer, where its ball would arrive next tick, the stalemate rule never keeps the chance.
+    agent::AgentConfig cfg;
+    cfg.mistakes = 0;
+    cfg.engageTicks = 2;
     agent::LearningNpc near(cfg, w.arena, 5);
     near.computePolicy(0);
     near.setMode(agent::Mode::Mdp);
     const core::World w2 = row(2);
-    for (int calm = 1; calm <= cfg.engageTicks + 3; ++calm) {
-        CHECK(near.decide(w2, core::kNpc).move != Dir::None);
+    for (int calm = 1; calm <= 3; ++calm) {
+        (void)near.decide(w2, core::kNpc);
+        CHECK(near.lastSource() != agent::LearningNpc::MoveSource::ReturnFire);
     }
 }
 
 TEST_CASE("calm moves keep out of point-blank range of an opponent who can throw") {
     agent::AgentConfig cfg;
     cfg.mistakes = 0;
-    cfg.engageTicks = 0; // the option level moves, never the engagement rule
+    cfg.fallback = false; // every calm move is the option level's
+    cfg.engageTicks = 0;  // the option level moves, never the engagement rule
     core::World w = test::worldFromAscii({"............",
                                           "............",
                                           "............",
