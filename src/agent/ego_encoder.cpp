@@ -56,6 +56,29 @@ EgoEncoder::Features EgoEncoder::decode(int s) const {
     return f;
 }
 
+int EgoEncoder::turned(int s, int quarterTurns) const {
+    Features f = decode(s);
+    for (int k = 0; k < ((quarterTurns % 4) + 4) % 4; ++k) {
+        if (f.ball >= 2) {
+            // offset: x of the ball minus self's for a vertical flight, y for a horizontal one;
+            // a clockwise turn maps (x, y) to (-y, x).
+            if (!core::isVertical(f.ballDir)) {
+                f.offset = -f.offset;
+            }
+            f.ballDir = core::turnRight(f.ballDir);
+        }
+        int walls = 0;
+        for (core::Dir d : core::kDirs) {
+            if ((f.walls >> core::index(d)) & 1) {
+                walls |= 1 << core::index(core::turnRight(d));
+            }
+        }
+        f.walls = walls;
+        f.opponentDir = core::turnRight(f.opponentDir);
+    }
+    return compose(f);
+}
+
 EgoEncoder::Features EgoEncoder::features(const core::World& w, int self) const {
     Features f;
     const auto& me = w.chars[static_cast<std::size_t>(self)];

@@ -52,6 +52,15 @@ LevelShape MdpLevel::makeShape(const StateEncoder& encoder, RecordRule rule) {
         // Ball features only (walls and opponent dropped): side preferences relative to the
         // ball's flight survive the back-off, blocked moves are masked anyway.
         sh.situations = EgoEncoder::kBallValues;
+        if (A == kActions) {
+            sh.turned.resize(S * 3);
+            for (std::size_t s = 0; s < S; ++s) {
+                for (int g = 1; g <= 3; ++g) {
+                    sh.turned[s * 3 + static_cast<std::size_t>(g - 1)] =
+                        ego->turned(static_cast<int>(s), g);
+                }
+            }
+        }
         for (std::size_t s = 0; s < S; ++s) {
             const EgoEncoder::Features f = ego->decode(static_cast<int>(s));
             sh.situation[s] = f.ball;
@@ -469,6 +478,48 @@ learning::StateActionMatrix levelDiscounts(const learning::Experience& experienc
     return g;
 }
 
+learning::Experience
+withSymmetryPrior(const learning::Experience& e, const LevelShape& shape, double weight) {
+    // Each (s, a) gets up to `weight` pseudo-observations: what followed the same situation
+    // turned a quarter, a half and three quarters (the images' successors turned back), in
+    // proportion to how often each image was seen. A pair seen often keeps its own counts; one
+    // never seen borrows the turned experience. Turns keep handedness: a side preference
+    // relative to the ball's flight survives, a compass one is only a prior.
+    learning::Experience out = e;
+    if (weight <= 0 || shape.turned.empty()) {
+        return out;
+    }
+    const std::size_t S = e.stateCount();
+    const std::size_t A = e.actionCount();
+    const auto image = [&](std::size_t s, int g) {
+        return static_cast<std::size_t>(shape.turned[s * 3 + static_cast<std::size_t>(g - 1)]);
+    };
+    for (std::size_t s = 0; s < S; ++s) {
+        for (std::size_t a = 0; a < A; ++a) {
+            double pooled = 0;
+            for (int g = 1; g <= 3; ++g) {
+                pooled += e.visits(image(s, g), (a + static_cast<std::size_t>(g)) % A);
+            }
+            if (pooled <= 0) {
+                continue;
+            }
+            const double c = std::min(1.0, weight / pooled);
+            for (int g = 1; g <= 3; ++g) {
+                const std::size_t sg = image(s, g);
+                const std::size_t ag = (a + static_cast<std::size_t>(g)) % A;
+                if (e.visits(sg, ag) <= 0) {
+                    continue;
+                }
+                for (const learning::Experience::Successor& x : e.successors(sg, ag)) {
+                    out.addCount(s, a, image(x.s1, 4 - g), c * x.count);
+                }
+                out.addRewardSum(s, a, c * e.rewardSum(sg, ag));
+            }
+        }
+    }
+    return out;
+}
+
 SolvedPolicy solveExperience(const learning::Experience& experience,
                              const learning::StateActionMatrix& humanActions,
                              const AgentConfig& config,
@@ -478,19 +529,27 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
                              const learning::LaplaceModel* prebuilt,
                              const LevelShape* shape,
                              const learning::OptionStats* options) {
-    const auto S = static_cast<int>(experience.stateCount());
-    const double alpha = learning::alphaOr(config.alpha, experience.stateCount());
+    // The ego level's rotation prior (withSymmetryPrior) replaces the counts it is solved from;
+    // a model prebuilt from the raw counts does not fit them.
+    std::optional<learning::Experience> pooled;
+    if (config.symmetryPrior > 0 && shape != nullptr && !shape->turned.empty()) {
+        pooled.emplace(withSymmetryPrior(experience, *shape, config.symmetryPrior));
+        prebuilt = nullptr;
+    }
+    const learning::Experience& ex = pooled ? *pooled : experience;
+    const auto S = static_cast<int>(ex.stateCount());
+    const double alpha = learning::alphaOr(config.alpha, ex.stateCount());
     const auto t0 = std::chrono::steady_clock::now();
     assert(prebuilt == nullptr ||
-           (prebuilt->alpha() == alpha && prebuilt->stateCount() == experience.stateCount()));
+           (prebuilt->alpha() == alpha && prebuilt->stateCount() == ex.stateCount()));
     std::optional<learning::LaplaceModel> built;
     if (prebuilt == nullptr) {
-        built.emplace(experience, alpha);
+        built.emplace(ex, alpha);
     }
     const learning::LaplaceModel& model = prebuilt != nullptr ? *prebuilt : *built;
     const double lambda = config.rewardImitation();
     learning::Rewards R = learning::buildRewards(
-        experience, lambda, lambda != 0.0 ? humanActions : learning::StateActionMatrix());
+        ex, lambda, lambda != 0.0 ? humanActions : learning::StateActionMatrix());
     SolvedPolicy p;
     if (config.actingSolver() && shape != nullptr) {
         // Back up what is acted on: the acting set, the fallback's moves, the soft policy,
@@ -504,16 +563,15 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
                 }
             }
         } else {
-            RA = learning::meanRewards(experience);
+            RA = learning::meanRewards(ex);
         }
         if (lambda != 0.0) {
             RA += lambda * learning::imitationLogPolicy(humanActions);
         }
-        p.spec = actingSpec(experience, humanActions, config, *shape, options);
+        p.spec = actingSpec(ex, humanActions, config, *shape, options);
         learning::ActingSettings settings;
         settings.epsilon = config.epsilon;
-        const learning::StateActionMatrix g =
-            levelDiscounts(experience, options, config.gamma, alpha);
+        const learning::StateActionMatrix g = levelDiscounts(ex, options, config.gamma, alpha);
         learning::ActingSolution sol =
             learning::solveActing(model,
                                   RA,
@@ -558,17 +616,16 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
         p.bound = vi.bound();
         p.converged = vi.converged();
     }
-    const auto A = static_cast<int>(experience.actionCount());
+    const auto A = static_cast<int>(ex.actionCount());
     p.visits = learning::StateActionMatrix::Zero(S, A);
     for (int st = 0; st < S; ++st) {
         for (int a = 0; a < A; ++a) {
-            p.visits(st, a) =
-                experience.visits(static_cast<std::size_t>(st), static_cast<std::size_t>(a));
+            p.visits(st, a) = ex.visits(static_cast<std::size_t>(st), static_cast<std::size_t>(a));
         }
     }
     p.solveMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    p.observationsAtSolve = experience.recordCount();
+    p.observationsAtSolve = ex.recordCount();
     p.tickAtSolve = tick;
     return p;
 }

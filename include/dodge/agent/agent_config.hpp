@@ -88,6 +88,9 @@ struct AgentConfig {
      *  (tests/control/keyboard_model_test.cpp prints the record); from 0.05 reactionTicks()
      *  adds a tick. */
     double mistakes = 0.049;
+    /** The ego level's rotation prior: up to this many pseudo-observations per (state, action)
+     *  from the same situation turned by quarter turns (withSymmetryPrior); 0 = none. */
+    double symmetryPrior = 3;
     RewardWeights rewards;
     control::FsmController::Params fsm;
     /** Fair throwing (issue 12): ticks between seeing a throw chance and taking it, set by the

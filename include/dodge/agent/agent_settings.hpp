@@ -554,6 +554,18 @@ inline constexpr std::array kAgentSettings{
                  .minor = 5,
                  .withSave = WithSave::Free,
                  .use = kAgentFlag | kAgentSave},
+    AgentSetting{.name = "symmetry-prior",
+                 .type = AgentSettingType::Real,
+                 .r = DODGE_AGENT_FIELD(double, symmetryPrior),
+                 .lo = 0,
+                 .hi = 1e6,
+                 .help = "Ego level: pseudo-observations per (state, action) pooled from the "
+                         "same situation turned by quarter turns (0 = none); not saved",
+                 .label = "symmetry prior",
+                 .infoRow = "movement",
+                 .info = "symmetry prior {}",
+                 .flagSlot = 26,
+                 .use = kAgentFlag},
 };
 
 #undef DODGE_AGENT_FIELD

@@ -56,6 +56,12 @@ public:
     };
     int compose(const Features& f) const;
     Features decode(int s) const;
+    /** The state seen after turning the world a quarter turn clockwise `quarterTurns` times (the
+     *  arena's geometry as the state sees it: directions turn, and a horizontal ball's offset
+     *  changes sign, a vertical one's does not). Ball physics do not care which way is north.
+     *  Exact without the opponent features; with them, an opponent on a diagonal (whose
+     *  dominant direction breaks the tie x first) turns only approximately. */
+    int turned(int s, int quarterTurns) const;
     Features features(const core::World& world, int self) const;
     /** The ego level's takeover condition: self was hit, a ball comes, or the opponent is
      *  poised to throw (the zone level's threat bit says the same). */

@@ -43,6 +43,9 @@ struct LevelShape {
     std::vector<Role> role;             ///< S
     std::vector<int> situation;         ///< S: coarse class for the prior back-off
     int situations = 1;
+    /** S x 3: the state after 1, 2, 3 quarter turns clockwise, actions N E S W turning with it
+     *  (EgoEncoder::turned); empty when the level has no such symmetry (the zone level). */
+    std::vector<int> turned;
 };
 
 /** The result of the last solve of a level. */
@@ -126,6 +129,12 @@ struct JournalEntry {
     double value = 0; ///< reward (Transition) or factor (Decay)
 };
 
+/** `e` with, for each (s, a), up to `weight` pseudo-observations pooled from its images under
+ *  the shape's quarter turns (LevelShape::turned), each image's successors turned back; `e`
+ *  itself when the shape has none or weight <= 0. */
+learning::Experience
+withSymmetryPrior(const learning::Experience& e, const LevelShape& shape, double weight);
+
 /** Solve one level's experience: the paper's Jacobi value iteration from V = 0 (`fast` false),
  *  or the fast Jacobi span-rule solver (solvePolicy) warm-started from `warm` (`fast` true).
  *  `prebuilt`, when given, is the experience's Laplace model at the config's alpha, already up
@@ -183,6 +192,8 @@ public:
     /** 5 for the option zone level (kOptionActions), else 4. */
     int numActions() const { return rule_ == RecordRule::Option ? kOptionActions : kActions; }
     const LevelShape& shape() const { return shape_; }
+    /** The shape of a level over `encoder` recorded by `rule` (what shape() returns). */
+    static LevelShape makeShape(const StateEncoder& encoder, RecordRule rule);
     /** The option statistics (empty unless the level records options). */
     const learning::OptionStats& optionStats() const { return options_; }
     learning::OptionStats& optionStats() { return options_; }
@@ -297,7 +308,6 @@ private:
     void record(int s, int a, int s1, double reward);
     void recordOptionTick(int side, int s0, int s1, double r, core::Dir move);
     void recordOption(int side, int s, int o, int s1, const OptionSegment& seg);
-    static LevelShape makeShape(const StateEncoder& encoder, RecordRule rule);
     void journal(JournalEntry::Kind kind, int s, int a, int s1, double value) {
         if (journal_ != nullptr) {
             journal_->push_back({kind,
