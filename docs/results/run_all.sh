@@ -69,6 +69,10 @@ ablation engage-0 --state ego --conditions mdp --engage-after 0
 ablation mistakes-0.03 --state ego --conditions mdp --mistakes 0.03
 # No difficulty at all (the dynamic difficulty off with it): what the NPC does at full skill.
 ablation mistakes-0 --state ego --conditions mdp --mistakes 0
+# The rotation prior off, at two training lengths (paired with curve-T by seed).
+for t in 1800 20000; do
+    paired_run "symmetry-0-$t" --state ego --conditions mdp --train-ticks "$t" --symmetry-prior 0
+done
 # The two movement mechanisms of save format 1.5, one at a time (docs/EXPERIMENTS.md, "Calm movement").
 ablation no-calm-style --state ego --conditions mdp --no-calm-style
 ablation no-persistence --state ego --conditions mdp --no-persistence

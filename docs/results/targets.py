@@ -278,6 +278,31 @@ def main():
                   f"{fmt(sm, sh)} | {fmt(jm, jh)} |")
     print()
 
+    print("<!-- table: symmetry-prior -->")
+    print("| training ticks | demonstrator | hits per ball, default | --symmetry-prior 0 | "
+          "default − without (paired) | side share to the ball: default, without |")
+    print("|---|---|---|---|---|---|")
+    for t in (1800, 20000):
+        cur = load(os.path.join(HERE, "ablations", f"curve-{t}", "results.csv"))
+        off = load(os.path.join(HERE, "ablations", f"symmetry-0-{t}", "results.csv"))
+        if not cur or not off:
+            continue
+        cdemos = []
+        for r in cur:
+            if r["state"] == STATE and r["demonstrator"] not in cdemos:
+                cdemos.append(r["demonstrator"])
+        for d in cdemos:
+            a = per_seed(cur, SHIPPED, d, "npc_hit_rate")
+            b = per_seed(off, SHIPPED, d, "npc_hit_rate")
+            m, h, _ = ci(a.values())
+            om, oh, _ = ci(b.values())
+            dm, dh, _ = ci([a[k] - b[k] for k in a if k in b])
+            sa, _, _ = ci(per_seed(cur, SHIPPED, d, "npc_side_ball").values())
+            sb, _, _ = ci(per_seed(off, SHIPPED, d, "npc_side_ball").values())
+            print(f"| {t} | {d} | {fmt(m, h, 4)} | {fmt(om, oh, 4)} | {fmt(dm, dh, 4)} | "
+                  f"{fmt(sa, None, 2)}, {fmt(sb, None, 2)} |")
+    print()
+
 
 if __name__ == "__main__":
     main()

@@ -44,6 +44,11 @@ bool exportMdp(const SaveData& data, LevelKind kind, std::ostream& out) {
             << " policy, backups over the acting set): 'mdp solve' of this file solves the "
                "plain MDP over the same counts, so its policy can differ\n";
     }
+    if (c.symmetryPrior > 0 && !level->shape().turned.empty()) {
+        out << "# the game also pools a rotation prior into these counts when it solves "
+               "(--symmetry-prior "
+            << c.symmetryPrior << ", not saved): this file holds the counts alone\n";
+    }
     learning::writeMdp(out,
                        static_cast<std::size_t>(level->numStates()),
                        static_cast<std::size_t>(level->numActions()),

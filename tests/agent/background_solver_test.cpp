@@ -90,12 +90,15 @@ TEST_CASE("background solver: the worker's copy follows the journal and its poli
     REQUIRE(npc.zoneLevel().solved()->tickAtSolve == w.tick);
     for (agent::MdpLevel* level : {&npc.zoneLevel(), npc.egoLevel()}) {
         const auto& got = *level->solved();
-        // The worker replayed every observation: its visit counts are the game's.
+        // The worker replayed every observation: its visit counts are the game's (with the
+        // ego level's rotation prior pooled in, as a foreground solve pools it).
+        const learning::Experience counts = agent::withSymmetryPrior(
+            level->experience(), level->shape(), npc.config().symmetryPrior);
         for (int s = 0; s < level->numStates(); ++s) {
             for (int a = 0; a < agent::kActions; ++a) {
                 REQUIRE(got.visits(s, a) ==
-                        level->experience().visits(static_cast<std::size_t>(s),
-                                                   static_cast<std::size_t>(a)));
+                        doctest::Approx(counts.visits(static_cast<std::size_t>(s),
+                                                      static_cast<std::size_t>(a))));
             }
         }
         // The fast solve agrees with the paper's Jacobi solve wherever the Q gap is clear.

@@ -116,12 +116,18 @@ TEST_CASE("keyboard model: wins 35-65% of first matches against the default NPC 
 }
 
 TEST_CASE("fair throwing: the learning NPC's reaction delay grows with its difficulty (mistakes)") {
-    for (const double mistakes : {0.0, 0.2, 0.5}) {
+    // One tick per full 10%: (share, expected reaction).
+    for (const auto& [mistakes, expected] : {std::pair{0.0, 3},
+                                             std::pair{0.065, 3},
+                                             std::pair{0.099, 3},
+                                             std::pair{0.1, 4},
+                                             std::pair{0.2, 5},
+                                             std::pair{0.5, 8}}) {
         CAPTURE(mistakes);
         dodge::agent::AgentConfig config;
         config.mistakes = mistakes;
         const int reaction = config.reactionTicks();
-        CHECK(reaction == 3 + static_cast<int>(mistakes * 10 + 0.5));
+        CHECK(reaction == expected);
         // A corridor, the world held still: the NPC (training, FSM) throws on the first tick after
         // its reaction delay, towards the player it faces.
         const World w = worldFromAscii({"...............",

@@ -85,6 +85,7 @@ TEST_CASE("mdp export, then mdp solve, reproduces the game's policy exactly (fal
     // (the option level's semi-MDP and the soft policy are not in the format; the export says so).
     ego.policy = agent::PolicyKind::Greedy;
     ego.zoneRecord = agent::RecordRule::Tick;
+    ego.symmetryPrior = 0; // pooled at solve time, outside the format (the export says so)
     agent::AgentConfig paper;
     paper.state = agent::StateKind::Paper;
     paper.zones = 4;

@@ -84,10 +84,10 @@ struct AgentConfig {
      *  dynamic difficulty doubles it per point the NPC leads the match and halves it per point
      *  behind, scales the FSM helper's own mistake rate the same way (never above it), and
      *  delays the NPC's throws a tick per point of lead (LearningNpc::decide). 0 = no difficulty
-     *  at all. 0.049: the keyboard-model bot then wins at least 35% of its first matches
-     *  (tests/control/keyboard_model_test.cpp prints the record); from 0.05 reactionTicks()
-     *  adds a tick. */
-    double mistakes = 0.049;
+     *  at all. 0.065: the keyboard-model bot then wins at least 35% of its first matches
+     *  (tests/control/keyboard_model_test.cpp prints the record); from 0.1 reactionTicks()
+     *  adds a tick (which loses the NPC nearly every first match). */
+    double mistakes = 0.065;
     /** The ego level's rotation prior: up to this many pseudo-observations per (state, action)
      *  from the same situation turned by quarter turns (withSymmetryPrior); 0 = none. */
     double symmetryPrior = 3;
@@ -95,9 +95,9 @@ struct AgentConfig {
     control::FsmController::Params fsm;
     /** Fair throwing (issue 12): ticks between seeing a throw chance and taking it, set by the
      *  difficulty with the mistake share: the FSM's reaction (fsm.reactionTicks) plus one tick
-     *  per 10% of `mistakes`, so + / - change both. */
+     *  per full 10% of `mistakes`, so + / - change both. */
     int reactionTicks() const {
-        return fsm.reactionTicks + static_cast<int>(std::lround(mistakes * 10.0));
+        return fsm.reactionTicks + static_cast<int>(std::floor(mistakes * 10.0 + 1e-9));
     }
     /** The zone level's record rule in effect. */
     RecordRule zoneRecordRule() const {

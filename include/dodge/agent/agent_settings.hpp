@@ -562,8 +562,6 @@ inline constexpr std::array kAgentSettings{
                  .help = "Ego level: pseudo-observations per (state, action) pooled from the "
                          "same situation turned by quarter turns (0 = none); not saved",
                  .label = "symmetry prior",
-                 .infoRow = "movement",
-                 .info = "symmetry prior {}",
                  .flagSlot = 26,
                  .use = kAgentFlag},
 };
