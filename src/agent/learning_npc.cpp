@@ -217,7 +217,7 @@ Dir LearningNpc::holdMove(const core::World& world, int self, int zone) {
 
 Dir LearningNpc::keepOffPointBlank(const core::World& world, int self, Dir move) const {
     // Throws from within one tick's flight were the close-range styles' hits (a brawler: every
-    // ball thrown from 1 cell hit, 1 in 5 from 2, none from 3), and calm walks led into them.
+    // ball thrown from 1 cell hit, 1 in 5 from 2, almost none from 3), and calm walks led in.
     const auto& me = world.chars[static_cast<std::size_t>(self)];
     const auto& them = world.chars[static_cast<std::size_t>(core::other(self))];
     const int reach = std::max(1, world.config.ballSpeed);
@@ -257,8 +257,8 @@ Dir LearningNpc::engageMove(const core::World& world, int self) {
     const bool standPhase = ((calmTicks_ - config_->engageTicks) / 30) % 2 == 1;
     if (standPhase && opponentStill_ < kStillTicks && apart >= lo) {
         // An opponent on the move does not stay on a line walked to (a circling style steps off
-        // it every tick), but it crosses the lines of one who stands in range: stand, and let
-        // it come into line (it throws, or the chance ripens).
+        // it every tick), but it crosses the lines of one who stands: stand, and let it come
+        // into line (it throws, or the chance ripens).
         engageTarget_.reset();
         return Dir::None;
     }
