@@ -332,7 +332,8 @@ int runCliUnguarded(int argc, char** argv) {
 
 int runCli(int argc, char** argv) {
     // The one top-level guard: whatever escapes a command ends with "dodgeball: ..." and a
-    // documented exit code (README, "Exit codes"), never with an uncaught exception's SIGABRT.
+    // documented exit code (docs/SAVES.md, "Exit codes of every command"), never with an uncaught
+    // exception's SIGABRT.
     int code = 0;
     try {
         code = runCliUnguarded(argc, argv);

@@ -24,8 +24,8 @@ struct HeadlessOptions {
 };
 
 /**
- * Runs a headless game and prints the summary (JSON, one object, keys in README) on `out`.
- * Script directives fill in what the command line did not set explicitly. With --save it
+ * Runs a headless game and prints the summary (JSON, one object, keys in docs/HEADLESS.md) on
+ * `out`. Script directives fill in what the command line did not set explicitly. With --save it
  * autosaves every `autosave` seconds and saves at the end. SIGTERM, SIGHUP and SIGINT end the run
  * early: it saves, prints the summary with "stopped_by" and returns 0. Returns the exit code: 0;
  * 2 for a bad script, a bad value or an input over the memory budget; 1 when writing the save,

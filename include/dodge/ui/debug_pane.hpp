@@ -54,7 +54,7 @@ enum class PaneCommand {
  *  they never take a key from the game otherwise. */
 PaneCommand paneCommand(int key, bool paneOpen);
 
-/** Help lines for the pane's keys (the `?` overlay and the README list the same). */
+/** Help lines for the pane's keys (the `?` overlay and docs/PLAYING.md list the same). */
 std::vector<HelpLine> paneKeyHelp();
 
 /**
