@@ -47,6 +47,15 @@ def per_seed(rows, cond, demo, col):
     return out
 
 
+def demos_of(rows):
+    """The demonstrators of the STATE rows, in first-seen order."""
+    out = []
+    for r in rows:
+        if r["state"] == STATE and r["demonstrator"] not in out:
+            out.append(r["demonstrator"])
+    return out
+
+
 def ci(values):
     v = [x for x in values if not math.isnan(x)]
     n = len(v)
@@ -264,10 +273,7 @@ def main():
         cur = load(os.path.join(HERE, "ablations", f"curve-{t}", "results.csv"))
         if not cur:
             continue
-        cdemos = []
-        for r in cur:
-            if r["state"] == STATE and r["demonstrator"] not in cdemos:
-                cdemos.append(r["demonstrator"])
+        cdemos = demos_of(cur)
         for d in cdemos:
             m, h, _ = ci(per_seed(cur, SHIPPED, d, "npc_hit_rate").values())
             fm, fh, _ = ci(per_seed(cur, "fsm", d, "npc_hit_rate").values())
@@ -287,10 +293,7 @@ def main():
         off = load(os.path.join(HERE, "ablations", f"symmetry-0-{t}", "results.csv"))
         if not cur or not off:
             continue
-        cdemos = []
-        for r in cur:
-            if r["state"] == STATE and r["demonstrator"] not in cdemos:
-                cdemos.append(r["demonstrator"])
+        cdemos = demos_of(cur)
         for d in cdemos:
             a = per_seed(cur, SHIPPED, d, "npc_hit_rate")
             b = per_seed(off, SHIPPED, d, "npc_hit_rate")
