@@ -61,6 +61,15 @@ void setPolicy(AgentConfig& a, int code) {
 std::string_view policyCodeName(int code) {
     return policyKindName(code == 0 ? PolicyKind::Greedy : PolicyKind::Soft);
 }
+int rewardCode(const AgentConfig& a) {
+    return a.learnedReward ? 1 : 0;
+}
+void setReward(AgentConfig& a, int code) {
+    a.learnedReward = code == 1;
+}
+std::string_view rewardCodeName(int code) {
+    return code == 1 ? "learned" : "fixed";
+}
 double imitationInEffect(const AgentConfig& a) {
     return a.imitationWeight();
 }

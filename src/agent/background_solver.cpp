@@ -32,9 +32,11 @@ BackgroundSolver::BackgroundSolver(LearningNpc& npc) : npc_(npc), config_(npc.co
                    {},
                    std::nullopt,
                    {},
-                   true};
+                   true,
+                   std::nullopt};
         if (l.solved()) {
             copy.warm = l.solved()->values;
+            copy.reward = l.solved()->reward;
         }
         levels_.push_back(std::move(copy));
         l.setJournal(&journal_, static_cast<int>(i));
@@ -198,9 +200,11 @@ void BackgroundSolver::run() {
                                         tick,
                                         &*l.model,
                                         l.shape,
-                                        l.hasOptions ? &l.options : nullptr);
+                                        l.hasOptions ? &l.options : nullptr,
+                                        l.reward ? &*l.reward : nullptr);
             result[i]->solveMs += modelMs;
             l.warm = result[i]->values;
+            l.reward = result[i]->reward;
         }
         {
             std::lock_guard lock(mutex_);

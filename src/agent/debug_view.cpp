@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fmt/format.h>
 #include <limits>
 
 namespace dodge::agent {
@@ -204,6 +205,22 @@ DebugSnapshot DebugView::snapshot(const LearningNpc& npc, const core::World& wor
     snap.zones = zones.G();
     if (npc.effectiveMode() != Mode::Fsm) {
         snap.moveRule = moveSourceName(npc.lastSource());
+    }
+    if (const auto& zs = npc.zoneLevel().solved(); zs && zs->reward) {
+        const LearnedReward& r = *zs->reward;
+        snap.learnedReward.push_back(fmt::format("reward learned from {:.0f} options{}:",
+                                                 r.observations,
+                                                 r.converged ? "" : " (fitting)"));
+        for (Eigen::Index k = 0; k < r.weights.size(); ++k) {
+            const double moved = r.weights(k) - r.handSet(k);
+            snap.learnedReward.push_back(fmt::format("{} {:.2f}{} ({:.2f})",
+                                                     rewardFeatureName(static_cast<int>(k)),
+                                                     r.weights(k),
+                                                     moved > 0.05    ? "^"
+                                                     : moved < -0.05 ? "v"
+                                                                     : "",
+                                                     r.handSet(k)));
+        }
     }
 
     // The stepper belongs to the level it was made for; after a level switch it is rebuilt.

@@ -10,6 +10,7 @@
 #include <cassert>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 namespace dodge::agent {
@@ -36,6 +37,9 @@ MdpLevel::MdpLevel(std::unique_ptr<StateEncoder> encoder,
         options_ = learning::OptionStats(static_cast<std::size_t>(numStates()),
                                          static_cast<std::size_t>(numActions()),
                                          static_cast<std::size_t>(config.holdTicks));
+        if (config.rewardLearned()) {
+            options_.setFeatureCount(kRewardFeatures);
+        }
     }
 }
 
@@ -147,7 +151,7 @@ void MdpLevel::endTick(const core::World& world,
         if (rule_ == RecordRule::Option) {
             double r = 0;
             after_.state[i] = encoder_->encodeWithReward(world, side, weights, r);
-            recordOptionTick(side, s0, after_.state[i], r, move);
+            recordOptionTick(side, s0, after_.state[i], r, move, world);
             continue;
         }
         if (side == core::kPlayer && move != core::Dir::None) {
@@ -186,7 +190,8 @@ void MdpLevel::endTick(const core::World& world,
     }
 }
 
-void MdpLevel::recordOptionTick(int side, int s0, int s1, double r, core::Dir move) {
+void MdpLevel::recordOptionTick(
+    int side, int s0, int s1, double r, core::Dir move, const core::World& world) {
     // The executor's own end rules (LearningNpc runs the same ones): a go-d ends at the first
     // zone change, a hold after holdTicks in the zone or when a ball comes (the takeover), a
     // takeover when the ball has passed or after holdTicks. Whoever moved, a stretch that ends
@@ -202,6 +207,17 @@ void MdpLevel::recordOptionTick(int side, int s0, int s1, double r, core::Dir mo
         seg.ticks = 0;
     }
     seg.rewards[static_cast<std::size_t>(seg.ticks)] = r;
+    if (options_.featureCount() > 0) {
+        rewardFeatures(
+            world,
+            side,
+            move == core::Dir::None,
+            config_->fsm.throwRange,
+            zoneEnc.zones(),
+            std::span<double, kRewardFeatures>(
+                seg.features.data() + static_cast<std::size_t>(seg.ticks) * kRewardFeatures,
+                kRewardFeatures));
+    }
     ++seg.ticks;
     if (move != core::Dir::None) {
         seg.lastMove = core::index(move);
@@ -248,6 +264,20 @@ void MdpLevel::recordOption(int side, int s, int o, int s1, const OptionSegment&
     options_.add(static_cast<std::size_t>(s), static_cast<std::size_t>(o), rewards);
     for (std::size_t t = 0; t < rewards.size(); ++t) {
         journal(JournalEntry::Kind::OptionReward, s, o, static_cast<int>(t), rewards[t]);
+    }
+    if (options_.featureCount() > 0) {
+        const std::span<const double> phi(seg.features.data(), rewards.size() * kRewardFeatures);
+        options_.addFeatures(static_cast<std::size_t>(s), static_cast<std::size_t>(o), phi);
+        for (std::size_t i = 0; i < phi.size(); ++i) {
+            if (phi[i] != 0.0) { // one-hot bands and rare events: a few entries per tick
+                journal(JournalEntry::Kind::OptionFeature,
+                        s,
+                        o,
+                        static_cast<int>(i / kRewardFeatures),
+                        phi[i],
+                        static_cast<int>(i % kRewardFeatures));
+            }
+        }
     }
     journal(JournalEntry::Kind::OptionEnd, s, o, seg.ticks, 1.0);
     if (side == core::kPlayer) {
@@ -334,7 +364,8 @@ void MdpLevel::solve(std::int64_t tick) {
                               tick,
                               nullptr,
                               &shape_,
-                              rule_ == RecordRule::Option ? &options_ : nullptr);
+                              rule_ == RecordRule::Option ? &options_ : nullptr,
+                              solved_ && solved_->reward ? &*solved_->reward : nullptr);
 }
 
 namespace {
@@ -528,7 +559,8 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
                              std::int64_t tick,
                              const learning::LaplaceModel* prebuilt,
                              const LevelShape* shape,
-                             const learning::OptionStats* options) {
+                             const learning::OptionStats* options,
+                             const LearnedReward* previousReward) {
     // The ego level's rotation prior (withSymmetryPrior) replaces the counts it is solved from;
     // a model prebuilt from the raw counts does not fit them.
     std::optional<learning::Experience> pooled;
@@ -555,7 +587,15 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
         // Back up what is acted on: the acting set, the fallback's moves, the soft policy,
         // the options' folded discounts (learning::solveActing, max-norm stopping).
         learning::Rewards RA(R.rows(), R.cols());
-        if (options != nullptr) {
+        const learning::StateActionMatrix g = levelDiscounts(ex, options, config.gamma, alpha);
+        if (options != nullptr && config.rewardLearned() &&
+            options->featureCount() == static_cast<std::size_t>(kRewardFeatures)) {
+            p.reward =
+                fitLevelReward(model, humanActions, config, *shape, *options, g, previousReward);
+            RA = learning::linearRewards(learning::optionFeatures(*options, config.gamma),
+                                         static_cast<std::size_t>(R.cols()),
+                                         p.reward->weights);
+        } else if (options != nullptr) {
             for (Eigen::Index s = 0; s < R.rows(); ++s) {
                 for (Eigen::Index a = 0; a < R.cols(); ++a) {
                     RA(s, a) = options->discountedReward(
@@ -571,7 +611,6 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
         p.spec = actingSpec(ex, humanActions, config, *shape, options);
         learning::ActingSettings settings;
         settings.epsilon = config.epsilon;
-        const learning::StateActionMatrix g = levelDiscounts(ex, options, config.gamma, alpha);
         learning::ActingSolution sol =
             learning::solveActing(model,
                                   RA,
@@ -630,6 +669,64 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
     return p;
 }
 
+LearnedReward fitLevelReward(const learning::LaplaceModel& model,
+                             const learning::StateActionMatrix& humanActions,
+                             const AgentConfig& config,
+                             const LevelShape& shape,
+                             const learning::OptionStats& options,
+                             const learning::StateActionMatrix& discounts,
+                             const LearnedReward* previous) {
+    const auto S = static_cast<Eigen::Index>(shape.states);
+    const auto A = static_cast<Eigen::Index>(shape.actions);
+    learning::SoftSpec spec;
+    spec.discount = discounts;
+    spec.allowed = learning::StateActionMatrix::Zero(S, A);
+    for (Eigen::Index s = 0; s < S; ++s) {
+        for (Eigen::Index a = 0; a < A; ++a) {
+            spec.allowed(s, a) = shape.feasible[static_cast<std::size_t>(s * A + a)];
+        }
+    }
+    spec.tau = Eigen::VectorXd::Constant(S, config.rewardTemperature);
+    LearnedReward out;
+    out.handSet = handSetWeights(config.rewards);
+    learning::IrlPrior prior = learning::gaussianPrior(out.handSet, config.rewardPrior);
+    prior.lower =
+        Eigen::VectorXd::Constant(kRewardFeatures, -std::numeric_limits<double>::infinity());
+    prior.upper =
+        Eigen::VectorXd::Constant(kRewardFeatures, std::numeric_limits<double>::infinity());
+    prior.upper(kFeatHit) = std::max(kMaxHitWeight, out.handSet(kFeatHit));
+    learning::IrlSettings settings;
+    const bool warm = previous != nullptr && previous->weights.size() == kRewardFeatures &&
+                      previous->handSet == out.handSet;
+    // A cold fit runs to convergence (about 30 evaluations at 5 x 5 zones, docs/IRL.md); an
+    // update continues from the last fit with a budget, an anytime refinement.
+    settings.maxIterations = warm ? kWarmIrlIterations : kColdIrlIterations;
+    const learning::FeatureMatrix phi = learning::optionFeatures(options, config.gamma);
+    const learning::IrlResult fit =
+        learning::fitIrl(model,
+                         phi,
+                         spec,
+                         humanActions,
+                         prior,
+                         settings,
+                         warm ? previous->weights : Eigen::VectorXd(),
+                         warm ? previous->warm : learning::IrlWarmStart{});
+    out.weights = fit.weights;
+    out.logLikelihood = fit.logLikelihood;
+    out.iterations = fit.iterations;
+    out.evaluations = fit.evaluations;
+    out.converged = fit.converged;
+    out.warm = fit.warm;
+    for (Eigen::Index s = 0; s < S; ++s) {
+        for (Eigen::Index a = 0; a < A; ++a) {
+            if (spec.allowed(s, a) > 0) {
+                out.observations += humanActions(s, a);
+            }
+        }
+    }
+    return out;
+}
+
 void applyJournal(const JournalEntry& e,
                   learning::Experience& experience,
                   FadingCounts& humanActions,
@@ -643,6 +740,11 @@ void applyJournal(const JournalEntry& e,
     case JournalEntry::Kind::OptionEnd:
         if (options != nullptr) {
             options->addExecutions(e.s, e.a, e.s1, e.value);
+        }
+        break;
+    case JournalEntry::Kind::OptionFeature:
+        if (options != nullptr && e.feature < options->featureCount()) {
+            options->addFeatureAt(e.s, e.a, e.s1, e.feature, e.value);
         }
         break;
     case JournalEntry::Kind::Transition:

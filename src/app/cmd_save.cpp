@@ -1,5 +1,6 @@
 // `dodgeball save info PATH` and `dodgeball mdp export --save PATH [-o FILE] [--level zone|ego]`.
 #include "dodge/agent/agent_settings.hpp"
+#include "dodge/agent/reward_features.hpp"
 #include "dodge/app/budget.hpp"
 #include "dodge/app/commands.hpp"
 #include "dodge/app/save_session.hpp"
@@ -84,6 +85,24 @@ std::string policyLine(const persist::SavedLevel& l, const agent::AgentConfig& a
                                    p.converged ? "converged" : "not converged");
     if (l.records > p.observationsAtSolve) {
         line += fmt::format(" ({} observations since)", l.records - p.observationsAtSolve);
+    }
+    return line;
+}
+
+/** The learned reward of a solve: where it came from and each weight beside the hand-set one. */
+std::string learnedRewardLine(const persist::SavedPolicy& p) {
+    std::string line = fmt::format("learned from {} player options (log-likelihood {}, {} "
+                                   "iterations, {}); weight (hand-set):",
+                                   num(p.rewardObservations),
+                                   num(p.rewardLogLikelihood),
+                                   p.rewardIterations,
+                                   p.rewardConverged ? "converged" : "not converged yet");
+    for (std::size_t k = 0; k < p.rewardWeights.size(); ++k) {
+        line += fmt::format("{} {} {} ({})",
+                            k == 0 ? "" : ",",
+                            agent::rewardFeatureName(static_cast<int>(k)),
+                            fmt::format("{:.3g}", p.rewardWeights[k]),
+                            fmt::format("{:.3g}", p.rewardHandSet[k]));
     }
     return line;
 }
@@ -198,6 +217,9 @@ int runSaveInfo(const std::string& path, std::ostream& out, std::ostream& err) {
         const char* name = l.kind == persist::LevelKind::Zone ? "level zone" : "level ego";
         row(name, levelLine(l));
         row("  policy", policyLine(l, a));
+        if (l.solved && !l.solved->rewardWeights.empty()) {
+            row("  reward", learnedRewardLine(*l.solved));
+        }
     }
     out << s;
     out.flush();

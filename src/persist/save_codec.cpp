@@ -274,6 +274,9 @@ void writeLevel(Writer& w, const SavedLevel& l, std::uint16_t minor) {
         writeEntries(w, l.optionExecutions);
         writeEntries(w, l.optionRewards); // any sign: read back with anySign
     }
+    if (minor >= 6) {
+        writeEntries(w, l.optionFeatures);
+    }
     w.boolean(l.solved.has_value());
     if (!l.solved) {
         return;
@@ -302,6 +305,20 @@ void writeLevel(Writer& w, const SavedLevel& l, std::uint16_t minor) {
             writeEntries(w, p.allowed);
             writeEntries(w, p.prior);
             writeEntries(w, p.follow);
+        }
+    }
+    if (minor >= 6) {
+        w.size32(p.rewardWeights.size());
+        for (std::size_t k = 0; k < p.rewardWeights.size(); ++k) {
+            w.f64(p.rewardWeights[k]);
+            w.f64(p.rewardHandSet[k]);
+        }
+        if (!p.rewardWeights.empty()) {
+            w.f64(p.rewardLogLikelihood);
+            w.f64(p.rewardObservations);
+            w.u32(p.rewardIterations);
+            w.u32(p.rewardEvaluations);
+            w.boolean(p.rewardConverged);
         }
     }
 }
@@ -528,6 +545,15 @@ readLevel(Reader& r, LevelKind expected, const agent::AgentConfig& config, std::
             r.fail("option statistics stored for a level without options");
         }
     }
+    const bool learnsReward = expected == LevelKind::Zone && config.rewardLearned();
+    if (minor >= 6) {
+        const std::uint64_t features = rows * static_cast<std::uint64_t>(config.holdTicks) *
+                                       static_cast<std::uint64_t>(agent::kRewardFeatures);
+        l.optionFeatures = readEntries(r, "option features", features);
+        if (!learnsReward && !l.optionFeatures.empty()) {
+            r.fail("reward features stored for a level that does not learn its reward");
+        }
+    }
     if (!r.boolean("policy stored")) {
         return l;
     }
@@ -565,6 +591,25 @@ readLevel(Reader& r, LevelKind expected, const agent::AgentConfig& config, std::
             p.allowed = readEntries(r, "allowed actions", rows);
             p.prior = readEntries(r, "policy prior", rows);
             p.follow = readEntries(r, "follow distribution", rows);
+        }
+    }
+    if (minor >= 6) {
+        const std::size_t K = r.count("reward weights", 16);
+        if (K != 0 && (!learnsReward || K != static_cast<std::size_t>(agent::kRewardFeatures))) {
+            r.fail("reward weights: " + std::to_string(K) + " stored where the level has " +
+                   (learnsReward ? std::to_string(agent::kRewardFeatures) + " reward features"
+                                 : std::string{"a hand-set reward"}));
+        }
+        for (std::size_t k = 0; k < K; ++k) {
+            p.rewardWeights.push_back(r.finite("reward weight"));
+            p.rewardHandSet.push_back(r.finite("hand-set reward weight"));
+        }
+        if (K > 0) {
+            p.rewardLogLikelihood = r.inRange("reward log-likelihood", -1e300, 0.0);
+            p.rewardObservations = r.nonNegative("reward observations");
+            p.rewardIterations = r.u32("reward iterations");
+            p.rewardEvaluations = r.u32("reward evaluations");
+            p.rewardConverged = r.boolean("reward converged");
         }
     }
     l.solved = std::move(p);

@@ -62,6 +62,12 @@ SavedLevel captureLevel(const agent::MdpLevel& level, LevelKind kind) {
                     if (const double r = os.rewardAt(s, a, k); r != 0.0) {
                         out.optionRewards.push_back({cell, r});
                     }
+                    for (std::size_t f = 0; f < os.featureCount(); ++f) {
+                        if (const double v = os.featureAt(s, a, k, f); v != 0.0) {
+                            out.optionFeatures.push_back(
+                                {static_cast<std::uint32_t>(cell * os.featureCount() + f), v});
+                        }
+                    }
                 }
             }
         }
@@ -110,6 +116,15 @@ SavedLevel captureLevel(const agent::MdpLevel& level, LevelKind kind) {
         p.solveMs = solved->solveMs;
         p.observationsAtSolve = solved->observationsAtSolve;
         p.tickAtSolve = solved->tickAtSolve;
+        if (const auto& r = solved->reward) {
+            p.rewardWeights.assign(r->weights.data(), r->weights.data() + r->weights.size());
+            p.rewardHandSet.assign(r->handSet.data(), r->handSet.data() + r->handSet.size());
+            p.rewardLogLikelihood = r->logLikelihood;
+            p.rewardObservations = r->observations;
+            p.rewardIterations = static_cast<std::uint32_t>(r->iterations);
+            p.rewardEvaluations = static_cast<std::uint32_t>(r->evaluations);
+            p.rewardConverged = r->converged;
+        }
         out.solved = std::move(p);
     }
     return out;
@@ -143,6 +158,14 @@ void restoreLevel(const SavedLevel& in, agent::MdpLevel& level, const agent::Age
         for (const SavedEntry& e : in.optionRewards) {
             os.addRewardAt(e.row / H / A, (e.row / H) % A, e.row % H, e.value);
         }
+        // The decoder checked that features come only with a learned reward (the level then
+        // keeps agent::kRewardFeatures of them).
+        if (const std::size_t K = os.featureCount(); K > 0) {
+            for (const SavedEntry& e : in.optionFeatures) {
+                const std::size_t cell = e.row / K;
+                os.addFeatureAt(cell / H / A, (cell / H) % A, cell % H, e.row % K, e.value);
+            }
+        }
     }
     if (!in.solved) {
         return;
@@ -167,6 +190,19 @@ void restoreLevel(const SavedLevel& in, agent::MdpLevel& level, const agent::Age
     out.solveMs = p.solveMs;
     out.observationsAtSolve = p.observationsAtSolve;
     out.tickAtSolve = p.tickAtSolve;
+    if (!p.rewardWeights.empty()) {
+        agent::LearnedReward r;
+        r.weights = Eigen::Map<const Eigen::VectorXd>(
+            p.rewardWeights.data(), static_cast<Eigen::Index>(p.rewardWeights.size()));
+        r.handSet = Eigen::Map<const Eigen::VectorXd>(
+            p.rewardHandSet.data(), static_cast<Eigen::Index>(p.rewardHandSet.size()));
+        r.logLikelihood = p.rewardLogLikelihood;
+        r.observations = p.rewardObservations;
+        r.iterations = static_cast<int>(p.rewardIterations);
+        r.evaluations = static_cast<int>(p.rewardEvaluations);
+        r.converged = p.rewardConverged;
+        out.reward = std::move(r);
+    }
     if (p.acting) {
         learning::ActingSpec& spec = out.spec;
         const auto dense = [&](const std::vector<SavedEntry>& v) {

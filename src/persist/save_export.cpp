@@ -1,6 +1,7 @@
 // exportMdp(): a save's level through MdpLevel::solverRewards() into the dodgeball-mdp writer.
 #include "dodge/persist/save_export.hpp"
 
+#include "dodge/agent/reward_features.hpp"
 #include "dodge/learning/mdp_file.hpp"
 #include "dodge/version.hpp"
 
@@ -47,7 +48,20 @@ bool exportMdp(const SaveData& data, LevelKind kind, std::ostream& out) {
     if (c.symmetryPrior > 0 && !level->shape().turned.empty()) {
         out << "# the game also pools a rotation prior into these counts when it solves "
                "(--symmetry-prior "
-            << c.symmetryPrior << ", not saved): this file holds the counts alone\n";
+            << c.symmetryPrior << "): this file holds the counts alone\n";
+    }
+    if (saved != nullptr && saved->solved && !saved->solved->rewardWeights.empty()) {
+        const SavedPolicy& p = *saved->solved;
+        out << "# the game solved this level with a reward learned from the player (--reward "
+               "learned, from "
+            << p.rewardObservations << " of the player's options, log-likelihood "
+            << p.rewardLogLikelihood << "); the rewards below are the hand-set ones. Learned "
+            << "weight (hand-set):";
+        for (std::size_t k = 0; k < p.rewardWeights.size(); ++k) {
+            out << (k == 0 ? " " : ", ") << agent::rewardFeatureName(static_cast<int>(k)) << ' '
+                << p.rewardWeights[k] << " (" << p.rewardHandSet[k] << ")";
+        }
+        out << "\n";
     }
     learning::writeMdp(out,
                        static_cast<std::size_t>(level->numStates()),

@@ -682,6 +682,9 @@ void DebugPane::draw(FrameBuffer& buf,
     if (!snap.moveRule.empty()) {
         lines.push_back(line(7, {{"moved by: " + snap.moveRule, kText}}));
     }
+    for (std::size_t k = 0; k < snap.learnedReward.size(); ++k) {
+        lines.push_back(line(7, {{snap.learnedReward[k], k == 0 ? kBoldText : kText}}));
+    }
     lines.push_back(line(6, {{"N npc  @ player  dim FSM", kDimText}}));
     if (extras.online) {
         // What the D line measures: the model's change since the policy was solved (a re-solve

@@ -206,8 +206,15 @@ TEST_CASE("agent settings: save info's learner rows come from the rows, in save 
     for (const auto& [name, text] : rows) {
         names.push_back(name);
     }
-    CHECK(names == std::vector<std::string_view>{
-                       "state", "learning", "play", "rewards", "fsm", "engagement", "movement"});
+    CHECK(names == std::vector<std::string_view>{"state",
+                                                 "learning",
+                                                 "play",
+                                                 "rewards",
+                                                 "fsm",
+                                                 "engagement",
+                                                 "movement",
+                                                 "ego prior",
+                                                 "reward"});
     // The defaults, as `save info` writes them.
     CHECK(rows[0].second == "ego, zones 5, ego opponent off");
     CHECK(rows[1].second == "record option (zone) / tick (ego), observe both, alpha auto, gamma "

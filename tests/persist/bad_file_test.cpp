@@ -275,14 +275,18 @@ TEST_CASE("a huge declared length fails before allocating") {
 TEST_CASE("loadSave on a newer save: the hint does not suggest --new, which would rotate it away") {
     test::ScratchDir dir("bad_newer");
     const std::string path = dir.file("newer.dbsave");
-    test::writeBytes(path, withHeader(smallSave(), 1, 7));
+    const int newer = persist::kFormatMinor + 1;
+    test::writeBytes(path, withHeader(smallSave(), 1, newer));
     const auto r = persist::loadSave(path);
     REQUIRE(std::holds_alternative<persist::SaveError>(r));
     const persist::SaveError& e = std::get<persist::SaveError>(r);
     CHECK(e.kind == SaveProblem::TooNew);
-    CHECK(e.message() == path + ": save format 1.7 was written by a newer dodgeball; this one "
-                                "reads formats 1.0 to 1.5. Run the newer dodgeball that wrote "
-                                "it, or pick another file with --save PATH.");
+    CHECK(e.message() == path + ": save format 1." + std::to_string(newer) +
+                             " was written by a newer dodgeball; this one reads formats 1.0 to "
+                             "1." +
+                             std::to_string(persist::kFormatMinor) +
+                             ". Run the newer dodgeball that wrote it, or pick another file with "
+                             "--save PATH.");
 }
 
 TEST_CASE("decoding is canonical: alpha auto must store +0.0, not -0.0 (found by the fuzzer)") {

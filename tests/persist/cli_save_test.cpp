@@ -85,7 +85,7 @@ TEST_CASE("mdp export, then mdp solve, reproduces the game's policy exactly (fal
     // (the option level's semi-MDP and the soft policy are not in the format; the export says so).
     ego.policy = agent::PolicyKind::Greedy;
     ego.zoneRecord = agent::RecordRule::Tick;
-    ego.symmetryPrior = 0; // pooled at solve time, outside the format (the export says so)
+    ego.symmetryPrior = 0; // pooled at solve time, outside the mdp format (the export says so)
     agent::AgentConfig paper;
     paper.state = agent::StateKind::Paper;
     paper.zones = 4;
@@ -143,7 +143,8 @@ TEST_CASE("the binary: save info and mdp export of a good save") {
     const Run info = runBinary(dir, "save info " + q(save));
     CHECK(info.code == 0);
     CHECK(info.err.empty());
-    for (const char* key : {"format          1.5",
+    const std::string format = "format          1." + std::to_string(persist::kFormatMinor);
+    for (const char* key : {format.c_str(),
                             "written by      dodgeball ",
                             "created         2023-11-14 22:13:20 UTC",
                             "updated         2023-11-14 23:13:20 UTC",

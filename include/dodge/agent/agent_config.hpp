@@ -91,6 +91,16 @@ struct AgentConfig {
     /** The ego level's rotation prior: up to this many pseudo-observations per (state, action)
      *  from the same situation turned by quarter turns (withSymmetryPrior); 0 = none. */
     double symmetryPrior = 3;
+    /** The option zone level's reward: false = the hand-set one (`rewards`); true = learned
+     *  from the player's role-swapped options by maximum causal entropy IRL over the reward
+     *  features (agent/reward_features.hpp), with the hand-set weights as the prior mean
+     *  (issue 16, docs/IRL.md). The level records the features only when this is on. */
+    bool learnedReward = false;
+    /** Learned reward: the Gaussian prior's standard deviation around the hand-set weights. */
+    double rewardPrior = 1.0;
+    /** Learned reward: the temperature of the player model the weights are fitted under, in
+     *  reward units (the weights' scale; docs/IRL.md says why not the acting policy's). */
+    double rewardTemperature = 1.0;
     RewardWeights rewards;
     control::FsmController::Params fsm;
     /** Fair throwing (issue 12): ticks between seeing a throw chance and taking it, set by the
@@ -122,6 +132,8 @@ struct AgentConfig {
     /** The levels solve with learning::solveActing (acting-set backups, options, soft policy)
      *  rather than the paper's value iteration over every action. */
     bool actingSolver() const { return zoneOptions() || policyKind() == PolicyKind::Soft; }
+    /** The option zone level learns its reward (learnedReward; options only). */
+    bool rewardLearned() const { return learnedReward && zoneOptions(); }
     friend bool operator==(const AgentConfig&, const AgentConfig&) = default;
 };
 

@@ -108,6 +108,9 @@ std::string_view sourceCodeName(int code);
 int policyCode(const AgentConfig& a);
 void setPolicy(AgentConfig& a, int code);
 std::string_view policyCodeName(int code);
+int rewardCode(const AgentConfig& a);
+void setReward(AgentConfig& a, int code);
+std::string_view rewardCodeName(int code);
 double imitationInEffect(const AgentConfig& a);
 } // namespace settings_detail
 
@@ -560,10 +563,64 @@ inline constexpr std::array kAgentSettings{
                  .lo = 0,
                  .hi = 1e6,
                  .help = "Ego level: pseudo-observations per (state, action) pooled from the "
-                         "same situation turned by quarter turns (0 = none); not saved",
+                         "same situation turned by quarter turns (0 = none)",
                  .label = "symmetry prior",
+                 .infoRow = "ego prior",
+                 .info = "symmetry {}",
                  .flagSlot = 26,
-                 .use = kAgentFlag},
+                 .minor = 6, // older saves: the default (what they were solved with, unless a
+                             // flag said otherwise: it was not saved then)
+                 .withSave = WithSave::Free,
+                 .use = kAgentFlag | kAgentSave},
+    AgentSetting{.name = "reward",
+                 .type = AgentSettingType::Choice,
+                 .code = settings_detail::rewardCode,
+                 .setCode = settings_detail::setReward,
+                 .codeName = settings_detail::rewardCodeName,
+                 .choices = "fixed,learned",
+                 .maxCode = 1,
+                 .defaultText = "fixed",
+                 .help = "The zone level's reward: fixed (the --reward-* weights) or learned "
+                         "from the player (inverse RL over reward features, docs/IRL.md)",
+                 .label = "reward",
+                 .infoRow = "reward",
+                 .info = "{}",
+                 .flagSlot = 27,
+                 .minor = 6,
+                 // The features are recorded only under a learned reward: the save's value is
+                 // kept (with the note), so its counts and features stay consistent.
+                 .countsDepend = true,
+                 .use = kAgentFlag | kAgentSave},
+    AgentSetting{.name = "reward-prior",
+                 .type = AgentSettingType::Real,
+                 .r = DODGE_AGENT_FIELD(double, rewardPrior),
+                 .lo = 0,
+                 .hi = 1e6,
+                 .loOpen = true,
+                 .help = "Learned reward: the prior's standard deviation around the hand-set "
+                         "weights (small: little data changes little)",
+                 .label = "reward prior",
+                 .infoRow = "reward",
+                 .info = "prior sd {}",
+                 .flagSlot = 28,
+                 .minor = 6,
+                 .withSave = WithSave::Free,
+                 .use = kAgentFlag | kAgentSave},
+    AgentSetting{.name = "reward-temperature",
+                 .type = AgentSettingType::Real,
+                 .r = DODGE_AGENT_FIELD(double, rewardTemperature),
+                 .lo = 0,
+                 .hi = 1e6,
+                 .loOpen = true,
+                 .help = "Learned reward: the temperature of the player model it is fitted "
+                         "under, in reward units (sets the weights' scale)",
+                 .label = "reward temperature",
+                 .infoRow = "reward",
+                 .info = "temperature {}",
+                 .flagSlot = 29,
+                 .minor = 6,
+                 .withSave = WithSave::Free,
+                 .use = kAgentFlag | kAgentSave},
 };
 
 #undef DODGE_AGENT_FIELD

@@ -65,6 +65,7 @@ private:
         std::optional<learning::LaplaceModel> model;
         std::vector<std::uint32_t> dirty;
         bool rebuild = true;
+        std::optional<LearnedReward> reward; ///< the last fit, where the next one starts
     };
     void run();
 

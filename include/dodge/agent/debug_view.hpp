@@ -114,6 +114,9 @@ struct DebugSnapshot {
     int zones = 0; ///< G
     /** What moved the NPC last (moveSourceName), empty while the FSM trains. */
     std::string moveRule;
+    /** The zone level's learned reward (--reward learned), empty otherwise: a heading, then
+     *  "feature learned (hand-set)" items, marked ^ or v where it moved by more than 0.05. */
+    std::vector<std::string> learnedReward;
 };
 
 /**

@@ -3,10 +3,12 @@
 
 #include "dodge/agent/agent_config.hpp"
 #include "dodge/agent/model_divergence.hpp"
+#include "dodge/agent/reward_features.hpp"
 #include "dodge/agent/state_encoder.hpp"
 #include "dodge/core/rng.hpp"
 #include "dodge/learning/acting_solver.hpp"
 #include "dodge/learning/experience.hpp"
+#include "dodge/learning/irl.hpp"
 #include "dodge/learning/laplace_model.hpp"
 #include "dodge/learning/option_stats.hpp"
 #include "dodge/learning/policy.hpp"
@@ -25,6 +27,9 @@ inline constexpr int kActions = 4;       ///< N, E, S, W
 inline constexpr int kOptionActions = 5; ///< option zone level: go N, E, S, W; hold (or takeover)
 inline constexpr int kHold = 4;          ///< the hold option (the takeover in threatened states)
 inline constexpr int kMaxHoldTicks = 64; ///< upper bound of AgentConfig::holdTicks
+/** L-BFGS-B iterations of a learned reward's first fit and of each update after it. */
+inline constexpr int kColdIrlIterations = 100;
+inline constexpr int kWarmIrlIterations = 5;
 
 /**
  * What a level's states allow, fixed by its encoder (immutable after construction, so a worker
@@ -48,6 +53,20 @@ struct LevelShape {
     std::vector<int> turned;
 };
 
+/** A reward learned from the player (issue 16): the option zone level's weights over the reward
+ *  features (agent/reward_features.hpp), fitted by learning::fitIrl. */
+struct LearnedReward {
+    Eigen::VectorXd weights;  ///< K, the learned weights (what the solve used)
+    Eigen::VectorXd handSet;  ///< K, the hand-set weights (the prior mean)
+    double logLikelihood = 0; ///< of the player's options under the fitted soft policy
+    double observations = 0;  ///< the player's options the fit explained (decayed counts)
+    int iterations = 0;
+    int evaluations = 0;
+    bool converged = false;
+    /** Where the next fit starts (not saved: a loaded save's first fit starts cold). */
+    learning::IrlWarmStart warm;
+};
+
 /** The result of the last solve of a level. */
 struct SolvedPolicy {
     Eigen::VectorXd values;
@@ -69,6 +88,9 @@ struct SolvedPolicy {
     learning::StateActionMatrix visits;
     std::uint64_t observationsAtSolve = 0;
     std::int64_t tickAtSolve = 0;
+    /** The learned reward the values were solved with (AgentConfig::rewardLearned()); empty:
+     *  the hand-set reward. */
+    std::optional<LearnedReward> reward;
 };
 
 /**
@@ -119,10 +141,12 @@ struct JournalEntry {
         Decay,
         Clear,
         OptionReward,
-        OptionEnd
+        OptionEnd,
+        OptionFeature ///< feature `feature` = `value` at tick s1 of an execution of (s, a)
     };
     Kind kind = Kind::Transition;
     std::uint8_t level = 0;
+    std::uint8_t feature = 0;
     std::uint32_t s = 0;
     std::uint32_t a = 0;
     std::uint32_t s1 = 0;
@@ -147,7 +171,23 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
                              std::int64_t tick,
                              const learning::LaplaceModel* prebuilt = nullptr,
                              const LevelShape* shape = nullptr,
-                             const learning::OptionStats* options = nullptr);
+                             const learning::OptionStats* options = nullptr,
+                             const LearnedReward* previousReward = nullptr);
+/**
+ * The option zone level's learned reward (config.rewardLearned(), options with features):
+ * maximum causal entropy IRL of the player's option counts on the level's model, every
+ * non-threatened state deciding over its feasible options at config.rewardTemperature, no
+ * pi_player prior in the fit (the reward alone explains the player: no double imitation), the
+ * Gaussian prior N(handSetWeights, rewardPrior^2) and the hit weight at most kMaxHitWeight.
+ * From `previous` (warm: its weights, values and adjoint, at most a few iterations), or cold.
+ */
+LearnedReward fitLevelReward(const learning::LaplaceModel& model,
+                             const learning::StateActionMatrix& humanActions,
+                             const AgentConfig& config,
+                             const LevelShape& shape,
+                             const learning::OptionStats& options,
+                             const learning::StateActionMatrix& discounts,
+                             const LearnedReward* previous);
 /** Apply a journal entry to an experience copy (`options` may be null for a level without). */
 void applyJournal(const JournalEntry& entry,
                   learning::Experience& experience,
@@ -303,15 +343,19 @@ private:
         int lastMove = -1;
         int ticks = 0;
         std::array<double, kMaxHoldTicks> rewards{};
+        /** Per tick, the reward features (kRewardFeatures each) when the level records them. */
+        std::array<double, static_cast<std::size_t>(kMaxHoldTicks) * kRewardFeatures> features{};
     };
 
     void record(int s, int a, int s1, double reward);
-    void recordOptionTick(int side, int s0, int s1, double r, core::Dir move);
+    void
+    recordOptionTick(int side, int s0, int s1, double r, core::Dir move, const core::World& world);
     void recordOption(int side, int s, int o, int s1, const OptionSegment& seg);
-    void journal(JournalEntry::Kind kind, int s, int a, int s1, double value) {
+    void journal(JournalEntry::Kind kind, int s, int a, int s1, double value, int feature = 0) {
         if (journal_ != nullptr) {
             journal_->push_back({kind,
                                  levelIndex_,
+                                 static_cast<std::uint8_t>(feature),
                                  static_cast<std::uint32_t>(s),
                                  static_cast<std::uint32_t>(a),
                                  static_cast<std::uint32_t>(s1),

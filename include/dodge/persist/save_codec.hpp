@@ -31,7 +31,7 @@ namespace dodge::persist {
  *        the style has been seen again, and options carry no persistence weight.
  */
 inline constexpr std::uint16_t kFormatMajor = 1;
-inline constexpr std::uint16_t kFormatMinor = 5;
+inline constexpr std::uint16_t kFormatMinor = 6;
 
 /** "\x89DBS\r\n\x1a\n": the high byte and the CR LF / ^Z catch 7-bit and newline-mangling copies.
  */

@@ -64,6 +64,15 @@ struct SavedPolicy {
     std::vector<SavedEntry> allowed;
     std::vector<SavedEntry> prior;
     std::vector<SavedEntry> follow;
+    /** The learned reward the policy was solved with (1.6+; agent::LearnedReward): K learned
+     *  and K hand-set weights, all empty for the hand-set reward. */
+    std::vector<double> rewardWeights;
+    std::vector<double> rewardHandSet;
+    double rewardLogLikelihood = 0.0; ///< finite, <= 0
+    double rewardObservations = 0.0;  ///< finite, >= 0
+    std::uint32_t rewardIterations = 0;
+    std::uint32_t rewardEvaluations = 0;
+    bool rewardConverged = false;
     friend bool operator==(const SavedPolicy&, const SavedPolicy&) = default;
 };
 
@@ -79,6 +88,9 @@ struct SavedLevel {
      *  rewardAt(s, o, t) at (s*A + o)*H + t, H = AgentConfig::holdTicks. */
     std::vector<SavedEntry> optionExecutions;
     std::vector<SavedEntry> optionRewards; ///< values may be negative (finite, nonzero)
+    /** The option zone level's reward features (1.6+, a learned reward only): row =
+     *  ((s * A + o) * H + t) * K + k, featureAt(s, o, t, k), nonzeros only. */
+    std::vector<SavedEntry> optionFeatures;
     std::optional<SavedPolicy> solved;
 
     std::size_t nonZeros() const;
