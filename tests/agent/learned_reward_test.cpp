@@ -1,0 +1,235 @@
+/** @file The learned reward (issue 16): the option zone level's reward features, their
+ *  recording, the IRL fit inside a solve, the background worker's copy, and what it learns. */
+#include "dodge/agent/background_solver.hpp"
+#include "dodge/agent/learning_npc.hpp"
+#include "dodge/agent/mdp_level.hpp"
+#include "dodge/agent/paper_encoder.hpp"
+#include "dodge/agent/reward_features.hpp"
+#include "dodge/agent/simulation.hpp"
+#include "dodge/control/demonstrators.hpp"
+#include "dodge/control/simple_controllers.hpp"
+#include "dodge/core/query.hpp"
+#include "support/board.hpp"
+
+#include <array>
+#include <chrono>
+#include <doctest/doctest.h>
+#include <thread>
+
+using namespace dodge;
+using core::Dir;
+
+namespace {
+
+std::array<double, agent::kRewardFeatures> featuresOf(const core::World& w, int self, bool stood) {
+    std::array<double, agent::kRewardFeatures> f{};
+    const agent::ZoneGrid zones(w.arena, 2);
+    agent::rewardFeatures(w, self, stood, 12, zones, f);
+    return f;
+}
+
+agent::AgentConfig learnedConfig() {
+    agent::AgentConfig cfg;
+    cfg.learnedReward = true;
+    return cfg;
+}
+
+/** The NPC after `ticks` of FSM training against `demo`, solved once. */
+std::unique_ptr<agent::LearningNpc>
+trained(const agent::AgentConfig& cfg, const char* demo, std::uint64_t seed, std::int64_t ticks) {
+    core::GameConfig gc;
+    gc.seed = seed;
+    core::World w = core::makeWorld(gc);
+    auto npc = std::make_unique<agent::LearningNpc>(cfg, w.arena, seed + 1);
+    auto player = control::makeDemonstrator(demo, seed + 2);
+    npc->setMode(agent::Mode::Fsm);
+    agent::play(w, *player, *npc, npc.get(), ticks);
+    npc->computePolicy(w.tick);
+    return npc;
+}
+
+double weight(const agent::LearningNpc& npc, int k) {
+    return npc.zoneLevel().solved()->reward->weights(k);
+}
+
+} // namespace
+
+TEST_CASE("reward features: one distance band, hit, standing, blocked cells and the chance") {
+    // The player in the top-left corner, the NPC 3 cells east on its row: a line, 3 cells.
+    core::World w = test::worldFromAscii({"@..N......", "..........", "..........", ".........."});
+    auto f = featuresOf(w, core::kPlayer, true);
+    double bands = 0;
+    for (int b = agent::kFeatDist0; b <= agent::kFeatDist15; ++b) {
+        bands += f[static_cast<std::size_t>(b)];
+    }
+    CHECK(bands == 1.0);
+    CHECK(f[agent::kFeatDist3] == 1.0);
+    CHECK(f[agent::kFeatBlocked] == 0.5); // the walls north and west
+    CHECK(f[agent::kFeatStand] == 1.0);
+    CHECK(f[agent::kFeatHit] == 0.0);
+    CHECK(f[agent::kFeatBallInZone] == 0.0);
+    CHECK(f[agent::kFeatChance] == (core::throwingChance(w, core::kPlayer, 12) ? 1.0 : 0.0));
+    w.chars[core::kPlayer].hit = true;
+    f = featuresOf(w, core::kPlayer, false);
+    CHECK(f[agent::kFeatHit] == 1.0);
+    CHECK(f[agent::kFeatIncoming] == 0.0); // a hit is its own feature, not also "incoming"
+    CHECK(f[agent::kFeatStand] == 0.0);
+    // 15 cells or more: the last band.
+    const core::World far = test::worldFromAscii({"@.........",
+                                                  "..........",
+                                                  "..........",
+                                                  "..........",
+                                                  "..........",
+                                                  "..........",
+                                                  "..........",
+                                                  ".........N"});
+    CHECK(featuresOf(far, core::kPlayer, false)[agent::kFeatDist15] == 1.0);
+    CHECK(agent::distanceBandOf(0) == 0);
+    CHECK(agent::distanceBandOf(8) == 2);
+    CHECK(agent::distanceBandOf(40) == 5);
+}
+
+TEST_CASE("reward features: the hand-set weights are the hand-set reward over them") {
+    agent::RewardWeights rw; // hit 10, near 1, distance 0.5, safe 8 cells, line 1
+    const Eigen::VectorXd w = agent::handSetWeights(rw);
+    REQUIRE(w.size() == agent::kRewardFeatures);
+    CHECK(w(agent::kFeatDist6) == doctest::Approx(0.5 * (1 - 1.0 / 8))); // 7 cells
+    CHECK(w(agent::kFeatDist0) == doctest::Approx(0.5 * (1 - 7.0 / 8))); // 1 cell
+    CHECK(w(agent::kFeatDist15) == 0.0);                                 // 16 cells: beyond 2x
+    CHECK(w(agent::kFeatHit) == -10.0);
+    CHECK(w(agent::kFeatBallInZone) == -1.0);
+    CHECK(w(agent::kFeatChance) == 1.0);
+    CHECK(w(agent::kFeatStand) == 0.0);
+    rw.safeCells = 4;
+    CHECK(agent::handSetWeights(rw)(agent::kFeatDist3) == doctest::Approx(0.5)); // 4 cells
+}
+
+TEST_CASE("learned reward: each option tick's features are stored, one band per tick") {
+    // A random walk on a 10 x 6 board, both sides observed: for every (s, o, t) the band
+    // features sum to the executions that lasted more than t ticks (one band per tick), and no
+    // feature exceeds that.
+    const agent::AgentConfig cfg = learnedConfig();
+    core::World w = test::worldFromAscii(
+        {"..........", "...@......", "..........", "..........", "..........", ".........N"});
+    agent::MdpLevel level(
+        std::make_unique<agent::PaperEncoder>(w.arena, 2, agent::PaperEncoder::Threat::Incoming),
+        agent::RecordRule::Option,
+        cfg);
+    REQUIRE(level.optionStats().featureCount() == agent::kRewardFeatures);
+    control::RandomController a(3);
+    control::RandomController b(4);
+    for (int t = 0; t < 400; ++t) {
+        const core::Command ca = a.decide(w, core::kPlayer);
+        const core::Command cb = b.decide(w, core::kNpc);
+        level.beginTick(w);
+        core::step(w, {core::Command{ca.move, Dir::None}, core::Command{cb.move, Dir::None}});
+        level.endTick(w, {ca.move, cb.move}, {true, true});
+    }
+    const auto& st = level.optionStats();
+    double executions = 0;
+    for (std::size_t s = 0; s < st.stateCount(); ++s) {
+        for (std::size_t o = 0; o < st.optionCount(); ++o) {
+            for (std::size_t t = 0; t < st.maxTicks(); ++t) {
+                double longer = 0;
+                for (std::size_t k = t + 1; k <= st.maxTicks(); ++k) {
+                    longer += st.executions(s, o, k);
+                }
+                double bands = 0;
+                for (int f = agent::kFeatDist0; f <= agent::kFeatDist15; ++f) {
+                    bands += st.featureAt(s, o, t, static_cast<std::size_t>(f));
+                }
+                CHECK(bands == doctest::Approx(longer));
+                for (std::size_t f = 0; f < st.featureCount(); ++f) {
+                    CHECK(st.featureAt(s, o, t, f) <= longer + 1e-12);
+                }
+                executions += t == 0 ? longer : 0.0;
+            }
+        }
+    }
+    CHECK(executions > 100);
+    // Under the hand-set reward nothing is recorded.
+    agent::MdpLevel fixed(
+        std::make_unique<agent::PaperEncoder>(w.arena, 2, agent::PaperEncoder::Threat::Incoming),
+        agent::RecordRule::Option,
+        agent::AgentConfig{});
+    CHECK(fixed.optionStats().featureCount() == 0);
+}
+
+TEST_CASE("learned reward: a tight prior keeps the hand-set weights; the hit weight stays "
+          "below its bound") {
+    agent::AgentConfig tight = learnedConfig();
+    tight.rewardPrior = 1e-4;
+    const auto npc = trained(tight, "sidestepper", 11, 3000);
+    const auto& r = *npc->zoneLevel().solved()->reward;
+    CHECK(r.observations > 100);
+    CHECK((r.weights - r.handSet).cwiseAbs().maxCoeff() < 1e-3);
+    const auto loose = trained(learnedConfig(), "sidestepper", 11, 3000);
+    const auto& l = *loose->zoneLevel().solved()->reward;
+    CHECK((l.weights - l.handSet).cwiseAbs().maxCoeff() > 0.1); // the data moves them
+    CHECK(l.weights(agent::kFeatHit) <= agent::kMaxHitWeight);
+    CHECK(l.logLikelihood < 0);
+    // The fixed reward has no fit.
+    CHECK_FALSE(
+        trained(agent::AgentConfig{}, "sidestepper", 11, 1000)->zoneLevel().solved()->reward);
+}
+
+TEST_CASE("learned reward: the background worker's fit equals the game's own, bit for bit") {
+    // The worker replays the journal's OptionFeature entries into its copy: its solve (fit
+    // included, warm from its last fit) must equal solveExperience on the game's own data.
+    core::GameConfig gc;
+    gc.seed = 8;
+    core::World w = core::makeWorld(gc);
+    const agent::AgentConfig cfg = learnedConfig();
+    agent::LearningNpc npc(cfg, w.arena, 8);
+    control::Brawler player(9);
+    npc.setMode(agent::Mode::Fsm);
+    agent::play(w, player, npc, &npc, 1500);
+    npc.computePolicy(w.tick);
+    agent::BackgroundSolver solver(npc);
+    for (int round = 0; round < 3; ++round) {
+        const agent::SolvedPolicy before = *npc.zoneLevel().solved();
+        agent::play(w, player, npc, &npc, 300);
+        REQUIRE(solver.submit(true, w.tick));
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+        while (!solver.install() && std::chrono::steady_clock::now() < deadline) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+        const agent::MdpLevel& zone = npc.zoneLevel();
+        REQUIRE(zone.solved()->tickAtSolve == w.tick);
+        const agent::SolvedPolicy ref = agent::solveExperience(zone.experience(),
+                                                               zone.humanActions(),
+                                                               npc.config(),
+                                                               true,
+                                                               &before.values,
+                                                               w.tick,
+                                                               nullptr,
+                                                               &zone.shape(),
+                                                               &zone.optionStats(),
+                                                               &*before.reward);
+        const agent::SolvedPolicy& got = *zone.solved();
+        REQUIRE(got.reward);
+        CHECK(got.reward->weights == ref.reward->weights);
+        CHECK(got.reward->evaluations == ref.reward->evaluations);
+        CHECK(got.values == ref.values);
+        CHECK(got.q == ref.q);
+    }
+}
+
+// Measured: over seeds 1..3 and 8 000 training ticks, w(3-5) - w(12-14) was 0.25 to 0.70 for
+// the brawler (4.6 cells from the FSM on average in training) and -0.70 to -0.92 for the
+// wallrunner (10.1 cells); the MESSAGE lines print it. Labelled slow for the sanitizer build.
+TEST_CASE("learned reward: a close fighter's reward prefers close range more than a far "
+          "runner's" *
+          doctest::test_suite("slow")) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        const auto close = trained(learnedConfig(), "brawler", seed, 8000);
+        const auto far = trained(learnedConfig(), "wallrunner", seed, 8000);
+        const double closePref =
+            weight(*close, agent::kFeatDist3) - weight(*close, agent::kFeatDist12);
+        const double farPref = weight(*far, agent::kFeatDist3) - weight(*far, agent::kFeatDist12);
+        MESSAGE("seed " << seed << ": w(3-5) - w(12-14) brawler " << closePref << ", wallrunner "
+                        << farPref);
+        CHECK(closePref > farPref + 0.5);
+    }
+}
