@@ -64,8 +64,8 @@ bool LearningNpc::hasPolicy() const {
     return zone_->solved().has_value() && (!ego_ || ego_->solved().has_value());
 }
 
-void LearningNpc::computePolicy(std::int64_t tick) {
-    zone_->solve(tick);
+void LearningNpc::computePolicy(std::int64_t tick, int rewardIterations) {
+    zone_->solve(tick, rewardIterations);
     if (ego_) {
         ego_->solve(tick);
     }

@@ -354,7 +354,7 @@ learning::ValueIterationSettings MdpLevel::solverSettings() const {
     return s;
 }
 
-void MdpLevel::solve(std::int64_t tick) {
+void MdpLevel::solve(std::int64_t tick, int rewardIterations) {
     markSolving();
     solved_ = solveExperience(experience_,
                               humanActions_.values(),
@@ -365,7 +365,8 @@ void MdpLevel::solve(std::int64_t tick) {
                               nullptr,
                               &shape_,
                               rule_ == RecordRule::Option ? &options_ : nullptr,
-                              solved_ && solved_->reward ? &*solved_->reward : nullptr);
+                              solved_ && solved_->reward ? &*solved_->reward : nullptr,
+                              rewardIterations);
 }
 
 namespace {
@@ -560,7 +561,8 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
                              const learning::LaplaceModel* prebuilt,
                              const LevelShape* shape,
                              const learning::OptionStats* options,
-                             const LearnedReward* previousReward) {
+                             const LearnedReward* previousReward,
+                             int rewardIterations) {
     // The ego level's rotation prior (withSymmetryPrior) replaces the counts it is solved from;
     // a model prebuilt from the raw counts does not fit them.
     std::optional<learning::Experience> pooled;
@@ -590,8 +592,8 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
         const learning::StateActionMatrix g = levelDiscounts(ex, options, config.gamma, alpha);
         if (options != nullptr && config.rewardLearned() &&
             options->featureCount() == static_cast<std::size_t>(kRewardFeatures)) {
-            p.reward =
-                fitLevelReward(model, humanActions, config, *shape, *options, g, previousReward);
+            p.reward = fitLevelReward(
+                model, humanActions, config, *shape, *options, g, previousReward, rewardIterations);
             RA = learning::linearRewards(learning::optionFeatures(*options, config.gamma),
                                          static_cast<std::size_t>(R.cols()),
                                          p.reward->weights);
@@ -675,7 +677,8 @@ LearnedReward fitLevelReward(const learning::LaplaceModel& model,
                              const LevelShape& shape,
                              const learning::OptionStats& options,
                              const learning::StateActionMatrix& discounts,
-                             const LearnedReward* previous) {
+                             const LearnedReward* previous,
+                             int maxIterations) {
     const auto S = static_cast<Eigen::Index>(shape.states);
     const auto A = static_cast<Eigen::Index>(shape.actions);
     learning::SoftSpec spec;
@@ -700,7 +703,9 @@ LearnedReward fitLevelReward(const learning::LaplaceModel& model,
                       previous->handSet == out.handSet;
     // A cold fit runs to convergence (about 30 evaluations at 5 x 5 zones, docs/IRL.md); an
     // update continues from the last fit with a budget, an anytime refinement.
-    settings.maxIterations = warm ? kWarmIrlIterations : kColdIrlIterations;
+    settings.maxIterations = maxIterations >= 0 ? maxIterations
+                             : warm             ? kWarmIrlIterations
+                                                : kColdIrlIterations;
     const learning::FeatureMatrix phi = learning::optionFeatures(options, config.gamma);
     const learning::IrlResult fit =
         learning::fitIrl(model,

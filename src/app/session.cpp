@@ -175,7 +175,9 @@ void Session::online() {
 void Session::solve() {
     // The paper's Jacobi value iteration, on the game thread: used for the first policy and the
     // `c` key (a few milliseconds at the default sizes). The background solver then warm-starts.
-    npc_->computePolicy(world_.tick);
+    // A learned reward's first fit gets an update's budget here (tens of ms, not a second):
+    // the background solver's re-solves continue it.
+    npc_->computePolicy(world_.tick, solver_ ? agent::kWarmIrlIterations : -1);
     if (solver_) {
         solver_->submit(false, world_.tick);
     }

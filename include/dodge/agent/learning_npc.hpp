@@ -65,7 +65,9 @@ public:
     }
 
     /** Solve every level from what was observed so far. */
-    void computePolicy(std::int64_t tick);
+    /** Solve both levels now. `rewardIterations`: the learned reward's fit budget (-1 = to
+     *  convergence from scratch, or an update after an earlier fit; see MdpLevel::solve). */
+    void computePolicy(std::int64_t tick, int rewardIterations = -1);
     bool hasPolicy() const;
     /** Forget everything learned (counts and policy). */
     void clearLearning();

@@ -172,14 +172,16 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
                              const learning::LaplaceModel* prebuilt = nullptr,
                              const LevelShape* shape = nullptr,
                              const learning::OptionStats* options = nullptr,
-                             const LearnedReward* previousReward = nullptr);
+                             const LearnedReward* previousReward = nullptr,
+                             int rewardIterations = -1);
 /**
  * The option zone level's learned reward (config.rewardLearned(), options with features):
  * maximum causal entropy IRL of the player's option counts on the level's model, every
  * non-threatened state deciding over its feasible options at config.rewardTemperature, no
  * pi_player prior in the fit (the reward alone explains the player: no double imitation), the
  * Gaussian prior N(handSetWeights, rewardPrior^2) and the hit weight at most kMaxHitWeight.
- * From `previous` (warm: its weights, values and adjoint, at most a few iterations), or cold.
+ * From `previous` (warm: its weights, values and adjoint), or cold; `maxIterations` -1 =
+ * kWarmIrlIterations when warm, kColdIrlIterations when cold.
  */
 LearnedReward fitLevelReward(const learning::LaplaceModel& model,
                              const learning::StateActionMatrix& humanActions,
@@ -187,7 +189,8 @@ LearnedReward fitLevelReward(const learning::LaplaceModel& model,
                              const LevelShape& shape,
                              const learning::OptionStats& options,
                              const learning::StateActionMatrix& discounts,
-                             const LearnedReward* previous);
+                             const LearnedReward* previous,
+                             int maxIterations = -1);
 /** Apply a journal entry to an experience copy (`options` may be null for a level without). */
 void applyJournal(const JournalEntry& entry,
                   learning::Experience& experience,
@@ -254,7 +257,10 @@ public:
     void forgetEncoding() { after_ = {}; }
 
     /** Build the Laplace model from the counts and run value iteration (the paper's Jacobi). */
-    void solve(std::int64_t tick);
+    /** `rewardIterations` (a learned reward only): the fit's L-BFGS-B budget; -1 = auto
+     *  (kColdIrlIterations for a first fit, kWarmIrlIterations for an update). The game's
+     *  first solve on its own thread uses the warm budget: the background solver refines. */
+    void solve(std::int64_t tick, int rewardIterations = -1);
     /** The rewards the solver uses: observed means plus the imitation term. */
     learning::Rewards solverRewards() const;
     learning::LaplaceModel model() const;
