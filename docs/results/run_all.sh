@@ -76,4 +76,11 @@ done
 # The two movement mechanisms of save format 1.5, one at a time (docs/EXPERIMENTS.md, "Calm movement").
 ablation no-calm-style --state ego --conditions mdp --no-calm-style
 ablation no-persistence --state ego --conditions mdp --no-persistence
+# A reward learned from the player (issue 16), paired by seed with the fixed reward, with the
+# distance keepers; and the learned reward without the soft policy's pi_player term (beta 0).
+rewards=(--state ego --conditions mdp
+    --demonstrator keeper4,keeper10,keeper14,sidestepper,kiter,charger,random,lefty,sniper,brawler,wallrunner,keyboard)
+paired_run reward-fixed "${rewards[@]}"
+paired_run reward-learned "${rewards[@]}" --reward learned
+paired_run reward-learned-beta0 "${rewards[@]}" --reward learned --imitation 0
 python3 "$out/targets.py" "$out" >"$out/targets.md"

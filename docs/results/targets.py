@@ -2,8 +2,9 @@
 """Judge issue 11's movement targets from per-seed experiment results (results.csv).
 
 Usage: docs/results/targets.py [DIR]   (DIR defaults to this script's folder)
-Reads DIR/results.csv (the default run), DIR/ablations/fsm-no-mistakes/results.csv and
-DIR/ablations/curve-T/results.csv (T = 600, 1800, 6000, 20000), and prints Markdown tables, each
+Reads DIR/results.csv (the default run), DIR/ablations/fsm-no-mistakes/results.csv,
+DIR/ablations/curve-T/results.csv (T = 600, 1800, 6000, 20000), DIR/ablations/symmetry-0-T and
+DIR/ablations/reward-{fixed,learned,learned-beta0}/results.csv (issue 16), and prints Markdown tables, each
 after a '<!-- table: NAME -->' line (fill_doc.py puts them in docs/EXPERIMENTS.md).
 
 Every comparison is paired by seed (same arena, same demonstrator stream: see the protocol) and
@@ -304,6 +305,39 @@ def main():
             sb, _, _ = ci(per_seed(off, SHIPPED, d, "npc_side_ball").values())
             print(f"| {t} | {d} | {fmt(m, h, 4)} | {fmt(om, oh, 4)} | {fmt(dm, dh, 4)} | "
                   f"{fmt(sa, None, 2)}, {fmt(sb, None, 2)} |")
+    print()
+
+    print("<!-- table: learned-reward -->")
+    print("| demonstrator | its distance in training | NPC's distance: fixed reward | learned | "
+          "learned − demonstrator (paired) | learned within 1.5 | fixed off by > 3 | "
+          "hits per ball: fixed / learned | learned − fixed (paired) | upper bound <= 0.005 | "
+          "imitation distance: fixed / learned / learned, β = 0 |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    fixed = load(os.path.join(HERE, "ablations", "reward-fixed", "results.csv"))
+    learned = load(os.path.join(HERE, "ablations", "reward-learned", "results.csv"))
+    beta0 = load(os.path.join(HERE, "ablations", "reward-learned-beta0", "results.csv"))
+    if fixed and learned:
+        for d in demos_of(learned):
+            own = per_seed(learned, SHIPPED, d, "demo_train_distance")
+            fd = per_seed(fixed, SHIPPED, d, "mean_distance")
+            ld = per_seed(learned, SHIPPED, d, "mean_distance")
+            om, oh, _ = ci(own.values())
+            fm, fh, _ = ci(fd.values())
+            lm, lh, _ = ci(ld.values())
+            dm, dh, _ = paired(ld, own)
+            fdm, _, _ = paired(fd, own)
+            fh_ = per_seed(fixed, SHIPPED, d, "npc_hit_rate")
+            lh_ = per_seed(learned, SHIPPED, d, "npc_hit_rate")
+            hf, _, _ = ci(fh_.values())
+            hl, _, _ = ci(lh_.values())
+            hd, hdh, _ = paired(lh_, fh_)
+            im = [ci(per_seed(src, SHIPPED, d, "imitation_jsd").values())[0]
+                  for src in (fixed, learned, beta0)]
+            print(f"| {d} | {fmt(om, oh, 2)} | {fmt(fm, fh, 2)} | {fmt(lm, lh, 2)} | "
+                  f"{fmt(dm, dh, 2)} | {mark(abs(dm) <= 1.5)} | "
+                  f"{'yes' if abs(fdm) > 3 else 'no'} | {hf:.4f} / {hl:.4f} | {fmt(hd, hdh, 4)} | "
+                  f"{mark(hd + hdh <= 0.005)} | "
+                  f"{' / '.join(fmt(v, None, 3) for v in im)} |")
     print()
 
 

@@ -9,6 +9,8 @@
 #include "dodge/control/demonstrators.hpp"
 #include "dodge/control/simple_controllers.hpp"
 #include "dodge/core/query.hpp"
+#include "dodge/persist/save_codec.hpp"
+#include "dodge/persist/save_data.hpp"
 #include "support/board.hpp"
 
 #include <array>
@@ -232,4 +234,42 @@ TEST_CASE("learned reward: a close fighter's reward prefers close range more tha
                         << farPref);
         CHECK(closePref > farPref + 0.5);
     }
+}
+
+TEST_CASE("learned reward: a save keeps the features and the weights; a fixed-reward save "
+          "holding features is refused") {
+    const auto npc = trained(learnedConfig(), "brawler", 4, 2000);
+    core::GameConfig gc;
+    gc.seed = 4;
+    const persist::SaveData data = persist::capture(*npc, gc);
+    const persist::SavedLevel& zone = data.levels.front();
+    CHECK(zone.optionFeatures.size() > 100);
+    REQUIRE(zone.solved);
+    CHECK(zone.solved->rewardWeights.size() == agent::kRewardFeatures);
+    const persist::DecodeResult back = persist::decodeFile(persist::encodeFile(data));
+    REQUIRE_MESSAGE(back.ok(), back.problem);
+    CHECK(back.data->levels.front() == zone);
+    const auto again = persist::restore(*back.data, core::makeWorld(gc).arena, 4);
+    const auto& a = npc->zoneLevel();
+    const auto& b = again->zoneLevel();
+    CHECK(b.solved()->reward->weights == a.solved()->reward->weights);
+    CHECK(b.solved()->reward->handSet == a.solved()->reward->handSet);
+    const auto& sa = a.optionStats();
+    const auto& sb = b.optionStats();
+    REQUIRE(sb.featureCount() == sa.featureCount());
+    for (std::size_t s = 0; s < sa.stateCount(); s += 7) {
+        for (std::size_t o = 0; o < sa.optionCount(); ++o) {
+            for (std::size_t f = 0; f < sa.featureCount(); ++f) {
+                CHECK(sb.featureAt(s, o, 0, f) == sa.featureAt(s, o, 0, f));
+            }
+        }
+    }
+    // The same bytes claiming a fixed reward: features without a learned reward.
+    persist::SaveData lying = data;
+    lying.agent.learnedReward = false;
+    lying.levels.front().solved.reset();
+    const persist::DecodeResult bad = persist::decodeFile(persist::encodeFile(lying));
+    CHECK_FALSE(bad.ok());
+    CHECK(bad.problem.find("reward features stored for a level that does not learn its reward") !=
+          std::string::npos);
 }
