@@ -221,23 +221,19 @@ int runCliUnguarded(int argc, char** argv) {
     ticksOpt =
         app.add_option("--ticks", ticks, "Headless: run this many ticks (default: one match)")
             ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
-    const auto demos = control::demonstratorNames();
+    const std::string demos = control::demonstratorNamesText();
     const CLI::Validator playerSpec(
         [demos](std::string& text) -> std::string {
-            if (control::isBotSpec(text) ||
-                std::find(demos.begin(), demos.end(), text) != demos.end()) {
+            if (control::isBotSpec(text) || control::isDemonstratorName(text)) {
                 return {};
             }
-            return fmt::format("'{}' is neither a demonstrator ({}) nor cmd:COMMAND",
-                               text,
-                               fmt::join(demos, ", "));
+            return fmt::format("'{}' is neither a demonstrator ({}) nor cmd:COMMAND", text, demos);
         },
         "PLAYER");
     app.add_option(
            "--player",
            h.player,
-           "A bot plays the player (in play: watch mode): " +
-               fmt::format("{}", fmt::join(demos, ", ")) +
+           "A bot plays the player (in play: watch mode): " + demos +
                ", or cmd:COMMAND / cmd:NAME=COMMAND, an external program (docs/PROTOCOL.md)")
         ->check(playerSpec);
     app.add_option("--npc",

@@ -106,7 +106,7 @@ int run(ExperimentFlags& f, std::ostream& out, std::ostream& err) {
                 return 2;
             }
             name = bot->name;
-        } else if (std::find(known.begin(), known.end(), d) == known.end()) {
+        } else if (!control::isDemonstratorName(d)) {
             err << "dodgeball: --demonstrator: unknown demonstrator '" << d << "'\n";
             return 2;
         }
@@ -146,9 +146,10 @@ void addExperimentCommand(CLI::App& root, CommandContext& ctx) {
         ->capture_default_str();
     sub->add_option("--demonstrator",
                     f->demonstrators,
-                    "Comma-separated: sidestepper, kiter, charger, random, lefty, sniper, "
-                    "brawler, wallrunner, or cmd:NAME=COMMAND, an external bot "
-                    "(docs/PROTOCOL.md) (default: all built-in)")
+                    "Comma-separated: " + control::demonstratorNamesText() +
+                        " (keeperN keeps about N cells from the opponent), or cmd:NAME=COMMAND, "
+                        "an external bot (docs/PROTOCOL.md) (default: all built-in but the "
+                        "keepers)")
         ->delimiter(',');
     sub->add_option("--bot-timeout",
                     f->botTimeout,

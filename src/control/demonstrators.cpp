@@ -1,4 +1,5 @@
-// Scripted demonstrator styles: sidestepper, kiter, charger, lefty, sniper, brawler, wallrunner.
+// Scripted demonstrator styles: sidestepper, kiter, charger, lefty, sniper, brawler, wallrunner,
+// keeperN.
 #include "dodge/control/demonstrators.hpp"
 
 #include "dodge/control/keyboard_model.hpp"
@@ -8,7 +9,10 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cstdlib>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <utility>
 
 namespace dodge::control {
@@ -405,6 +409,250 @@ core::Command Wallrunner::decide(const core::World& w, int self) {
     return facingCommand(w, self, guard(w, self, move), kThrowRange);
 }
 
+// --- Keeper: a whole game at a chosen distance (issue 16)
+// -----------------------------------------
+
+namespace {
+
+constexpr std::string_view kKeeperPrefix = "keeper";
+
+/** Free cells from `p` in direction `d` before a wall or an obstacle. */
+int freeRun(const core::Arena& a, core::Vec2 p, Dir d) {
+    int n = 0;
+    for (core::Vec2 q = core::stepFrom(p, d); a.free(q); q = core::stepFrom(q, d)) {
+        ++n;
+    }
+    return n;
+}
+
+} // namespace
+
+std::optional<int> keeperCells(std::string_view name) {
+    if (!name.starts_with(kKeeperPrefix)) {
+        return std::nullopt;
+    }
+    const std::string_view digits = name.substr(kKeeperPrefix.size());
+    if (digits.empty() || digits.front() == '0' ||
+        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+        return std::nullopt;
+    }
+    int n = 0;
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
+    if (ec != std::errc{} || end != digits.data() + digits.size() || n < Keeper::kMinCells ||
+        n > Keeper::kMaxCells) {
+        return std::nullopt;
+    }
+    return n;
+}
+
+Keeper::Keeper(int cells, std::uint64_t seed)
+    : rng_(seed), cells_(std::clamp(cells, kMinCells, kMaxCells)) {
+    name_ = std::string{kKeeperPrefix};
+    name_ += std::to_string(cells_);
+}
+
+int Keeper::throwRange() const {
+    return std::max(kThrowRange, cells_ + 2);
+}
+
+/**
+ * A step that gains distance from the opponent: of the safe ones, the one that ends furthest
+ * from it with the most room to the walls (flee's score), ties at random. When none gains (a
+ * corner or a wall with the opponent in front), it slides along the wall: the safe direction that
+ * passes the opponent furthest off (then the longer free run), kept while it can move, turning
+ * along the next wall when blocked, until the slide's own step gains distance again (it is past
+ * the opponent). A step back the way it slides does not end the slide, else it would step back
+ * into the corner it left and be stuck there.
+ */
+Dir Keeper::retreat(const core::World& w, int self) {
+    const core::Arena& a = w.arena;
+    const core::Vec2 p = me(w, self).pos;
+    const core::Vec2 o = them(w, self).pos;
+    const int d = core::manhattan(p, o);
+    const auto score = [&](core::Vec2 q) {
+        const int gapX = std::min(q.x, a.width() - 1 - q.x);
+        const int gapY = std::min(q.y, a.height() - 1 - q.y);
+        return 2 * core::manhattan(q, o) + std::min(gapX, gapY);
+    };
+    if (slide_ != Dir::None) {
+        ++slideTicks_;
+        if (!core::canMove(w, self, slide_)) {
+            // Round the corner: the perpendicular that is open, the one away from the opponent
+            // first.
+            std::array<Dir, 2> turns{core::turnLeft(slide_), core::turnRight(slide_)};
+            const auto away = [&](Dir t) { return core::manhattan(core::stepFrom(p, t), o); };
+            if (away(turns[1]) > away(turns[0])) {
+                std::swap(turns[0], turns[1]);
+            }
+            slide_ = core::canMove(w, self, turns[0])   ? turns[0]
+                     : core::canMove(w, self, turns[1]) ? turns[1]
+                                                        : Dir::None;
+        }
+        const int limit = 2 * (a.width() + a.height());
+        if (slide_ == Dir::None || slideTicks_ > limit ||
+            core::manhattan(core::stepFrom(p, slide_), o) > d) {
+            slide_ = Dir::None; // past the opponent (or boxed in, or sliding too long)
+        } else {
+            return slide_;
+        }
+    }
+    std::array<Dir, 4> gain{};
+    std::size_t gains = 0;
+    int best = 0;
+    for (Dir m : core::kDirs) {
+        if (!safeMove(w, self, m, kHorizon)) {
+            continue;
+        }
+        const core::Vec2 q = core::stepFrom(p, m);
+        if (core::manhattan(q, o) <= d) {
+            continue;
+        }
+        const int sc = score(q);
+        if (gains == 0 || sc > best) {
+            gains = 0;
+            best = sc;
+        }
+        if (sc == best) {
+            gain[gains++] = m;
+        }
+    }
+    if (gains > 0) {
+        return gain[static_cast<std::size_t>(rng_.below(static_cast<int>(gains)))];
+    }
+    // Cornered: slide along the wall, passing the opponent as far off as it can.
+    Dir pick = Dir::None;
+    int pickScore = 0;
+    int ties = 0;
+    for (Dir m : core::kDirs) {
+        if (!safeMove(w, self, m, kHorizon)) {
+            continue;
+        }
+        const int offset = core::isVertical(m) ? std::abs(o.x - p.x) : std::abs(o.y - p.y);
+        const int sc = 100 * offset + std::min(freeRun(a, p, m), 99);
+        if (pick == Dir::None || sc > pickScore) {
+            pick = m;
+            pickScore = sc;
+            ties = 1;
+        } else if (sc == pickScore && rng_.below(++ties) == 0) {
+            pick = m;
+        }
+    }
+    slide_ = pick;
+    slideTicks_ = 0;
+    return pick;
+}
+
+/**
+ * In the band (distance cells - 1 .. cells + 1): stands now and then; steers to the middle of
+ * the band (mostly backing off below it or when the opponent just came closer, half the time
+ * stepping in above it when the opponent is not coming); else lines up for a throw when its
+ * cooldown is nearly over (closing the smaller gap), strafes sideways to the opponent (the sense
+ * kept until blocked or on a whim) or steps at random. A step that would leave the band is
+ * replaced by a random one that stays in it.
+ */
+Dir Keeper::inBand(const core::World& w, int self) {
+    const core::Character& c = me(w, self);
+    const core::Vec2 p = c.pos;
+    const core::Vec2 o = them(w, self).pos;
+    const auto stays = [&](Dir m) {
+        return core::canMove(w, self, m) &&
+               std::abs(core::manhattan(core::stepFrom(p, m), o) - cells_) <= 1;
+    };
+    const double r = rng_.uniform();
+    if (r < 0.15) {
+        return Dir::None;
+    }
+    Dir want = Dir::None;
+    const int d = core::manhattan(p, o);
+    // Steering to the middle of the band answers the opponent's last step: back off when it
+    // came closer (or below the middle), step in when it went away (or above the middle and it
+    // is not coming anyway).
+    const int came = closing(w, self);
+    if ((d < cells_ || (d == cells_ && came > 0)) && rng_.chance(0.7)) {
+        want = retreat(w, self);
+    } else if (((d > cells_ && came <= 0) || (d == cells_ && came < 0)) && rng_.chance(0.5)) {
+        want = stepToward(w, self, o, rng_);
+    } else if (r < 0.4 && c.cooldown <= 2 && aimFrom(w, self, p, throwRange()) == Dir::None) {
+        const int dx = o.x - p.x;
+        const int dy = o.y - p.y;
+        if (dx != 0 && (std::abs(dx) <= std::abs(dy) || dy == 0)) {
+            want = dx > 0 ? Dir::E : Dir::W;
+        } else if (dy != 0) {
+            want = dy > 0 ? Dir::S : Dir::N;
+        }
+    } else if (r < 0.85) {
+        const Dir toward = core::dominantDir(p, o);
+        Dir side = strafeLeft_ ? core::turnLeft(toward) : core::turnRight(toward);
+        if (rng_.chance(0.1) || !stays(side)) {
+            strafeLeft_ = !strafeLeft_;
+            side = core::opposite(side);
+        }
+        want = side;
+    } else {
+        want = core::kDirs[static_cast<std::size_t>(rng_.below(4))];
+    }
+    if (want != Dir::None && stays(want)) {
+        return want;
+    }
+    std::array<Dir, 4> ok{};
+    std::size_t n = 0;
+    for (Dir m : core::kDirs) {
+        if (stays(m)) {
+            ok[n++] = m;
+        }
+    }
+    return n == 0 ? Dir::None : ok[static_cast<std::size_t>(rng_.below(static_cast<int>(n)))];
+}
+
+int Keeper::closing(const core::World& w, int self) const {
+    if (lastOpponent_.x < 0) {
+        return 0;
+    }
+    const core::Vec2 p = me(w, self).pos;
+    return core::manhattan(p, lastOpponent_) - core::manhattan(p, them(w, self).pos);
+}
+
+core::Command Keeper::decide(const core::World& w, int self) {
+    const core::Vec2 p = me(w, self).pos;
+    const core::Vec2 o = them(w, self).pos;
+    const int d = core::manhattan(p, o);
+    const int range = throwRange();
+    struct Remember { // the opponent's cell, for the next tick's inBand
+        core::Vec2& last;
+        core::Vec2 now;
+        ~Remember() { last = now; }
+    } remember{lastOpponent_, o};
+    const core::Threat t = core::nearestThreat(w, self, 8, 0);
+    if (t.found) {
+        // Either side, but most often the one that lands nearer its distance.
+        Dir first = rng_.chance(0.5) ? core::turnLeft(t.dir) : core::turnRight(t.dir);
+        const auto miss = [&](Dir s) {
+            return std::abs(core::manhattan(core::stepFrom(p, s), o) - cells_);
+        };
+        if (miss(core::opposite(first)) < miss(first) && rng_.chance(0.75)) {
+            first = core::opposite(first);
+        }
+        return facingCommand(w, self, escape(w, self, first), range);
+    }
+    Dir move = Dir::None;
+    if (d > cells_ + 1) {
+        slide_ = Dir::None;
+        // Approach, but mostly wait while the opponent is coming anyway.
+        move = closing(w, self) > 0 && rng_.chance(0.7) ? Dir::None : stepToward(w, self, o, rng_);
+    } else if (d < cells_ - 1) {
+        move = retreat(w, self);
+    } else {
+        slide_ = Dir::None;
+        move = inBand(w, self);
+    }
+    // Turn to the opponent for a throw when in line: mostly in or beyond the band, now and then
+    // while backing off (the step toward it costs a cell).
+    if (rng_.chance(d >= cells_ - 1 ? 0.8 : 0.35)) {
+        move = turnToThrow(w, self, move, range);
+    }
+    return facingCommand(w, self, guard(w, self, move), range);
+}
+
 std::vector<std::string_view> demonstratorNames() {
     return {"sidestepper",
             "kiter",
@@ -445,7 +693,23 @@ std::unique_ptr<Controller> makeDemonstrator(std::string_view name, std::uint64_
     if (name == "keyboard") { // the fair-throwing yardstick (issue 12)
         return std::make_unique<KeyboardModel>(seed);
     }
+    if (const std::optional<int> cells = keeperCells(name)) { // issue 16's distances
+        return std::make_unique<Keeper>(*cells, seed);
+    }
     return nullptr;
+}
+
+std::string demonstratorNamesText() {
+    return fmt::format("{}, keeperN (N = {}..{})",
+                       fmt::join(demonstratorNames(), ", "),
+                       Keeper::kMinCells,
+                       Keeper::kMaxCells);
+}
+
+bool isDemonstratorName(std::string_view name) {
+    const auto names = demonstratorNames();
+    return std::find(names.begin(), names.end(), name) != names.end() ||
+           keeperCells(name).has_value();
 }
 
 } // namespace dodge::control

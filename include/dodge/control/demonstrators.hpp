@@ -5,6 +5,8 @@
 #include "dodge/core/rng.hpp"
 
 #include <memory>
+#include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -154,12 +156,69 @@ private:
     int sinceReverse_ = 0;
 };
 
+/**
+ * Keeps about `cells` cells (Manhattan) from the opponent while playing a whole game (issue 16's
+ * distance demonstrators, `keeperN`): dodges a ball on its line (either side, most often the one
+ * that lands nearer its distance), throws by the player's facing rule when in line within
+ * max(12, cells + 2) cells (turning to the opponent for it: mostly when at its distance or
+ * farther, now and then while backing off), and when calm steers the distance: approaches when
+ * farther than cells + 1 (mostly waiting instead while the opponent is coming anyway), retreats
+ * when closer than cells - 1 (the step that gains most distance and room), and in the band backs
+ * off or steps in towards the middle of it (answering the opponent's last step), strafes, wanders,
+ * lines up for a throw or stands, at random. Cornered, when no step gains distance, it slides
+ * along the wall (keeping one direction round the walls until its step gains distance again)
+ * instead of standing in the corner. Never steps into an approaching ball's path. Deterministic
+ * per seed.
+ */
+class Keeper final : public Controller {
+public:
+    static constexpr int kMinCells = 1;
+    static constexpr int kMaxCells = 40;
+
+    /** `cells` in kMinCells..kMaxCells. */
+    Keeper(int cells, std::uint64_t seed);
+    core::Command decide(const core::World& world, int self) override;
+    std::string_view name() const override { return name_; }
+    void reset() override {
+        strafeLeft_ = true;
+        slide_ = core::Dir::None;
+        slideTicks_ = 0;
+        lastOpponent_ = {-1, -1};
+    }
+    int cells() const { return cells_; }
+    /** The farthest it throws from: max(12, cells + 2). */
+    int throwRange() const;
+
+private:
+    core::Dir retreat(const core::World& world, int self);
+    core::Dir inBand(const core::World& world, int self);
+    /** How much closer the opponent's last step brought it (-1, 0 or 1; 0 on the first tick). */
+    int closing(const core::World& world, int self) const;
+
+    core::Rng rng_;
+    int cells_;
+    std::string name_;
+    bool strafeLeft_ = true;
+    core::Dir slide_ = core::Dir::None; ///< the wall slide it is on while cornered
+    int slideTicks_ = 0;
+    core::Vec2 lastOpponent_{-1, -1}; ///< the opponent's cell last tick (x < 0: none yet)
+};
+
+/** N for a name `keeperN` with N a decimal integer (no sign, no leading zero) in
+ *  Keeper::kMinCells..kMaxCells; nullopt for any other name. */
+std::optional<int> keeperCells(std::string_view name);
+
 /** True when a 4-neighbour of `p` is a wall or an obstacle (not free). */
 bool besideWall(const core::Arena& arena, core::Vec2 p);
 
-/** The demonstrator names: sidestepper, kiter, charger, random, lefty, sniper, brawler,
- *  wallrunner. */
+/** The fixed demonstrator names: sidestepper, kiter, charger, random, lefty, sniper, brawler,
+ *  wallrunner, keyboard (the default set of `dodgeball experiment`). The keepers (`keeperN`, a
+ *  family) are not in it; see isDemonstratorName. */
 std::vector<std::string_view> demonstratorNames();
+/** The names as help text: the fixed names and "keeperN (N = 1..40)", comma-separated. */
+std::string demonstratorNamesText();
+/** True for a fixed name or a keeperN: exactly the names makeDemonstrator knows. */
+bool isDemonstratorName(std::string_view name);
 /** A demonstrator by name, or nullptr for an unknown name. */
 std::unique_ptr<Controller> makeDemonstrator(std::string_view name, std::uint64_t seed);
 
