@@ -263,8 +263,12 @@ TEST_CASE("a huge declared length fails before allocating") {
     // level's kind, S, A and record count (17 bytes). Patch it to 2^32 - 1.
     persist::SaveData noLevels = *good.data;
     noLevels.levels.clear();
-    // (Format 1.4 ends there; 1.5 appends the calm style and the persistence after the levels.)
-    const std::size_t at = persist::encodePayload(noLevels, 4).size() + 17;
+    noLevels.style.clear();
+    // From 1.5 the calm style (an empty one: its u32 count) and the persistence (8 f64) follow
+    // the levels.
+    const std::size_t tail = 4 + 8 * 8;
+    const std::size_t at =
+        persist::encodePayload(noLevels, persist::kFormatMinor).size() - tail + 17;
     REQUIRE(at + 4 <= raw.size());
     raw.replace(at, 4, "\xff\xff\xff\xff");
     const auto r = persist::decodePayload(raw, persist::kFormatMinor);
