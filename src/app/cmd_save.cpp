@@ -94,7 +94,7 @@ std::string learnedRewardLine(const persist::SavedPolicy& p) {
     std::string line = fmt::format("learned from {} player options (log-likelihood {}, {} "
                                    "iterations, {}); weight (hand-set):",
                                    num(p.rewardObservations),
-                                   num(p.rewardLogLikelihood),
+                                   fmt::format("{:.1f}", p.rewardLogLikelihood),
                                    p.rewardIterations,
                                    p.rewardConverged ? "converged" : "not converged yet");
     for (std::size_t k = 0; k < p.rewardWeights.size(); ++k) {
