@@ -32,6 +32,7 @@ struct ExperimentFlags {
     double fsmMistakes = 0.2;
     double botTimeout = 1.0;
     std::string botLog = "dodgeball-bot.log";
+    std::string evalAgainst;
 };
 
 void addExperimentLearnerFlags(CLI::App& app, ExperimentFlags& f) {
@@ -116,6 +117,12 @@ int run(ExperimentFlags& f, std::ostream& out, std::ostream& err) {
             o.demonstratorSpecs.push_back(d);
         }
     }
+    if (!f.evalAgainst.empty() && !control::isDemonstratorName(f.evalAgainst)) {
+        err << "dodgeball: --eval-against: unknown demonstrator '" << f.evalAgainst
+            << "' (a built-in one: " << control::demonstratorNamesText() << ")\n";
+        return 2;
+    }
+    o.evalAgainst = f.evalAgainst;
     o.botTimeout = f.botTimeout;
     o.botLog = f.botLog;
     if (o.states.empty() || o.conditions.empty() || o.demonstrators.empty()) {
@@ -151,6 +158,10 @@ void addExperimentCommand(CLI::App& root, CommandContext& ctx) {
                         "an external bot (docs/PROTOCOL.md) (default: all built-in but the "
                         "keepers)")
         ->delimiter(',');
+    sub->add_option("--eval-against",
+                    f->evalAgainst,
+                    "Evaluate every condition against this built-in demonstrator instead of the "
+                    "one it trained with (e.g. random: an opponent that does not chase)");
     sub->add_option("--bot-timeout",
                     f->botTimeout,
                     "Seconds a cmd: demonstrator may take to answer one message")

@@ -184,7 +184,10 @@ void runUnit(const ExperimentOptions& o,
         const Condition& cond = o.conditions[ci];
         t0 = Clock::now();
         core::World w = world;
-        auto player = makeDemo(core::deriveSeed(unit, kEvalPlayer));
+        auto player =
+            o.evalAgainst.empty()
+                ? makeDemo(core::deriveSeed(unit, kEvalPlayer))
+                : control::makeDemonstrator(o.evalAgainst, core::deriveSeed(unit, kEvalPlayer));
         const std::uint64_t npcSeed = core::deriveSeed(unit, kEvalNpc);
         std::unique_ptr<control::Controller> npc;
         agent::LearningNpc* learned = nullptr;

@@ -334,3 +334,23 @@ TEST_CASE("experiment: the movement, engagement and style columns are present an
         CHECK(run.npc.imitation <= 1.0);
     }
 }
+
+TEST_CASE("experiment: --eval-against evaluates against another demonstrator after the same "
+          "training") {
+    app::ExperimentOptions o = smallOptions();
+    o.seeds = 2;
+    o.states = {agent::StateKind::Ego};
+    o.demonstrators = {"keeper4"};
+    o.conditions = {*app::parseCondition("mdp", 0.9)};
+    const app::ExperimentResults same = app::runExperiment(o);
+    o.evalAgainst = "random";
+    const app::ExperimentResults other = app::runExperiment(o);
+    REQUIRE(same.runs.size() == 2);
+    REQUIRE(other.runs.size() == 2);
+    for (std::size_t i = 0; i < 2; ++i) {
+        // Training is the same; the evaluation opponent is not: the keeper holds 4 cells, the
+        // random walker does not come that close on its own.
+        CHECK(other.runs[i].trainDistance == same.runs[i].trainDistance);
+        CHECK(other.runs[i].npc.meanDistance > same.runs[i].npc.meanDistance + 1.0);
+    }
+}

@@ -41,6 +41,10 @@ struct ExperimentOptions {
     std::vector<std::string> demonstrators; ///< names, as shown in tables
     /** Per demonstrator, what makePlayer() gets: the name, or a cmd: spec (empty: the name). */
     std::vector<std::string> demonstratorSpecs;
+    /** A built-in demonstrator every condition is evaluated against instead of the one it
+     *  trained with (empty: the same): e.g. `random`, an opponent that does not chase, to see
+     *  the distance the NPC itself keeps. */
+    std::string evalAgainst;
     double botTimeout = 1.0;                  ///< cmd: bots: seconds per exchange
     std::string botLog = "dodgeball-bot.log"; ///< cmd: bots: their stderr
     int seeds = 10;
