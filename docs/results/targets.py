@@ -4,7 +4,8 @@
 Usage: docs/results/targets.py [DIR]   (DIR defaults to this script's folder)
 Reads DIR/results.csv (the default run), DIR/ablations/fsm-no-mistakes/results.csv,
 DIR/ablations/curve-T/results.csv (T = 600, 1800, 6000, 20000), DIR/ablations/symmetry-0-T and
-DIR/ablations/reward-{fixed,learned,learned-beta0}/results.csv (issue 16), and prints Markdown tables, each
+DIR/ablations/reward-{fixed,learned,learned-beta0}/results.csv and
+DIR/ablations/reward-walker-{ref,fixed,learned}/results.csv (issue 16), and prints Markdown tables, each
 after a '<!-- table: NAME -->' line (fill_doc.py puts them in docs/EXPERIMENTS.md).
 
 Every comparison is paired by seed (same arena, same demonstrator stream: see the protocol) and
@@ -338,6 +339,29 @@ def main():
                   f"{'yes' if abs(fdm) > 3 else 'no'} | {hf:.4f} / {hl:.4f} | {fmt(hd, hdh, 4)} | "
                   f"{mark(hd + hdh <= 0.005)} | "
                   f"{' / '.join(fmt(v, None, 3) for v in im)} |")
+    print()
+
+    print("<!-- table: learned-reward-walker -->")
+    print("| demonstrator | its distance from a walker that does not chase | "
+          "NPC's distance from the walker: fixed reward | learned | learned − demonstrator "
+          "(paired) | learned within 1.5 | fixed − demonstrator (paired) | fixed off by > 3 |")
+    print("|---|---|---|---|---|---|---|---|")
+    ref = load(os.path.join(HERE, "ablations", "reward-walker-ref", "results.csv"))
+    wfixed = load(os.path.join(HERE, "ablations", "reward-walker-fixed", "results.csv"))
+    wlearned = load(os.path.join(HERE, "ablations", "reward-walker-learned", "results.csv"))
+    if ref and wfixed and wlearned:
+        for d in demos_of(wlearned):
+            own = per_seed(ref, "random", d, "mean_distance")
+            fd = per_seed(wfixed, SHIPPED, d, "mean_distance")
+            ld = per_seed(wlearned, SHIPPED, d, "mean_distance")
+            om, oh, _ = ci(own.values())
+            fm, fh, _ = ci(fd.values())
+            lm, lh, _ = ci(ld.values())
+            dm, dh, _ = paired(ld, own)
+            fdm, fdh, _ = paired(fd, own)
+            print(f"| {d} | {fmt(om, oh, 2)} | {fmt(fm, fh, 2)} | {fmt(lm, lh, 2)} | "
+                  f"{fmt(dm, dh, 2)} | {mark(abs(dm) <= 1.5)} | {fmt(fdm, fdh, 2)} | "
+                  f"{'yes' if abs(fdm) > 3 else 'no'} |")
     print()
 
 

@@ -125,6 +125,13 @@ int run(ExperimentFlags& f, std::ostream& out, std::ostream& err) {
     o.evalAgainst = f.evalAgainst;
     o.botTimeout = f.botTimeout;
     o.botLog = f.botLog;
+    if (o.agent.learnedReward &&
+        std::find(o.states.begin(), o.states.end(), agent::StateKind::Ego) == o.states.end()) {
+        // With both states, the paper runs keep the fixed reward (they have no option level).
+        err << "dodgeball: --reward learned: only the option zone level learns a reward (the ego "
+               "state with the default --record-rule)\n";
+        return 2;
+    }
     if (o.states.empty() || o.conditions.empty() || o.demonstrators.empty()) {
         err << "dodgeball: nothing to run (an empty list)\n";
         return 2;

@@ -232,6 +232,11 @@ core::Status finalize(GameOptions& o) {
         return core::Status::fail(
             std::string("--record-rule option: only the ego state has an option zone level"));
     }
+    if (o.agent.learnedReward && !o.agent.zoneOptions()) {
+        return core::Status::fail(std::string(
+            "--reward learned: only the option zone level learns a reward (the ego state with "
+            "the default --record-rule)"));
+    }
     const int maxG = agent::ZoneGrid::maxZones(o.game.width, o.game.height);
     if (o.agent.zones > maxG) {
         return core::Status::fail(

@@ -52,6 +52,22 @@ TEST_CASE("cli: parser errors start with 'dodgeball:' and exit 2") {
     }
 }
 
+TEST_CASE("cli: --reward learned needs the option zone level; an unknown reward is refused") {
+    for (const char* args :
+         {"--state paper --reward learned",
+          "--reward learned --record-rule tick",
+          "experiment --state paper --reward learned -q -o /tmp/dodge-never-written"}) {
+        CAPTURE(args);
+        const Run r = runBinary(args);
+        CHECK(r.code == 2);
+        CHECK(r.err.find("--reward learned: only the option zone level learns a reward") !=
+              std::string::npos);
+    }
+    const Run bad = runBinary("--reward taught");
+    CHECK(bad.code == 2);
+    CHECK(bad.err.find("--reward") != std::string::npos);
+}
+
 TEST_CASE("cli: --gamma 0 says that 0 is excluded") {
     const Run r = runBinary("--gamma 0");
     CHECK(r.err.find("(0, 1]") != std::string::npos);

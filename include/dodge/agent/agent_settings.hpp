@@ -580,8 +580,9 @@ inline constexpr std::array kAgentSettings{
                  .choices = "fixed,learned",
                  .maxCode = 1,
                  .defaultText = "fixed",
-                 .help = "The zone level's reward: fixed (the --reward-* weights) or learned "
-                         "from the player (inverse RL over reward features, docs/IRL.md)",
+                 .help = "The option zone level's reward (ego state; an experiment's paper "
+                         "runs keep fixed): fixed (the --reward-* weights) or learned from the "
+                         "player (inverse RL over reward features, docs/IRL.md)",
                  .label = "reward",
                  .infoRow = "reward",
                  .info = "{}",
