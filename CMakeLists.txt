@@ -96,6 +96,11 @@ add_dependencies(dodge_tests dodgeball example_bot)
 # discovered tests (one listing; ADD_LABELS would start the binary once per test case at build
 # time, minutes under the sanitizers).
 doctest_discover_tests(dodge_tests)
+# doctest's discovery splits a test name at ';' (a CMake list separator): each fragment matches
+# no test case and "passes", so a name with ';' would never run under ctest. Refuse such names.
+add_test(NAME test_names_have_no_semicolon
+         COMMAND sh -c "out=$(\"$1\" --list-test-cases) && [ -n \"$out\" ] && ! printf '%s' \"$out\" | grep -F ';'"
+                 sh $<TARGET_FILE:dodge_tests>)
 file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/dodge_tests_slow.cmake
      CONTENT "set(DODGE_TESTS_EXE [==[$<TARGET_FILE:dodge_tests>]==])
 include([==[${PROJECT_SOURCE_DIR}/tests/slow_labels.cmake]==])

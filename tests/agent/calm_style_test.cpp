@@ -21,7 +21,7 @@ double sum(const std::array<double, CalmStyle::kMoves>& p) {
 }
 } // namespace
 
-TEST_CASE("CalmStyle: uniform with no data; a seen habit dominates; unseen cases back off") {
+TEST_CASE("CalmStyle: uniform with no data, a seen habit dominates, unseen cases back off") {
     CalmStyle style;
     const auto u = style.distribution(3, CalmStyle::kStand);
     CHECK(sum(u) == doctest::Approx(1.0));
@@ -54,7 +54,7 @@ TEST_CASE("CalmStyle: uniform with no data; a seen habit dominates; unseen cases
     CHECK(style.distribution(3, east)[static_cast<std::size_t>(east)] > 0.6);
 }
 
-TEST_CASE("CalmStyle: situations by direction and 3-cell distance bands; assign validates") {
+TEST_CASE("CalmStyle: situations by direction and 3-cell distance bands, assign validates") {
     core::GameConfig g;
     g.obstacles = 0;
     core::World w = core::makeWorld(g);

@@ -157,7 +157,7 @@ TEST_CASE("learned reward: each option tick's features are stored, one band per 
     CHECK(fixed.optionStats().featureCount() == 0);
 }
 
-TEST_CASE("learned reward: a tight prior keeps the hand-set weights; the hit weight stays "
+TEST_CASE("learned reward: a tight prior keeps the hand-set weights, the hit weight stays "
           "below its bound") {
     agent::AgentConfig tight = learnedConfig();
     tight.rewardPrior = 1e-4;
@@ -236,7 +236,7 @@ TEST_CASE("learned reward: a close fighter's reward prefers close range more tha
     }
 }
 
-TEST_CASE("learned reward: a save keeps the features and the weights; a fixed-reward save "
+TEST_CASE("learned reward: a save keeps the features and the weights, a fixed-reward save "
           "holding features is refused") {
     const auto npc = trained(learnedConfig(), "brawler", 4, 2000);
     core::GameConfig gc;

@@ -298,7 +298,7 @@ TEST_CASE("metrics: situations cover direction x distance band x threat exactly 
     CHECK(m::distanceBand(11) == 2);
 }
 
-TEST_CASE("metrics: situation of a world; a ball on self's row flying at it is a threat") {
+TEST_CASE("metrics: situation of a world, a ball on self's row flying at it is a threat") {
     // Row 5, x = 0..14:   . . P . . . . . . . N . . . b   (b: the player's ball, flying W)
     core::World w = openWorld();
     w.chars[core::kPlayer].pos = {2, 5};

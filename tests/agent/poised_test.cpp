@@ -29,7 +29,7 @@ core::World row(int gap, const std::string& between = "") {
 
 } // namespace
 
-TEST_CASE("poised opponent: in line, near, a ball ready; described as the ball it could throw") {
+TEST_CASE("poised opponent: in line, near, a ball ready, described as the ball it could throw") {
     core::World w = row(2); // speed 2: window 4 cells
     core::Threat p = core::poisedOpponent(w, core::kNpc, 4);
     REQUIRE(p.found);

@@ -224,7 +224,7 @@ TEST_CASE("agent settings: save info's learner rows come from the rows, in save 
     CHECK(rows[6].second == "calm style on, persistence on");
 }
 
-TEST_CASE("agent settings: a free setting given with a save replaces the save's; auto is a value") {
+TEST_CASE("agent settings: a free setting given with a save replaces the save's, auto is a value") {
     app::GameOptions o;
     REQUIRE_FALSE(parseGame({"--gamma", "0.5", "--imitation", "auto", "--no-fallback"}, o));
     const AgentSetting* gamma = agent::findAgentSetting("gamma");

@@ -52,7 +52,7 @@ TEST_CASE("cli: parser errors start with 'dodgeball:' and exit 2") {
     }
 }
 
-TEST_CASE("cli: --reward learned needs the option zone level; an unknown reward is refused") {
+TEST_CASE("cli: --reward learned needs the option zone level, an unknown reward is refused") {
     for (const char* args :
          {"--state paper --reward learned",
           "--reward learned --record-rule tick",

@@ -125,7 +125,7 @@ TEST_CASE("issue 12.3: --new keeps the old save under a name autosave never rota
 }
 
 TEST_CASE("issue 12.3 / 13: --new over a save that fails to load keeps the failed file and the "
-          "good .bak, both named; only the last 3 resets are kept") {
+          "good .bak, both named, only the last 3 resets are kept") {
     test::ScratchDir dir("first_new_corrupt");
     const std::string path = dir.file("c.dbsave");
     trainedSave(path, 150);
@@ -192,7 +192,7 @@ TEST_CASE("issue 12.3: --new in the game asks for a confirming key") {
     }
 }
 
-TEST_CASE("issue 12.6: q retries a failed save first; the learning is safe once it works") {
+TEST_CASE("issue 12.6: q retries a failed save first, the learning is safe once it works") {
     test::ScratchDir dir("first_q_retry");
     const std::string folder = dir.file("sub");
     const std::string path = folder + "/q.dbsave";

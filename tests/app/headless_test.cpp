@@ -174,7 +174,7 @@ TEST_CASE("headless: without --ticks the run lasts one match") {
     CHECK(j["config"]["time_limit"] == 30);
 }
 
-TEST_CASE("headless: script directives set the run; explicit flags beat them") {
+TEST_CASE("headless: script directives set the run, explicit flags beat them") {
     TempDir dir;
     const std::string script = quote(kData + "small_arena.txt");
     const Result r = run(dir, "--headless --script " + script);
@@ -200,7 +200,7 @@ TEST_CASE("headless: script directives set the run; explicit flags beat them") {
     CHECK(k["config"]["arena"] == json::array({20, 10}));
 }
 
-TEST_CASE("headless: same seed and script give byte-identical output; another seed does not") {
+TEST_CASE("headless: same seed and script give byte-identical output, another seed does not") {
     TempDir dir;
     const std::string args =
         "--headless --script " + quote(kData + "walk_and_throw.txt") + " --ticks 3000";

@@ -104,7 +104,7 @@ TEST_CASE("runMdpSolve --trace prints one line per sweep first") {
                         0) == 0);
 }
 
-TEST_CASE("runMdpSolve flags override the file; gamma 1 has an infinite bound") {
+TEST_CASE("runMdpSolve flags override the file, gamma 1 has an infinite bound") {
     const TempFile file("gamma1.mdp", kChain);
     MdpSolveOptions options;
     options.file = file.path();

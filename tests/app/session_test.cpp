@@ -146,7 +146,7 @@ TEST_CASE("session: the background re-solve submits when D reaches the threshold
     CHECK(p.tickAtSolve > firstTick);
 }
 
-TEST_CASE("keyboard controller: the last key before a tick, once; a throw goes the way it faces") {
+TEST_CASE("keyboard controller: the last key before a tick, once, a throw goes the way it faces") {
     core::World w = core::makeWorld(test::BoardOptions::plainConfig());
     control::KeyboardController k;
     CHECK(k.name() == "keyboard");

@@ -112,7 +112,7 @@ TEST_CASE("demonstrators: the sidestepper dodges to its preferred side about 70%
     CHECK(Sidestepper(1).sidePreference() == doctest::Approx(0.7));
 }
 
-TEST_CASE("demonstrators: the sidestepper's preference is a parameter; blocked, it takes the other "
+TEST_CASE("demonstrators: the sidestepper's preference is a parameter, blocked, it takes the other "
           "side") {
     for (std::uint64_t seed = 0; seed < 100; ++seed) {
         CAPTURE(seed);

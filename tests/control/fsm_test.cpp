@@ -490,7 +490,7 @@ TEST_CASE("fsm: does not throw through an obstacle") {
     }
 }
 
-TEST_CASE("fsm: state and reason follow the situation; a new match resets to wander") {
+TEST_CASE("fsm: state and reason follow the situation, a new match resets to wander") {
     World w = incoming(Dir::E, 2);
     FsmController fsm(3, noMistakes());
     CHECK(std::string(fsm.reason()) == "start");

@@ -191,7 +191,7 @@ std::string masked(std::string text, const std::string& name) {
 
 } // namespace
 
-TEST_CASE("keeper: keeperN names 1..40, nothing else; not in the fixed list") {
+TEST_CASE("keeper: keeperN names 1..40, nothing else, not in the fixed list") {
     using dodge::control::keeperCells;
     CHECK(keeperCells("keeper1") == 1);
     CHECK(keeperCells("keeper4") == 4);
@@ -267,7 +267,7 @@ TEST_CASE("keeper: an unknown keeper name gets the same error as any unknown dem
     }
 }
 
-TEST_CASE("keeper: against the FSM, keeper4 and keeper10 keep their distance; keeper14 as far as "
+TEST_CASE("keeper: against the FSM, keeper4 and keeper10 keep their distance, keeper14 as far as "
           "the FSM lets anyone") {
     // 3000 ticks per seed, seeds 1..5, the NPC of the experiment's training (LearningNpc in Fsm
     // mode). Measured (Release, this commit): keeper4 4.39 (4.34..4.47), keeper10 9.06

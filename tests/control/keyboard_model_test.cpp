@@ -56,7 +56,7 @@ TEST_CASE("keyboard model: throws only the way it faces, 3 ticks after the chanc
     }
 }
 
-TEST_CASE("keyboard model: made by name; over many ticks every throw goes the way it faces") {
+TEST_CASE("keyboard model: made by name, over many ticks every throw goes the way it faces") {
     auto bot = dodge::control::makeDemonstrator("keyboard", 7);
     REQUIRE(bot != nullptr);
     CHECK(bot->name() == "keyboard");

@@ -489,7 +489,7 @@ TEST_CASE("protocol: headless --player and --npc bots, and an experiment with th
     CHECK_FALSE(fs::exists(dir.file("exp2"))); // no partial results
 }
 
-TEST_CASE("protocol: a bot gone before reading is Closed, not SIGPIPE; the mask is restored") {
+TEST_CASE("protocol: a bot gone before reading is Closed, not SIGPIPE, the mask is restored") {
     auto sigpipeBlocked = [] {
         sigset_t now;
         pthread_sigmask(SIG_SETMASK, nullptr, &now);
@@ -586,7 +586,7 @@ TEST_CASE("protocol: the spin policy spins while spins hit, and pauses longer wh
     CHECK(skipped == control::SpinPolicy::kMaxPause);
 }
 
-TEST_CASE("protocol: lines arrive with and without the spin; a spin counts its reads") {
+TEST_CASE("protocol: lines arrive with and without the spin, a spin counts its reads") {
     TempDir dir;
     for (const int spin : {0, 200}) {
         CAPTURE(spin);

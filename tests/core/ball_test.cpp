@@ -254,7 +254,7 @@ TEST_CASE("core: a target walking into a ball is hit") {
     }
 }
 
-TEST_CASE("core: stepping off the line dodges; the ball flies on") {
+TEST_CASE("core: stepping off the line dodges, the ball flies on") {
     World w = worldFromAscii(
         {
             "N.........",

@@ -109,7 +109,7 @@ TEST_CASE("core: same seed and same controllers: equal worlds every tick for 500
     }
 }
 
-TEST_CASE("core: a copied world replays identically; a different seed diverges") {
+TEST_CASE("core: a copied world replays identically, a different seed diverges") {
     GameConfig c;
     c.seed = 77;
     World a = dodge::core::makeWorld(c);

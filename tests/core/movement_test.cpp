@@ -82,7 +82,7 @@ TEST_CASE("core: a move goes one cell in its direction and turns the character")
     CHECK(t.tick == 1);
 }
 
-TEST_CASE("core: the arena edge blocks a move; the character still turns") {
+TEST_CASE("core: the arena edge blocks a move, the character still turns") {
     World w = worldFromAscii({
         "@...",
         "....",
@@ -110,7 +110,7 @@ TEST_CASE("core: the arena edge blocks a move; the character still turns") {
     CHECK(pos(t, kPlayer) == Vec2{0, 0});
 }
 
-TEST_CASE("core: an obstacle blocks a move; the character still turns") {
+TEST_CASE("core: an obstacle blocks a move, the character still turns") {
     World w = worldFromAscii({
         ".#.",
         "#@#",

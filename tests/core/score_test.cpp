@@ -185,7 +185,7 @@ TEST_CASE("core: step on a finished match changes nothing") {
     CHECK(w == before);
 }
 
-TEST_CASE("core: startNextMatch resets positions, scores and balls; keeps arena and RNG") {
+TEST_CASE("core: startNextMatch resets positions, scores and balls, keeps arena and RNG") {
     GameConfig c;
     c.seed = 31;
     c.obstacles = 8;
@@ -233,7 +233,7 @@ TEST_CASE("core: startNextMatch resets positions, scores and balls; keeps arena 
     CHECK(w.matchTick == 1);
 }
 
-TEST_CASE("core: a throw during the cooldown does nothing; the cooldown counts down") {
+TEST_CASE("core: a throw during the cooldown does nothing, the cooldown counts down") {
     BoardOptions o;
     o.config.throwCooldown = 8;
     World w = worldFromAscii(
@@ -266,7 +266,7 @@ TEST_CASE("core: a throw during the cooldown does nothing; the cooldown counts d
     CHECK(ev.threw[kNpc]);
 }
 
-TEST_CASE("core: throwCooldown 0 throws every tick; a refused throw keeps the cooldown") {
+TEST_CASE("core: throwCooldown 0 throws every tick, a refused throw keeps the cooldown") {
     BoardOptions o;
     o.config.throwCooldown = 0;
     World w = worldFromAscii({"@......", "......N"}, o);

@@ -134,7 +134,7 @@ n x20
     CHECK(p.world.chars[kPlayer].facing == Dir::N);
 }
 
-TEST_CASE("scenario: a scripted NPC throws; the player steps off the line and is not hit") {
+TEST_CASE("scenario: a scripted NPC throws, the player steps off the line and is not hit") {
     const char* dodge = R"(
 @arena 15x6
 @obstacles 0

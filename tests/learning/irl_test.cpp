@@ -241,7 +241,7 @@ TEST_CASE("solveSoft is the fixed point of the dense soft backup, and tau -> 0 i
     CHECK((soft.values - greedy.V).minCoeff() >= -1e-9);
 }
 
-TEST_CASE("evaluateIrl's gradient matches central finite differences; a wrong one would not") {
+TEST_CASE("evaluateIrl's gradient matches central finite differences, a wrong one would not") {
     const SoftSettings tight{1e-13, 1000000};
     for (unsigned seed : {1u, 2u, 3u, 4u, 5u}) {
         CAPTURE(seed);
@@ -288,7 +288,7 @@ TEST_CASE("evaluateIrl's gradient matches central finite differences; a wrong on
     }
 }
 
-TEST_CASE("fitIrl: with no data the prior mean is returned; little data moves little") {
+TEST_CASE("fitIrl: with no data the prior mean is returned, little data moves little") {
     Recovery r(3, 10000);
     const LaplaceModel learned(r.S, r.A, r.seen, 1.0 / static_cast<double>(r.S));
     Eigen::VectorXd w0 = Eigen::VectorXd::Zero(r.K);

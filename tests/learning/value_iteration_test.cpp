@@ -219,7 +219,7 @@ TEST_CASE("ValueIteration reports values that overflow as diverged, never conver
     CHECK_FALSE(fine.diverged());
 }
 
-TEST_CASE("valueBound: the one bound formula; +inf at gamma 1, growing with gamma and epsilon") {
+TEST_CASE("valueBound: the one bound formula, +inf at gamma 1, growing with gamma and epsilon") {
     CHECK(std::isinf(dodge::learning::valueBound(1e-6, 1.0)));
     CHECK(dodge::learning::valueBound(1e-6, 0.0) == 0.0);
     CHECK(dodge::learning::valueBound(1e-6, 0.5) < dodge::learning::valueBound(1e-6, 0.9));

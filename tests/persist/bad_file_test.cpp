@@ -162,16 +162,19 @@ TEST_CASE("trailing bytes after the payload are corruption") {
     CHECK(inner.problem.find("3 trailing bytes after the content") != std::string::npos);
 }
 
-TEST_CASE("a newer format is refused naming both versions; an older major is unsupported") {
+TEST_CASE("a newer format is refused naming both versions, an older major is unsupported") {
     const std::string& bytes = smallSave();
     const auto newerMinor = persist::decodeFile(withHeader(bytes, 1, persist::kFormatMinor + 1));
     CHECK(newerMinor.kind == SaveProblem::TooNew);
-    CHECK(newerMinor.problem ==
-          "save format 1.5 was written by a newer dodgeball; this one reads formats 1.0 to 1.4");
+    const std::string current = "1." + std::to_string(persist::kFormatMinor);
+    CHECK(newerMinor.problem == "save format 1." + std::to_string(persist::kFormatMinor + 1) +
+                                    " was written by a newer dodgeball; this one reads formats "
+                                    "1.0 to " +
+                                    current);
     const auto newerMajor = persist::decodeFile(withHeader(bytes, 2, 0));
     CHECK(newerMajor.kind == SaveProblem::TooNew);
     CHECK(newerMajor.problem.find("save format 2.0") == 0);
-    CHECK(newerMajor.problem.find("1.4") != std::string::npos);
+    CHECK(newerMajor.problem.find(current) != std::string::npos);
     const auto older = persist::decodeFile(withHeader(bytes, 0, 9));
     CHECK(older.kind == SaveProblem::Unsupported);
     CHECK(older.problem.find("0.9") != std::string::npos);

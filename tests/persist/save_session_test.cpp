@@ -63,7 +63,7 @@ int inChild(F body) {
 
 } // namespace
 
-TEST_CASE("first run starts fresh and creates the save; the next run picks up where it left off") {
+TEST_CASE("first run starts fresh and creates the save, the next run picks up where it left off") {
     test::ScratchDir dir("session_reload");
     const std::string path = dir.file("saves/default.dbsave"); // the folder is created
     const persist::SaveConfig config = smallConfig();
@@ -97,7 +97,7 @@ TEST_CASE("first run starts fresh and creates the save; the next run picks up wh
     CHECK(meta.sessionTick == 3);
 }
 
-TEST_CASE("every write keeps the previous save as PATH.bak; --new keeps the old save as backup") {
+TEST_CASE("every write keeps the previous save as PATH.bak, --new keeps the old save as backup") {
     test::ScratchDir dir("session_backup");
     const std::string path = dir.file("s.dbsave");
     const persist::SaveConfig config = smallConfig();
@@ -303,7 +303,7 @@ TEST_CASE("bad files through SaveSession::open: the typed error, and the file by
     CHECK(SaveSession::open(path, config, false, fixedClock).ok());
 }
 
-TEST_CASE("a corrupt save with a good backup: the hint names the backup; a missing save falls "
+TEST_CASE("a corrupt save with a good backup: the hint names the backup, a missing save falls "
           "back to the backup") {
     test::ScratchDir dir("session_fallback");
     const std::string path = dir.file("f.dbsave");
@@ -473,7 +473,7 @@ TEST_CASE("defaultSavePath: the project's saves/ from the build tree, else XDG, 
     CHECK(app::defaultSavePath().find("/saves/default.dbsave") != std::string::npos);
 }
 
-TEST_CASE("a symlinked save is written where it points; a folder in its place is refused") {
+TEST_CASE("a symlinked save is written where it points, a folder in its place is refused") {
     test::ScratchDir dir("session_symlink");
     std::filesystem::create_directories(dir.file("real"));
     const std::string target = dir.file("real/target.dbsave");

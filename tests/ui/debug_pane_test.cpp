@@ -79,7 +79,7 @@ struct Fixture {
 
 } // namespace
 
-TEST_CASE("Pane keys: v and S always, the rest only while the pane is open; none is a game key") {
+TEST_CASE("Pane keys: v and S always, the rest only while the pane is open, none is a game key") {
     CHECK(ui::paneCommand('v', false) == PaneCommand::Toggle);
     CHECK(ui::paneCommand('S', false) == PaneCommand::Step);
     CHECK(ui::paneCommand('z', false) == PaneCommand::None);
@@ -335,7 +335,7 @@ TEST_CASE("On the full 80x24 and 160x48 screens the pane leaves the arena and st
     }
 }
 
-TEST_CASE("Sizes: the ego map fits 80x24 at one column per cell; a big pane gets big blocks") {
+TEST_CASE("Sizes: the ego map fits 80x24 at one column per cell, a big pane gets big blocks") {
     core::World w = world25x15();
     agent::LearningNpc npc(agent::AgentConfig{}, w.arena, 2);
     DebugView view;
@@ -379,7 +379,7 @@ TEST_CASE("Sizes: the ego map fits 80x24 at one column per cell; a big pane gets
     CHECK(g.firstX + g.map.w <= 25);
 }
 
-TEST_CASE("Numbers and Q-values on demand; the learning curve as bars") {
+TEST_CASE("Numbers and Q-values on demand, the learning curve as bars") {
     Fixture f;
     f.npc.computePolicy(0);
     f.view.toggleNumbers();

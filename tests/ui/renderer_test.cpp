@@ -99,7 +99,7 @@ TEST_CASE("Arena drawn at an offset stays inside its rectangle") {
                         });
 }
 
-TEST_CASE("Unicode glyphs: box-drawn walls, shaded obstacles; characters stay ASCII") {
+TEST_CASE("Unicode glyphs: box-drawn walls, shaded obstacles, characters stay ASCII") {
     const World w = smallWorld();
     FrameBuffer b(8, 5);
     Renderer(Glyphs::makeUnicode()).drawArena(b, b.bounds(), 1, w);
