@@ -19,7 +19,10 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <functional>
+#include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace dodge::app {
@@ -48,8 +51,13 @@ int msUntil(Clock::time_point t, Clock::time_point now) {
 /** The loop's own state besides the session. */
 class Loop {
 public:
-    Loop(Session& session, const PlayOptions& options, ui::Terminal& term, ui::SignalGuard& signals)
+    Loop(Session& session,
+         const PlayOptions& options,
+         ui::Screen& term,
+         PlaySignals& signals,
+         PlayClock clock)
         : session_(session), options_(options), term_(term), signals_(signals),
+          now_(clock ? std::move(clock) : PlayClock([] { return Clock::now(); })),
           renderer_(term.unicode() ? ui::Glyphs::makeUnicode() : ui::Glyphs::makeAscii()),
           pane_(term.unicode(), term.color()) {
         const double tps = std::isfinite(options.tps) && options.tps > 0
@@ -103,8 +111,9 @@ private:
 
     Session& session_;
     const PlayOptions& options_;
-    ui::Terminal& term_;
-    ui::SignalGuard& signals_;
+    ui::Screen& term_;
+    PlaySignals& signals_;
+    PlayClock now_; ///< the time (steady_clock's, or a test's fake clock)
     ui::Renderer renderer_;
     ui::DebugPane pane_;
     agent::DebugView view_;
@@ -463,14 +472,14 @@ void Loop::draw(Clock::time_point now) {
 }
 
 PlayResult Loop::run() {
-    Clock::time_point next = Clock::now() + tick_;
+    Clock::time_point next = now_() + tick_;
     if (std::optional<std::string> msg = session_.takeFlash()) {
         // What opening the save said: long enough to read (it may scroll if cut at the width).
-        flash(std::move(*msg), Clock::now());
-        flashUntil_ = Clock::now() + 4 * flashFor_;
+        flash(std::move(*msg), now_());
+        flashUntil_ = now_() + 4 * flashFor_;
     }
     bool wasRunning = false;
-    lastKeyAt_ = Clock::now();
+    lastKeyAt_ = now_();
     for (;;) {
         if (const int sig = signals_.terminateSignal(); sig != 0) {
             term_.restore();
@@ -491,7 +500,7 @@ PlayResult Loop::run() {
             return {0, PlayResult::Reason::InputClosed, 0, ""};
         }
 
-        Clock::time_point now = Clock::now();
+        Clock::time_point now = now_();
         const core::World& world = session_.world();
         tooSmall_ =
             !ui::computeLayout(
@@ -566,11 +575,11 @@ PlayResult Loop::run() {
         if (const auto t = gate_.nextChange(now)) {
             earliest(*t); // the countdown's next number, or its end
         }
-        const int timeout = wake ? msUntil(*wake, Clock::now()) : -1;
-        if (term_.wait(timeout, &signals_.waitMask()) == ui::WaitResult::Closed) {
+        const int timeout = wake ? msUntil(*wake, now_()) : -1;
+        if (term_.wait(timeout, signals_.waitMask()) == ui::WaitResult::Closed) {
             continue;
         }
-        now = Clock::now();
+        now = now_();
         for (int key = term_.readKey(); key != ui::kNoKey; key = term_.readKey()) {
             lastKeyAt_ = now;
             if (idleFlash_) {
@@ -634,23 +643,50 @@ std::optional<StartGate::Clock::time_point> StartGate::nextChange(Clock::time_po
     return toNext > Clock::duration::zero() ? now + toNext : now + std::chrono::seconds(1);
 }
 
+namespace {
+
+/** The game's signals: the SignalGuard's flags and wait mask. */
+class GuardSignals final : public PlaySignals {
+public:
+    explicit GuardSignals(ui::SignalGuard& guard) : guard_(guard) {}
+    int terminateSignal() const override { return guard_.terminateSignal(); }
+    bool takeStop() override { return guard_.takeStop(); }
+    bool takeContinue() override { return guard_.takeContinue(); }
+    void stopProcess() override { guard_.stopProcess(); }
+    const sigset_t* waitMask() const override { return &guard_.waitMask(); }
+
+private:
+    ui::SignalGuard& guard_;
+};
+
+} // namespace
+
+PlayResult playOn(Session& session,
+                  const PlayOptions& options,
+                  ui::Screen& screen,
+                  PlaySignals& signals,
+                  PlayClock clock) {
+    try {
+        Loop loop(session, options, screen, signals, std::move(clock));
+        return loop.run();
+    } catch (const std::exception& e) {
+        screen.restore();
+        return {1, PlayResult::Reason::Error, 0, std::string("fatal error: ") + e.what()};
+    } catch (...) {
+        screen.restore();
+        return {1, PlayResult::Reason::Error, 0, "fatal error"};
+    }
+}
+
 PlayResult playInteractive(Session& session, const PlayOptions& options) {
-    ui::SignalGuard signals; // before the terminal, so curses leaves INT/TERM/TSTP to us
+    ui::SignalGuard guard; // before the terminal, so curses leaves INT/TERM/TSTP to us
     std::string error;
     std::unique_ptr<ui::Terminal> term = ui::Terminal::open({options.color, options.ascii}, error);
     if (!term) {
         return {1, PlayResult::Reason::NoTerminal, 0, error};
     }
-    try {
-        Loop loop(session, options, *term, signals);
-        return loop.run();
-    } catch (const std::exception& e) {
-        term->restore();
-        return {1, PlayResult::Reason::Error, 0, std::string("fatal error: ") + e.what()};
-    } catch (...) {
-        term->restore();
-        return {1, PlayResult::Reason::Error, 0, "fatal error"};
-    }
+    GuardSignals signals(guard);
+    return playOn(session, options, *term, signals);
 }
 
 int runInteractive(Session& session, const PlayOptions& options) {

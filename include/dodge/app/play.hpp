@@ -1,9 +1,12 @@
 /** The interactive game: the fixed-tick loop that drives a Session on the terminal. */
 #pragma once
 
+#include "dodge/ui/screen.hpp"
 #include "dodge/ui/terminal.hpp"
 
 #include <chrono>
+#include <csignal>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -82,6 +85,40 @@ struct PlayResult {
  * what it wants (e.g. after Reason::Signal for SIGHUP) and prints `message`.
  */
 PlayResult playInteractive(Session& session, const PlayOptions& options);
+
+/**
+ * The process signals the loop acts on: ui::SignalGuard's in the game (playInteractive); a test
+ * fakes them.
+ */
+class PlaySignals {
+public:
+    virtual ~PlaySignals() = default;
+    /** The signal that asked us to end (SIGINT, SIGTERM, SIGHUP), 0 when none. */
+    virtual int terminateSignal() const = 0;
+    /** True once per ^Z (SIGTSTP) received. */
+    virtual bool takeStop() = 0;
+    /** True once per SIGCONT received. */
+    virtual bool takeContinue() = 0;
+    /** Stop the process as ^Z would and return once continued (the screen is suspended). */
+    virtual void stopProcess() = 0;
+    /** The mask Screen::wait waits under; nullptr keeps the current one. */
+    virtual const sigset_t* waitMask() const = 0;
+};
+
+/** The loop's clock: steady_clock::now in the game; a test passes a fake clock that its
+ *  Screen::wait advances, so a minute of play runs in milliseconds without sleeping. */
+using PlayClock = std::function<StartGate::Clock::time_point()>;
+
+/**
+ * The loop of playInteractive() on any screen: the same keys, ticks, holds and frames, with the
+ * time from `clock` (empty = steady_clock::now). The screen is restored before this returns, on
+ * every path (an exception too: Reason::Error).
+ */
+PlayResult playOn(Session& session,
+                  const PlayOptions& options,
+                  ui::Screen& screen,
+                  PlaySignals& signals,
+                  PlayClock clock = {});
 
 /** playInteractive(), then print the message (if any) as "dodgeball: ..." on stderr. */
 int runInteractive(Session& session, const PlayOptions& options);

@@ -1,7 +1,8 @@
-/** The curses terminal: checks, setup and restore, presenting frames, waiting for keys. */
+/** The curses ui::Screen: checks, setup and restore, presenting frames, waiting for keys. */
 #pragma once
 
 #include "dodge/ui/frame_buffer.hpp"
+#include "dodge/ui/screen.hpp"
 
 #include <csignal>
 #include <memory>
@@ -19,16 +20,6 @@ struct TerminalOptions {
     bool ascii = false;
 };
 
-enum class WaitResult {
-    Input,       ///< input is ready: call readKey() until it returns kNoKey
-    Timeout,     ///< the timeout passed with no input
-    Interrupted, ///< a signal arrived (check the SignalGuard; a resize shows up as a key)
-    Closed,      ///< the input is gone (pty closed, EOF): end the game
-};
-
-/** readKey()'s "nothing pending". */
-inline constexpr int kNoKey = -1;
-
 /**
  * The only code that includes curses (ncursesw). One instance at a time. Construction through
  * open() checks the terminal first and never exits or prints: on failure it returns nullptr and a
@@ -36,31 +27,31 @@ inline constexpr int kNoKey = -1;
  * as it was (modes, cursor, main screen); a crash handler for SIGSEGV/SIGABRT/SIGBUS/SIGFPE/SIGILL
  * restores the saved tty modes and leaves the alternate screen before the crash proceeds.
  */
-class Terminal {
+class Terminal final : public Screen {
 public:
     /** "" when stdin/stdout are ttys and TERM is set, not "dumb" and known to terminfo. */
     static std::string checkUsable();
     /** setlocale(LC_ALL, "") (LC_NUMERIC stays "C"), checkUsable(), then curses setup. */
     static std::unique_ptr<Terminal> open(const TerminalOptions& options, std::string& error);
 
-    ~Terminal();
+    ~Terminal() override;
     Terminal(const Terminal&) = delete;
     Terminal& operator=(const Terminal&) = delete;
 
     /** Leave curses mode for good (idempotent; the destructor calls it). */
-    void restore();
+    void restore() override;
 
-    int width() const;
-    int height() const;
+    int width() const override;
+    int height() const override;
     /** Unicode glyphs are safe: UTF-8 codeset and not forced to ASCII. */
-    bool unicode() const { return unicode_; }
-    bool color() const { return color_; }
+    bool unicode() const override { return unicode_; }
+    bool color() const override { return color_; }
 
     /**
      * Show a frame: erase, draw every cell, one wnoutrefresh + doupdate. A frame identical to the
      * last one is skipped. After a resize or resume the whole screen is repainted (clearok).
      */
-    void present(const FrameBuffer& frame);
+    void present(const FrameBuffer& frame) override;
     /** Repaint everything on the next present (after a resize, ^Z/fg, or a garbled screen). */
     void forceRedraw() { forceRedraw_ = true; }
 
@@ -69,16 +60,16 @@ public:
      * `mask` is the signal mask to wait under (SignalGuard::waitMask()); nullptr keeps the
      * current one. No busy waiting: this sleeps in ppoll(2).
      */
-    WaitResult wait(int timeoutMs, const sigset_t* mask);
+    WaitResult wait(int timeoutMs, const sigset_t* mask) override;
     /** The next pending key (see key_map.hpp for codes) without blocking; kNoKey when none. */
-    int readKey();
+    int readKey() override;
     /** The input hung up or kept returning end-of-file: the game should end. */
-    bool inputClosed() const { return closed_; }
+    bool inputClosed() const override { return closed_; }
 
     /** Before stopping the process (^Z): leave curses mode but keep it resumable. */
-    void suspend();
+    void suspend() override;
     /** After SIGCONT: curses mode comes back on the next present, fully repainted. */
-    void resume() { forceRedraw_ = true; }
+    void resume() override { forceRedraw_ = true; }
 
 private:
     Terminal() = default;
