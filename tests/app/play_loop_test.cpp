@@ -122,7 +122,7 @@ TEST_CASE("play loop: q before any tick quits at once with exit 0 and Reason::Qu
     CHECK(r.screen.timeouts().front() == -1);
 }
 
-TEST_CASE("play loop: q after learning asks first; n cancels, y quits") {
+TEST_CASE("play loop: q after learning asks first, n cancels, y quits") {
     Run r;
     r.screen.keyAt(0s, ' ');
     r.screen.keyAt(10s, 'q');
@@ -156,7 +156,7 @@ TEST_CASE("play loop: the input closing ends the game with Reason::InputClosed")
     CHECK(r.session.world().tick == 39);
 }
 
-TEST_CASE("play loop: a signal ends it with Reason::Signal; ^Z suspends, resumes paused") {
+TEST_CASE("play loop: a signal ends it with Reason::Signal, ^Z suspends, resumes paused") {
     Run r;
     r.screen.keyAt(0s, ' ');
     r.screen.signalAt(5s, SIGTSTP);
@@ -288,7 +288,7 @@ TEST_CASE("play loop: ? shows the help, ? turns its page and closes it, ESC clos
     CHECK_FALSE(r.frames().back().contains("Keys"));
 }
 
-TEST_CASE("play loop: a resize below the minimum says so and holds; back, the game returns") {
+TEST_CASE("play loop: a resize below the minimum says so and holds, back the game returns") {
     Run r;
     r.screen.keyAt(0s, ' ');
     r.screen.resizeAt(10s, 30, 8);
