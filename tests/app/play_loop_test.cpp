@@ -6,6 +6,7 @@
 #include "dodge/app/options.hpp"
 #include "dodge/app/play.hpp"
 #include "dodge/app/session.hpp"
+#include "dodge/control/demonstrators.hpp"
 #include "dodge/ui/key_map.hpp"
 #include "persist/persist_support.hpp"
 #include "support/fake_screen.hpp"
@@ -377,4 +378,29 @@ TEST_CASE("play loop: the idle pause after idlePauseSeconds without a key") {
         // 3.1 s .. 99.9 s, less nothing: no key ever held the world after the first.
         CHECK(r.session.world().tick == 969);
     }
+}
+
+TEST_CASE("play loop: watch mode starts at once, > doubles the speed, o steps one tick paused") {
+    Run r;
+    r.session.setPlayer(control::makeDemonstrator("kiter", 7));
+    REQUIRE(r.session.watching());
+    r.options.idlePauseSeconds = 0; // nobody needs to press a key while a bot plays
+    r.screen.keyAt(5s, '>');
+    r.screen.keyAt(10s, 'p');
+    r.screen.keyAt(12s, 'o');
+    r.screen.keyAt(13s, 'o');
+    r.screen.keysAt(15s, "qy");
+    r.play();
+    // No start card and no countdown: 1x from the first wake, 0.1 s .. 4.9 s.
+    CHECK(r.whenShown("Press any key") == -1s);
+    CHECK(r.whenShown("get ready") == -1s);
+    CHECK(r.whenTick(1) == 100ms);
+    CHECK(r.tickAt(5s) == 49);
+    CHECK(r.screen.frameAt(5s)->contains("watch speed: 2x"));
+    CHECK(r.screen.frameAt(5s)->contains("watch 2x"));
+    // 2x: every 50 ms from 5.05 s to 9.95 s; p at 10 s; then o, o: one tick each.
+    CHECK(r.whenTick(50) == 5s + 50ms);
+    CHECK(r.tickAt(12s - 1ms) == 49 + 99);
+    CHECK(r.tickAt(12s) == 49 + 99 + 1);
+    CHECK(r.session.world().tick == 49 + 99 + 2);
 }
