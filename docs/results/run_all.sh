@@ -83,4 +83,11 @@ rewards=(--state ego --conditions mdp
 paired_run reward-fixed "${rewards[@]}"
 paired_run reward-learned "${rewards[@]}" --reward learned
 paired_run reward-learned-beta0 "${rewards[@]}" --reward learned --imitation 0
+# The distance each keeps from a walker that does not chase (the `random` demonstrator): the
+# demonstrators themselves (against the random NPC), and the NPC trained on each, both rewards.
+walker=(--state ego
+    --demonstrator keeper4,keeper10,keeper14,sidestepper,kiter,charger,lefty,sniper,brawler,wallrunner,keyboard)
+paired_run reward-walker-ref "${walker[@]}" --conditions random
+paired_run reward-walker-fixed "${walker[@]}" --conditions mdp --eval-against random
+paired_run reward-walker-learned "${walker[@]}" --conditions mdp --eval-against random --reward learned
 python3 "$out/targets.py" "$out" >"$out/targets.md"
