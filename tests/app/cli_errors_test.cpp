@@ -2,6 +2,7 @@
  *  wording of the flags whose range has an open end. */
 #include "dodge/agent/agent_settings.hpp"
 #include "dodge/app/options.hpp"
+#include "support/run_binary.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cstdlib>
@@ -15,25 +16,10 @@
 
 namespace {
 
-struct Run {
-    int code = -1;
-    std::string err;
-};
+using Run = dodge::test::BinaryRun;
 
 Run runBinary(const std::string& args) {
-    const auto err = std::filesystem::temp_directory_path() /
-                     ("dodge_cli_errors_" + std::to_string(::getpid()) + ".txt");
-    const std::string cmd = std::string("'") + DODGE_BINARY + "' " + args + " >/dev/null 2>'" +
-                            err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    Run r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(err);
-    std::ostringstream text;
-    text << in.rdbuf();
-    r.err = text.str();
-    std::filesystem::remove(err);
-    return r;
+    return dodge::test::runBinary(args, "cli_errors");
 }
 
 } // namespace

@@ -8,6 +8,7 @@
 #include "dodge/control/simple_controllers.hpp"
 #include "dodge/core/query.hpp"
 #include "dodge/core/world.hpp"
+#include "support/run_binary.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -159,26 +160,10 @@ Pooled pooled(const std::string& name, Opponent opponent) {
     return r;
 }
 
-struct Run {
-    int code = -1;
-    std::string err;
-};
+using Run = dodge::test::BinaryRun;
 
-/** The real binary with `args`, its exit code and stderr. */
 Run runBinary(const std::string& args) {
-    const auto err = std::filesystem::temp_directory_path() /
-                     ("dodge_keeper_test_" + std::to_string(::getpid()) + ".txt");
-    const std::string cmd = std::string("'") + DODGE_BINARY + "' " + args + " >/dev/null 2>'" +
-                            err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    Run r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(err);
-    std::ostringstream text;
-    text << in.rdbuf();
-    r.err = text.str();
-    std::filesystem::remove(err);
-    return r;
+    return dodge::test::runBinary(args, "keeper_test");
 }
 
 /** `text` with every `name` replaced by `NAME`. */
