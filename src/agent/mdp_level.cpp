@@ -207,22 +207,24 @@ void MdpLevel::recordOptionTick(
         seg.ticks = 0;
     }
     seg.rewards[static_cast<std::size_t>(seg.ticks)] = r;
-    if (options_.featureCount() > 0) {
-        rewardFeatures(
-            world,
-            side,
-            move == core::Dir::None,
-            config_->fsm.throwRange,
-            zoneEnc.zones(),
-            std::span<double, kRewardFeatures>(
-                seg.features.data() + static_cast<std::size_t>(seg.ticks) * kRewardFeatures,
-                kRewardFeatures));
-    }
     ++seg.ticks;
     if (move != core::Dir::None) {
         seg.lastMove = core::index(move);
     }
     const PaperEncoder::Features f1 = zoneEnc.decode(s1);
+    if (options_.featureCount() > 0) {
+        // The option level's threat bit is the takeover condition (Threat::Incoming).
+        assert(zoneEnc.threatRule() == PaperEncoder::Threat::Incoming);
+        const auto t = static_cast<std::size_t>(seg.ticks - 1);
+        rewardFeatures(world,
+                       side,
+                       move == core::Dir::None,
+                       f1.threat,
+                       config_->fsm.throwRange,
+                       zoneEnc.zones(),
+                       std::span<double, kRewardFeatures>(seg.features.data() + t * kRewardFeatures,
+                                                          kRewardFeatures));
+    }
     const bool full = seg.ticks >= config_->holdTicks;
     int option = -1;
     if (seg.takeover) {
@@ -592,11 +594,11 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
         const learning::StateActionMatrix g = levelDiscounts(ex, options, config.gamma, alpha);
         if (options != nullptr && config.rewardLearned() &&
             options->featureCount() == static_cast<std::size_t>(kRewardFeatures)) {
+            const learning::FeatureMatrix phi = learning::optionFeatures(*options, config.gamma);
             p.reward = fitLevelReward(
-                model, humanActions, config, *shape, *options, g, previousReward, rewardIterations);
-            RA = learning::linearRewards(learning::optionFeatures(*options, config.gamma),
-                                         static_cast<std::size_t>(R.cols()),
-                                         p.reward->weights);
+                model, humanActions, config, *shape, phi, g, previousReward, rewardIterations);
+            RA =
+                learning::linearRewards(phi, static_cast<std::size_t>(R.cols()), p.reward->weights);
         } else if (options != nullptr) {
             for (Eigen::Index s = 0; s < R.rows(); ++s) {
                 for (Eigen::Index a = 0; a < R.cols(); ++a) {
@@ -675,7 +677,7 @@ LearnedReward fitLevelReward(const learning::LaplaceModel& model,
                              const learning::StateActionMatrix& humanActions,
                              const AgentConfig& config,
                              const LevelShape& shape,
-                             const learning::OptionStats& options,
+                             const learning::FeatureMatrix& phi,
                              const learning::StateActionMatrix& discounts,
                              const LearnedReward* previous,
                              int maxIterations) {
@@ -706,7 +708,6 @@ LearnedReward fitLevelReward(const learning::LaplaceModel& model,
     settings.maxIterations = maxIterations >= 0 ? maxIterations
                              : warm             ? kWarmIrlIterations
                                                 : kColdIrlIterations;
-    const learning::FeatureMatrix phi = learning::optionFeatures(options, config.gamma);
     const learning::IrlResult fit =
         learning::fitIrl(model,
                          phi,

@@ -1,7 +1,6 @@
 // The option zone level's reward features (issue 16).
 #include "dodge/agent/reward_features.hpp"
 
-#include "dodge/agent/ego_encoder.hpp"
 #include "dodge/core/query.hpp"
 
 #include <algorithm>
@@ -37,6 +36,7 @@ int distanceBandOf(int cells) {
 void rewardFeatures(const core::World& after,
                     int self,
                     bool stood,
+                    bool takeover,
                     int throwRange,
                     const ZoneGrid& zones,
                     std::span<double, kRewardFeatures> out) {
@@ -52,7 +52,7 @@ void rewardFeatures(const core::World& after,
             break;
         }
     }
-    out[kFeatIncoming] = EgoEncoder::takeover(after, self) && !me.hit ? 1.0 : 0.0;
+    out[kFeatIncoming] = takeover && !me.hit ? 1.0 : 0.0;
     out[kFeatHit] = me.hit ? 1.0 : 0.0;
     out[kFeatChance] = core::throwingChance(after, self, throwRange) ? 1.0 : 0.0;
     int blocked = 0;

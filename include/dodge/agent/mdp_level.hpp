@@ -175,7 +175,8 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
                              const LearnedReward* previousReward = nullptr,
                              int rewardIterations = -1);
 /**
- * The option zone level's learned reward (config.rewardLearned(), options with features):
+ * The option zone level's learned reward (config.rewardLearned(), options with features;
+ * `phi` = learning::optionFeatures(options, gamma), which the solve then weighs by the result):
  * maximum causal entropy IRL of the player's option counts on the level's model, every
  * non-threatened state deciding over its feasible options at config.rewardTemperature, no
  * pi_player prior in the fit (the reward alone explains the player: no double imitation), the
@@ -187,7 +188,7 @@ LearnedReward fitLevelReward(const learning::LaplaceModel& model,
                              const learning::StateActionMatrix& humanActions,
                              const AgentConfig& config,
                              const LevelShape& shape,
-                             const learning::OptionStats& options,
+                             const learning::FeatureMatrix& phi,
                              const learning::StateActionMatrix& discounts,
                              const LearnedReward* previous,
                              int maxIterations = -1);

@@ -39,10 +39,12 @@ std::string_view rewardFeatureName(int k);
 int distanceBandOf(int cells);
 
 /** Self's features in `after` (the world at the end of a tick) on the level's zone grid;
- *  `stood`: self did not move this tick. */
+ *  `stood`: self did not move this tick; `takeover`: EgoEncoder::takeover(after, self), which
+ *  the option level's state already holds (its threat bit), so it is not computed twice. */
 void rewardFeatures(const core::World& after,
                     int self,
                     bool stood,
+                    bool takeover,
                     int throwRange,
                     const ZoneGrid& zones,
                     std::span<double, kRewardFeatures> out);
