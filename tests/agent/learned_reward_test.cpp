@@ -1,6 +1,8 @@
 /** @file The learned reward (issue 16): the option zone level's reward features, their
  *  recording, the IRL fit inside a solve, the background worker's copy, and what it learns. */
 #include "dodge/agent/background_solver.hpp"
+#include "dodge/agent/debug_view.hpp"
+#include "dodge/agent/ego_encoder.hpp"
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/agent/mdp_level.hpp"
 #include "dodge/agent/paper_encoder.hpp"
@@ -26,7 +28,7 @@ namespace {
 std::array<double, agent::kRewardFeatures> featuresOf(const core::World& w, int self, bool stood) {
     std::array<double, agent::kRewardFeatures> f{};
     const agent::ZoneGrid zones(w.arena, 2);
-    agent::rewardFeatures(w, self, stood, 12, zones, f);
+    agent::rewardFeatures(w, self, stood, agent::EgoEncoder::takeover(w, self), 12, zones, f);
     return f;
 }
 
@@ -272,4 +274,23 @@ TEST_CASE("learned reward: a save keeps the features and the weights, a fixed-re
     CHECK_FALSE(bad.ok());
     CHECK(bad.problem.find("reward features stored for a level that does not learn its reward") !=
           std::string::npos);
+}
+
+TEST_CASE("learned reward: the debug view lists every learned weight beside the hand-set one") {
+    const auto npc = trained(learnedConfig(), "brawler", 6, 2000);
+    const core::World w = core::makeWorld(core::GameConfig{});
+    const agent::DebugSnapshot snap = agent::DebugView().snapshot(*npc, w);
+    REQUIRE(snap.learnedReward.size() == 1 + agent::kRewardFeatures);
+    CHECK(snap.learnedReward[0].rfind("reward learned from ", 0) == 0);
+    const auto& r = *npc->zoneLevel().solved()->reward;
+    for (int k = 0; k < agent::kRewardFeatures; ++k) {
+        const std::string& item = snap.learnedReward[static_cast<std::size_t>(k) + 1];
+        CAPTURE(item);
+        CHECK(item.rfind(std::string(agent::rewardFeatureName(k)) + " ", 0) == 0);
+        const double moved = r.weights(k) - r.handSet(k);
+        CHECK((item.find('^') != std::string::npos) == (moved > 0.05));
+        CHECK((item.find("v (") != std::string::npos) == (moved < -0.05));
+    }
+    const auto fixed = trained(agent::AgentConfig{}, "brawler", 6, 1000);
+    CHECK(agent::DebugView().snapshot(*fixed, w).learnedReward.empty());
 }
