@@ -697,9 +697,7 @@ LearnedReward fitLevelReward(const learning::LaplaceModel& model,
     learning::IrlPrior prior = learning::gaussianPrior(out.handSet, config.rewardPrior);
     prior.lower =
         Eigen::VectorXd::Constant(kRewardFeatures, -std::numeric_limits<double>::infinity());
-    prior.upper =
-        Eigen::VectorXd::Constant(kRewardFeatures, std::numeric_limits<double>::infinity());
-    prior.upper(kFeatHit) = std::max(kMaxHitWeight, out.handSet(kFeatHit));
+    prior.upper = rewardUpperBounds(out.handSet);
     learning::IrlSettings settings;
     const bool warm = previous != nullptr && previous->weights.size() == kRewardFeatures &&
                       previous->handSet == out.handSet;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace dodge::agent {
 
@@ -73,6 +74,15 @@ Eigen::VectorXd handSetWeights(const RewardWeights& w) {
     v(kFeatBallInZone) = -w.near;
     v(kFeatHit) = -w.hit;
     v(kFeatChance) = w.line;
+    return v;
+}
+
+Eigen::VectorXd rewardUpperBounds(const Eigen::VectorXd& handSet) {
+    Eigen::VectorXd v =
+        Eigen::VectorXd::Constant(kRewardFeatures, std::numeric_limits<double>::infinity());
+    v(kFeatBallInZone) = std::min(0.0, handSet(kFeatBallInZone));
+    v(kFeatIncoming) = std::min(0.0, handSet(kFeatIncoming));
+    v(kFeatHit) = std::min(kMaxHitWeight, handSet(kFeatHit));
     return v;
 }
 

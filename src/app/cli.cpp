@@ -267,7 +267,8 @@ int runCliUnguarded(int argc, char** argv) {
     double idlePause = 60;
     app.add_option("--idle-pause",
                    idlePause,
-                   "Pause the game after this many seconds without a key (0 = never)")
+                   "Pause the game after this many seconds without a key (0 = never; watch mode "
+                   "never pauses itself)")
         ->check(kFinite)
         ->check(CLI::Range(0.0, 1e9))
         ->capture_default_str();

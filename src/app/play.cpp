@@ -141,6 +141,8 @@ private:
     Clock::time_point flashUntil_{};
     std::optional<Clock::time_point> nextMatchAt_; ///< set while a match is over
     std::optional<Clock::duration> idlePause_;     ///< PlayOptions::idlePauseSeconds, if any
+    /** The idle pause applies: the keyboard plays (a bot watched needs nobody at the keys). */
+    bool idlePause() const { return idlePause_ && !session_.watching(); }
     Clock::time_point lastKeyAt_{};
     bool idleFlash_ = false; ///< the flash is the idle pause's (cleared by the next key)
 };
@@ -506,7 +508,7 @@ PlayResult Loop::run() {
             !ui::computeLayout(
                  term_.width(), term_.height(), world.arena.width(), world.arena.height(), false)
                  .fits;
-        if (idlePause_ && !blocked() && !world.matchOver && now - lastKeyAt_ >= *idlePause_) {
+        if (idlePause() && !blocked() && !world.matchOver && now - lastKeyAt_ >= *idlePause_) {
             paused_ = true; // nobody at the keyboard: do not play on alone
             flash("paused: no key for " +
                       std::to_string(static_cast<long long>(options_.idlePauseSeconds)) +
@@ -560,7 +562,7 @@ PlayResult Loop::run() {
         auto earliest = [&](Clock::time_point t) { wake = wake ? std::min(*wake, t) : t; };
         if (running) {
             earliest(next);
-            if (idlePause_) {
+            if (idlePause()) {
                 earliest(lastKeyAt_ + *idlePause_);
             }
         }

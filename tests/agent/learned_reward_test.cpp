@@ -18,6 +18,7 @@
 #include <array>
 #include <chrono>
 #include <doctest/doctest.h>
+#include <string>
 #include <thread>
 
 using namespace dodge;
@@ -52,8 +53,22 @@ trained(const agent::AgentConfig& cfg, const char* demo, std::uint64_t seed, std
     return npc;
 }
 
-double weight(const agent::LearningNpc& npc, int k) {
-    return npc.zoneLevel().solved()->reward->weights(k);
+/** The mean distance in cells `npc`, in mdp mode and no longer learning, keeps over `ticks`
+ *  from a walker that does not chase. */
+double distanceFromWalker(agent::LearningNpc& npc, std::uint64_t seed, std::int64_t ticks) {
+    core::GameConfig gc;
+    gc.seed = seed + 100;
+    core::World w = core::makeWorld(gc);
+    auto walker = control::makeDemonstrator("random", seed + 3);
+    npc.setMode(agent::Mode::Mdp);
+    double sum = 0;
+    std::int64_t n = 0;
+    agent::play(
+        w, *walker, npc, nullptr, ticks, [&](const core::World& x, const auto&, const auto&) {
+            sum += core::manhattan(x.chars[0].pos, x.chars[1].pos);
+            ++n;
+        });
+    return sum / static_cast<double>(n);
 }
 
 } // namespace
@@ -159,8 +174,8 @@ TEST_CASE("learned reward: each option tick's features are stored, one band per 
     CHECK(fixed.optionStats().featureCount() == 0);
 }
 
-TEST_CASE("learned reward: a tight prior keeps the hand-set weights, the hit weight stays "
-          "below its bound") {
+TEST_CASE("learned reward: a tight prior keeps the hand-set weights, the danger weights stay "
+          "at or below their hand-set cost") {
     agent::AgentConfig tight = learnedConfig();
     tight.rewardPrior = 1e-4;
     const auto npc = trained(tight, "sidestepper", 11, 3000);
@@ -170,7 +185,17 @@ TEST_CASE("learned reward: a tight prior keeps the hand-set weights, the hit wei
     const auto loose = trained(learnedConfig(), "sidestepper", 11, 3000);
     const auto& l = *loose->zoneLevel().solved()->reward;
     CHECK((l.weights - l.handSet).cwiseAbs().maxCoeff() > 0.1); // the data moves them
+    // The danger weights cost at least their hand-set cost (the player's incoming balls and hits
+    // pushed them up, to +0.5 and -8.9 for this style at 20 000 ticks, before the bounds).
+    const Eigen::VectorXd upper = agent::rewardUpperBounds(l.handSet);
+    for (int k = 0; k < agent::kRewardFeatures; ++k) {
+        CAPTURE(k);
+        CHECK(l.weights(k) <= upper(k));
+    }
+    CHECK(upper(agent::kFeatHit) == doctest::Approx(l.handSet(agent::kFeatHit)));
     CHECK(l.weights(agent::kFeatHit) <= agent::kMaxHitWeight);
+    CHECK(l.weights(agent::kFeatIncoming) <= 0);
+    CHECK(l.weights(agent::kFeatBallInZone) <= l.handSet(agent::kFeatBallInZone));
     CHECK(l.logLikelihood < 0);
     // The fixed reward has no fit.
     CHECK_FALSE(
@@ -219,22 +244,29 @@ TEST_CASE("learned reward: the background worker's fit equals the game's own, bi
     }
 }
 
-// Measured: over seeds 1..3 and 8 000 training ticks, w(3-5) - w(12-14) was 0.25 to 0.70 for
-// the brawler (4.6 cells from the FSM on average in training) and -0.70 to -0.92 for the
-// wallrunner (10.1 cells); the MESSAGE lines print it. Labelled slow for the sanitizer build.
-TEST_CASE("learned reward: a close fighter's reward prefers close range more than a far "
-          "runner's" *
+// What the reward is for: the distance the NPC keeps. Trained on a close fighter (the brawler,
+// 4.6 cells from the FSM in training) and on a far runner (the wallrunner, 10.1 cells), each
+// NPC then meets a walker that does not chase (the random demonstrator), where it chooses the
+// distance itself. The learned reward must set the two NPCs much further apart than the fixed
+// one does; the MESSAGE lines print the distances. Labelled slow for the sanitizer build.
+TEST_CASE("learned reward: the NPC keeps a close fighter's range closer and a far runner's "
+          "further than the fixed reward does" *
           doctest::test_suite("slow")) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
         CAPTURE(seed);
-        const auto close = trained(learnedConfig(), "brawler", seed, 8000);
-        const auto far = trained(learnedConfig(), "wallrunner", seed, 8000);
-        const double closePref =
-            weight(*close, agent::kFeatDist3) - weight(*close, agent::kFeatDist12);
-        const double farPref = weight(*far, agent::kFeatDist3) - weight(*far, agent::kFeatDist12);
-        MESSAGE("seed " << seed << ": w(3-5) - w(12-14) brawler " << closePref << ", wallrunner "
-                        << farPref);
-        CHECK(closePref > farPref + 0.5);
+        std::array<double, 2> gap{}; // far runner's distance - close fighter's: fixed, learned
+        for (int learned = 0; learned < 2; ++learned) {
+            agent::AgentConfig cfg;
+            cfg.learnedReward = learned == 1;
+            const auto close = trained(cfg, "brawler", seed, 8000);
+            const auto far = trained(cfg, "wallrunner", seed, 8000);
+            const double dc = distanceFromWalker(*close, seed, 6000);
+            const double df = distanceFromWalker(*far, seed, 6000);
+            MESSAGE("seed " << seed << std::string{learned ? " learned" : " fixed"}
+                            << ": brawler's NPC " << dc << " cells, wallrunner's " << df);
+            gap[static_cast<std::size_t>(learned)] = df - dc;
+        }
+        CHECK(gap[1] > gap[0] + 2.0);
     }
 }
 

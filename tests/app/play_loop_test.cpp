@@ -380,6 +380,20 @@ TEST_CASE("play loop: the idle pause after idlePauseSeconds without a key") {
     }
 }
 
+TEST_CASE("play loop: watch mode never pauses itself for want of a key") {
+    Run r;
+    r.session.setPlayer(control::makeDemonstrator("kiter", 7));
+    REQUIRE(r.session.watching());
+    r.options.idlePauseSeconds = 20;
+    r.screen.keysAt(100s, "qy");
+    r.play();
+    CHECK(r.whenShown("no key for") == -1s);
+    CHECK(r.whenShown("PAUSED") == -1s);
+    // 0.1 s .. 99.9 s at 1x (no start card, no countdown), matches restarting in between: more
+    // than 20 s of ticks, the idle pause's time.
+    CHECK(r.tickAt(99s) > 200);
+}
+
 TEST_CASE("play loop: watch mode starts at once, > doubles the speed, o steps one tick paused") {
     Run r;
     r.session.setPlayer(control::makeDemonstrator("kiter", 7));

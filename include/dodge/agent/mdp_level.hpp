@@ -180,8 +180,9 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
  * maximum causal entropy IRL of the player's option counts on the level's model, every
  * non-threatened state deciding over its feasible options at config.rewardTemperature, no
  * pi_player prior in the fit (the reward alone explains the player: no double imitation), the
- * Gaussian prior N(handSetWeights, rewardPrior^2) and the hit weight at most kMaxHitWeight.
- * From `previous` (warm: its weights, values and adjoint), or cold; `maxIterations` -1 =
+ * Gaussian prior N(handSetWeights, rewardPrior^2) and the danger weights bounded above by
+ * rewardUpperBounds (a ball in the zone, a ball coming and a hit cost at least their hand-set
+ * cost). From `previous` (warm: its weights, values and adjoint), or cold; `maxIterations` -1 =
  * kWarmIrlIterations when warm, kColdIrlIterations when cold.
  */
 LearnedReward fitLevelReward(const learning::LaplaceModel& model,

@@ -61,4 +61,13 @@ Eigen::VectorXd handSetWeights(const RewardWeights& w);
 /** The largest hit weight the learned reward may take: the NPC never learns to want to be hit. */
 inline constexpr double kMaxHitWeight = -1.0;
 
+/**
+ * The learned weights' upper bounds, from the hand-set weights: the danger features cost at
+ * least what the hand-set reward makes them cost, however often the player meets them (how often
+ * a player is hit or thrown at is its skill and its opponent's, not its wish): a ball in self's
+ * zone and a ball coming at most min(0, hand-set), self hit at most min(kMaxHitWeight, hand-set).
+ * Every other weight is free (+inf).
+ */
+Eigen::VectorXd rewardUpperBounds(const Eigen::VectorXd& handSet);
+
 } // namespace dodge::agent
