@@ -645,23 +645,21 @@ std::optional<StartGate::Clock::time_point> StartGate::nextChange(Clock::time_po
     return toNext > Clock::duration::zero() ? now + toNext : now + std::chrono::seconds(1);
 }
 
-namespace {
-
-/** The game's signals: the SignalGuard's flags and wait mask. */
-class GuardSignals final : public PlaySignals {
-public:
-    explicit GuardSignals(ui::SignalGuard& guard) : guard_(guard) {}
-    int terminateSignal() const override { return guard_.terminateSignal(); }
-    bool takeStop() override { return guard_.takeStop(); }
-    bool takeContinue() override { return guard_.takeContinue(); }
-    void stopProcess() override { guard_.stopProcess(); }
-    const sigset_t* waitMask() const override { return &guard_.waitMask(); }
-
-private:
-    ui::SignalGuard& guard_;
-};
-
-} // namespace
+int GuardSignals::terminateSignal() const {
+    return guard_.terminateSignal();
+}
+bool GuardSignals::takeStop() {
+    return guard_.takeStop();
+}
+bool GuardSignals::takeContinue() {
+    return guard_.takeContinue();
+}
+void GuardSignals::stopProcess() {
+    guard_.stopProcess();
+}
+const sigset_t* GuardSignals::waitMask() const {
+    return &guard_.waitMask();
+}
 
 PlayResult playOn(Session& session,
                   const PlayOptions& options,

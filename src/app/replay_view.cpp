@@ -33,8 +33,9 @@ constexpr std::array<int, 6> kSpeeds{1, 2, 4, 8, 16, 0};
 
 class ReplayLoop {
 public:
-    ReplayLoop(const Recording& rec, ui::Terminal& term, ui::SignalGuard& signals)
+    ReplayLoop(const Recording& rec, ui::Screen& term, PlaySignals& signals, PlayClock clock)
         : rec_(rec), term_(term), signals_(signals),
+          now_(clock ? std::move(clock) : PlayClock([] { return Clock::now(); })),
           renderer_(term.unicode() ? ui::Glyphs::makeUnicode() : ui::Glyphs::makeAscii()),
           pane_(term.unicode(), term.color()),
           tps_(std::isfinite(rec.options.tps) && rec.options.tps > 0
@@ -46,7 +47,7 @@ public:
     /** Re-simulate from the start (or on from here) to `tick`, paused there. */
     void seek(std::int64_t tick, Clock::time_point now) {
         tick = std::clamp<std::int64_t>(tick, 0, rec_.ticks());
-        const auto t0 = Clock::now();
+        const auto t0 = Clock::now(); // the seek's own wall-clock cost, for display only
         if (tick < replay_->played()) {
             replay_ = std::make_unique<Replay>(rec_);
         }
@@ -59,6 +60,7 @@ public:
 
     /** 0 on q, a signal or a closed input. Throws ReplayError when the replay departs. */
     int run();
+    Clock::time_point now() const { return now_(); }
 
 private:
     void flash(std::string text, Clock::time_point now) {
@@ -85,8 +87,9 @@ private:
     }
 
     const Recording& rec_;
-    ui::Terminal& term_;
-    ui::SignalGuard& signals_;
+    ui::Screen& term_;
+    PlaySignals& signals_;
+    PlayClock now_;
     ui::Renderer renderer_;
     ui::DebugPane pane_;
     agent::DebugView view_;
@@ -271,7 +274,7 @@ void ReplayLoop::draw() {
 }
 
 int ReplayLoop::run() {
-    Clock::time_point next = Clock::now() + tickLength();
+    Clock::time_point next = now_() + tickLength();
     for (;;) {
         if (signals_.terminateSignal() != 0 || term_.inputClosed()) {
             return 0;
@@ -286,7 +289,10 @@ int ReplayLoop::run() {
             term_.resume();
             paused_ = true;
         }
-        Clock::time_point now = Clock::now();
+        Clock::time_point now = now_();
+        if (!paused_ && !help_ && !seekInput_ && replay_->finished()) {
+            tickOnce(now); // resumed at the end (after a seek there): pause and say so
+        }
         const bool running = !paused_ && !help_ && !seekInput_ && !replay_->finished();
         if (retime_) {
             next = now + tickLength();
@@ -310,17 +316,17 @@ int ReplayLoop::run() {
         int timeout = -1;
         if (running) {
             timeout = static_cast<int>(std::max<long long>(
-                0, std::chrono::ceil<std::chrono::milliseconds>(next - Clock::now()).count()));
+                0, std::chrono::ceil<std::chrono::milliseconds>(next - now_()).count()));
         } else if (!flash_.empty()) {
             timeout = static_cast<int>(std::clamp<long long>(
-                std::chrono::ceil<std::chrono::milliseconds>(flashUntil_ - Clock::now()).count(),
+                std::chrono::ceil<std::chrono::milliseconds>(flashUntil_ - now_()).count(),
                 0,
                 24LL * 3600 * 1000));
         }
-        if (term_.wait(timeout, &signals_.waitMask()) == ui::WaitResult::Closed) {
+        if (term_.wait(timeout, signals_.waitMask()) == ui::WaitResult::Closed) {
             continue;
         }
-        now = Clock::now();
+        now = now_();
         for (int key = term_.readKey(); key != ui::kNoKey; key = term_.readKey()) {
             if (!handleKey(key, now)) {
                 return 0;
@@ -353,12 +359,9 @@ int runReplayInteractive(const ReplayOptions& o) {
         std::cerr << "dodgeball: " << error << "\n";
         return 1;
     }
+    GuardSignals playSignals(signals);
     try {
-        ReplayLoop loop(*rec, *term, signals);
-        if (o.seek) {
-            loop.seek(*o.seek, Clock::now());
-        }
-        const int code = loop.run();
+        const int code = replayOn(*rec, o.seek, *term, playSignals);
         term->restore();
         return code;
     } catch (const std::exception& e) {
@@ -366,6 +369,18 @@ int runReplayInteractive(const ReplayOptions& o) {
         std::cerr << "dodgeball: " << e.what() << "\n";
         return 1;
     }
+}
+
+int replayOn(const Recording& recording,
+             std::optional<std::int64_t> seek,
+             ui::Screen& screen,
+             PlaySignals& signals,
+             PlayClock clock) {
+    ReplayLoop loop(recording, screen, signals, std::move(clock));
+    if (seek) {
+        loop.seek(*seek, loop.now());
+    }
+    return loop.run();
 }
 
 } // namespace dodge::app

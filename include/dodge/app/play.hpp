@@ -10,6 +10,10 @@
 #include <optional>
 #include <string>
 
+namespace dodge::ui {
+class SignalGuard;
+}
+
 namespace dodge::app {
 
 class Session;
@@ -103,6 +107,20 @@ public:
     virtual void stopProcess() = 0;
     /** The mask Screen::wait waits under; nullptr keeps the current one. */
     virtual const sigset_t* waitMask() const = 0;
+};
+
+/** The game's signals: a ui::SignalGuard's flags and wait mask (play and replay). */
+class GuardSignals final : public PlaySignals {
+public:
+    explicit GuardSignals(ui::SignalGuard& guard) : guard_(guard) {}
+    int terminateSignal() const override;
+    bool takeStop() override;
+    bool takeContinue() override;
+    void stopProcess() override;
+    const sigset_t* waitMask() const override;
+
+private:
+    ui::SignalGuard& guard_;
 };
 
 /** The loop's clock: steady_clock::now in the game; a test passes a fake clock that its

@@ -22,6 +22,7 @@
 #pragma once
 
 #include "dodge/agent/background_solver.hpp"
+#include "dodge/app/play.hpp"
 #include "dodge/app/session.hpp"
 #include "dodge/control/script.hpp"
 
@@ -169,5 +170,17 @@ int runReplayHeadless(const ReplayOptions& options, std::ostream& out, std::ostr
 
 /** `dodgeball replay FILE` in the terminal (replay_view.cpp). Exit code as above. */
 int runReplayInteractive(const ReplayOptions& options);
+
+/**
+ * The loop of runReplayInteractive() on any screen (a test's fake one): `recording` re-run from
+ * the start (or `seek`), with the time from `clock` (empty = steady_clock::now). 0 on q, a signal
+ * or a closed input. Throws ReplayError when the replay departs from the recording. The screen
+ * is left as it is: the caller restores it.
+ */
+int replayOn(const Recording& recording,
+             std::optional<std::int64_t> seek,
+             ui::Screen& screen,
+             PlaySignals& signals,
+             PlayClock clock = {});
 
 } // namespace dodge::app
