@@ -78,11 +78,16 @@ ablation no-calm-style --state ego --conditions mdp --no-calm-style
 ablation no-persistence --state ego --conditions mdp --no-persistence
 # A reward learned from the player (issue 16), paired by seed with the fixed reward, with the
 # distance keepers; and the learned reward without the soft policy's pi_player term (beta 0).
-rewards=(--state ego --conditions mdp
+# 60 000 evaluation ticks: at 20 000 the paired hit intervals were too wide (up to +-0.015 for
+# the common styles) to show a difference below the issue's 0.005 even between equal policies.
+rewards=(--state ego --conditions mdp --eval-ticks 60000
     --demonstrator keeper4,keeper10,keeper14,sidestepper,kiter,charger,random,lefty,sniper,brawler,wallrunner,keyboard)
 paired_run reward-fixed "${rewards[@]}"
 paired_run reward-learned "${rewards[@]}" --reward learned
 paired_run reward-learned-beta0 "${rewards[@]}" --reward learned --imitation 0
+# The learned reward's machinery with the hand-set weights held (a prior of sd 1e-4): its form in
+# cells, unlearned, against the fixed reward.
+paired_run reward-learned-tight "${rewards[@]}" --reward learned --reward-prior 0.0001
 # The distance each keeps from a walker that does not chase (the `random` demonstrator): the
 # demonstrators themselves (against the random NPC), and the NPC trained on each, both rewards.
 walker=(--state ego

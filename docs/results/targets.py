@@ -341,6 +341,25 @@ def main():
                   f"{' / '.join(fmt(v, None, 3) for v in im)} |")
     print()
 
+    print("<!-- table: learned-reward-tight -->")
+    print("| demonstrator | hits per ball: fixed | hand-set weights in cells (prior sd 1e-4) | "
+          "learned | hand-set in cells − fixed (paired) | learned − fixed (paired) |")
+    print("|---|---|---|---|---|---|")
+    tight = load(os.path.join(HERE, "ablations", "reward-learned-tight", "results.csv"))
+    if fixed and learned and tight:
+        for d in demos_of(tight):
+            fh_ = per_seed(fixed, SHIPPED, d, "npc_hit_rate")
+            th_ = per_seed(tight, SHIPPED, d, "npc_hit_rate")
+            lh_ = per_seed(learned, SHIPPED, d, "npc_hit_rate")
+            hf, hfh, _ = ci(fh_.values())
+            ht, hth, _ = ci(th_.values())
+            hl, hlh, _ = ci(lh_.values())
+            td, tdh, _ = paired(th_, fh_)
+            ld, ldh, _ = paired(lh_, fh_)
+            print(f"| {d} | {fmt(hf, hfh, 4)} | {fmt(ht, hth, 4)} | {fmt(hl, hlh, 4)} | "
+                  f"{fmt(td, tdh, 4)} | {fmt(ld, ldh, 4)} |")
+    print()
+
     print("<!-- table: learned-reward-walker -->")
     print("| demonstrator | its distance from a walker that does not chase | "
           "NPC's distance from the walker: fixed reward | learned | learned − demonstrator "
