@@ -24,16 +24,10 @@ BackgroundSolver::BackgroundSolver(LearningNpc& npc) : npc_(npc), config_(npc.co
     const auto levels = levelsOf(npc);
     for (std::size_t i = 0; i < levels.size(); ++i) {
         MdpLevel& l = *levels[i];
-        Level copy{l.experience(),
-                   l.humanCounts(),
-                   l.optionStats(),
-                   &l.shape(),
-                   l.recordRule() == RecordRule::Option,
-                   {},
-                   std::nullopt,
-                   {},
-                   true,
-                   std::nullopt};
+        const auto S = static_cast<std::size_t>(l.numStates());
+        const auto A = static_cast<std::size_t>(l.numActions());
+        Level copy{
+            l.counts(), &l.shape(), {}, std::nullopt, learning::ChangedRows(S, A), std::nullopt};
         if (l.solved()) {
             copy.warm = l.solved()->values;
             copy.reward = l.solved()->reward;
@@ -159,18 +153,8 @@ void BackgroundSolver::run() {
         }
         for (const JournalEntry& e : work) {
             Level& l = levels_[e.level];
-            applyJournal(e, l.experience, l.humanActions, l.hasOptions ? &l.options : nullptr);
-            const auto A = static_cast<std::uint32_t>(l.experience.actionCount());
-            if (e.kind == JournalEntry::Kind::Transition) {
-                l.dirty.push_back(e.s * A + e.a);
-                if (l.dirty.size() > l.experience.stateCount() * A) {
-                    l.rebuild = true; // a long time without a solve: rebuilding is cheaper
-                    l.dirty.clear();
-                }
-            } else if (e.kind == JournalEntry::Kind::Decay || e.kind == JournalEntry::Kind::Clear) {
-                l.rebuild = true; // a decay or a clear: every row changed
-                l.dirty.clear();
-            }
+            l.counts.apply(e);
+            l.changed.note(e);
         }
         work.clear();
         if (!solve) {
@@ -180,27 +164,27 @@ void BackgroundSolver::run() {
         for (std::size_t i = 0; i < levels_.size(); ++i) {
             Level& l = levels_[i];
             const auto t0 = std::chrono::steady_clock::now();
-            if (l.rebuild || !l.model) {
-                const std::size_t S = l.experience.stateCount();
-                l.model.emplace(l.experience, learning::alphaOr(config_.alpha, S));
+            if (l.changed.all() || !l.model) {
+                const std::size_t S = l.counts.experience.stateCount();
+                l.model.emplace(l.counts.experience, learning::alphaOr(config_.alpha, S));
             } else {
-                l.model->update(l.experience, l.dirty); // O(changed rows) in the usual case
+                // O(changed rows) in the usual case
+                l.model->update(l.counts.experience, l.changed.rows());
                 ++incrementalModels_;
             }
-            l.dirty.clear();
-            l.rebuild = false;
+            l.changed.clear();
             const double modelMs =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                     .count();
-            result[i] = solveExperience(l.experience,
-                                        l.humanActions.values(),
+            result[i] = solveExperience(l.counts.experience,
+                                        l.counts.humanActions.values(),
                                         config_,
                                         true,
                                         l.warm.size() > 0 ? &l.warm : nullptr,
                                         tick,
                                         &*l.model,
                                         l.shape,
-                                        l.hasOptions ? &l.options : nullptr,
+                                        l.counts.optionsOrNull(),
                                         l.reward ? &*l.reward : nullptr);
             result[i]->solveMs += modelMs;
             l.warm = result[i]->values;

@@ -1,10 +1,10 @@
 // The online re-solve: the divergence trigger is exact and behaves, the worker's journal-replayed
 // copy matches the game's counts, and its fast policy agrees with the paper's Jacobi solve.
 #include "dodge/agent/background_solver.hpp"
-#include "dodge/agent/model_divergence.hpp"
 #include "dodge/agent/simulation.hpp"
 #include "dodge/control/demonstrators.hpp"
 #include "dodge/learning/laplace_model.hpp"
+#include "dodge/learning/model_divergence.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -42,11 +42,13 @@ TEST_CASE("divergence: exact against the dense definition, zero when nothing cha
                  0.0);
     }
     const learning::Experience then = e;
-    agent::ModelDivergence d(S, 4);
+    learning::ModelDivergence d(S, 4);
     CHECK(d.divergence(e, 0.1) == 0.0);
     // Change two pairs: one seen before, one new.
     for (auto [s, a, s1] : {std::tuple{3u, 1u, 4u}, {3u, 1u, 29u}, {3u, 1u, 4u}, {11u, 2u, 0u}}) {
-        d.beforeRecord(e, s, a);
+        const learning::JournalEntry entry{
+            learning::JournalEntry::Kind::Transition, 0, 0, s, a, s1, 0.0};
+        d.beforeApply(e, entry);
         e.record(s, a, s1, 0.0);
     }
     CHECK(d.changedPairs() == 2);

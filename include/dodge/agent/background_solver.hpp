@@ -15,12 +15,13 @@ namespace dodge::agent {
 
 /**
  * The worker owns its own copy of each level's experience and brings it up to date from the
- * journal the levels write (JournalEntry), so the game thread never copies a model: it appends
- * O(1) entries per observation and hands the journal over by swapping two vectors under a
- * mutex. A solve uses the fast exact solver (Jacobi, warm-started from the previous V,
- * span stopping rule: the same greedy policy as the paper's Jacobi run up to near-ties); the
- * result is installed by the game thread between ticks (install()), so a tick never waits.
- * Headless and experiment runs solve synchronously instead: wall-clock must not decide results.
+ * journal the levels write (JournalEntry, the same entries the levels apply to their own counts),
+ * so the game thread never copies a model: it appends O(1) entries per observation and hands the
+ * journal over by swapping two vectors under a mutex. A solve uses the fast exact solver (Jacobi,
+ * warm-started from the previous V, span stopping rule: the same greedy policy as the paper's
+ * Jacobi run up to near-ties); the result is installed by the game thread between ticks
+ * (install()), so a tick never waits. Headless and experiment runs solve synchronously instead:
+ * wall-clock must not decide results.
  */
 class BackgroundSolver {
 public:
@@ -54,17 +55,13 @@ public:
 
 private:
     struct Level {
-        learning::Experience experience;
-        FadingCounts humanActions;
-        learning::OptionStats options;     ///< empty unless the level records options
+        learning::LevelCounts counts;      ///< the game level's, brought up to date by the journal
         const LevelShape* shape = nullptr; ///< the level's (immutable, shared read-only)
-        bool hasOptions = false;
         Eigen::VectorXd warm;
-        /** The Laplace model of `experience` as of the last solve, and the rows changed since
-         *  (`rebuild`: a decay or a clear changed every row, or there is no model yet). */
+        /** The Laplace model of the counts as of the last solve, and the rows the journal
+         *  changed since (all: a decay or a clear changed every row). */
         std::optional<learning::LaplaceModel> model;
-        std::vector<std::uint32_t> dirty;
-        bool rebuild = true;
+        learning::ChangedRows changed;
         std::optional<LearnedReward> reward; ///< the last fit, where the next one starts
     };
     void run();

@@ -2,11 +2,12 @@
 #pragma once
 
 #include "dodge/learning/experience.hpp"
+#include "dodge/learning/level_journal.hpp"
 
 #include <cstdint>
 #include <vector>
 
-namespace dodge::agent {
+namespace dodge::learning {
 
 /**
  * D = sum over (s, a) changed since the last solve of w(s, a) * KL(T_now(s,a,.) || T_then(s,a,.)),
@@ -23,26 +24,28 @@ class ModelDivergence {
 public:
     ModelDivergence(std::size_t S, std::size_t A);
 
-    /** Call before experience.record(s, a, ...): saves the pair's counts as of the last solve. */
-    void beforeRecord(const learning::Experience& experience, std::size_t s, std::size_t a);
+    /** Call before `experience` applies `entry`: a Transition's pair, the first time it changes,
+     *  has its counts as of the last solve saved (other entries change nothing here). */
+    void beforeApply(const Experience& experience, const JournalEntry& entry);
     /** D against the counts saved since the last reset(). */
-    double divergence(const learning::Experience& experience, double alpha) const;
+    double divergence(const Experience& experience, double alpha) const;
     /** The model was just handed to a solver: changes are counted from here. */
     void reset();
     std::size_t changedPairs() const { return changed_.size(); }
+    /** The pairs changed since the last reset(). */
+    const ChangedRows& changed() const { return changed_; }
 
 private:
     struct Saved {
-        std::uint32_t row = 0;
         std::uint32_t first = 0; ///< into oldSucc_
         std::uint32_t count = 0;
         double visits = 0;
     };
     std::size_t S_;
     std::size_t A_;
-    std::vector<std::int32_t> slot_; ///< per row: index into changed_, -1 = unchanged
-    std::vector<Saved> changed_;
-    std::vector<learning::Experience::Successor> oldSucc_;
+    ChangedRows changed_;
+    std::vector<Saved> saved_; ///< per changed_ row, in its order
+    std::vector<Experience::Successor> oldSucc_;
 };
 
-} // namespace dodge::agent
+} // namespace dodge::learning

@@ -1,42 +1,43 @@
 // Exact visit-weighted KL between the model now and at the last solve.
-#include "dodge/agent/model_divergence.hpp"
+#include "dodge/learning/model_divergence.hpp"
 
 #include "dodge/learning/laplace_model.hpp"
 
 #include <cmath>
 
-namespace dodge::agent {
+namespace dodge::learning {
 
-ModelDivergence::ModelDivergence(std::size_t S, std::size_t A) : S_(S), A_(A), slot_(S * A, -1) {}
+ModelDivergence::ModelDivergence(std::size_t S, std::size_t A) : S_(S), A_(A), changed_(S, A) {}
 
-void ModelDivergence::beforeRecord(const learning::Experience& e, std::size_t s, std::size_t a) {
-    const std::size_t row = s * A_ + a;
-    if (slot_[row] >= 0) {
+void ModelDivergence::beforeApply(const Experience& e, const JournalEntry& entry) {
+    if (!changed_.note(entry)) {
         return;
     }
-    slot_[row] = static_cast<std::int32_t>(changed_.size());
+    const std::size_t s = entry.s;
+    const std::size_t a = entry.a;
     Saved saved;
-    saved.row = static_cast<std::uint32_t>(row);
     saved.first = static_cast<std::uint32_t>(oldSucc_.size());
     for (const auto succ : e.successors(s, a)) {
         oldSucc_.push_back(succ);
     }
     saved.count = static_cast<std::uint32_t>(oldSucc_.size() - saved.first);
     saved.visits = e.visits(s, a);
-    changed_.push_back(saved);
+    saved_.push_back(saved);
 }
 
-double ModelDivergence::divergence(const learning::Experience& e, double alpha) const {
+double ModelDivergence::divergence(const Experience& e, double alpha) const {
     const double S = static_cast<double>(S_);
-    const double a0 = alpha > 0 ? alpha : learning::defaultAlpha(S_);
+    const double a0 = alpha > 0 ? alpha : defaultAlpha(S_);
     const double total = static_cast<double>(e.recordCount());
     if (total <= 0) {
         return 0.0;
     }
     double D = 0;
-    for (const Saved& saved : changed_) {
-        const std::size_t s = saved.row / A_;
-        const std::size_t a = saved.row % A_;
+    const std::span<const std::uint32_t> rows = changed_.rows();
+    for (std::size_t j = 0; j < rows.size(); ++j) {
+        const Saved& saved = saved_[j];
+        const std::size_t s = rows[j] / A_;
+        const std::size_t a = rows[j] % A_;
         const double nNow = e.visits(s, a);
         const double zNow = nNow + a0 * S;
         const double zThen = saved.visits + a0 * S;
@@ -63,11 +64,9 @@ double ModelDivergence::divergence(const learning::Experience& e, double alpha) 
 }
 
 void ModelDivergence::reset() {
-    for (const Saved& saved : changed_) {
-        slot_[saved.row] = -1;
-    }
     changed_.clear();
+    saved_.clear();
     oldSucc_.clear();
 }
 
-} // namespace dodge::agent
+} // namespace dodge::learning
