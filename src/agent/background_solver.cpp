@@ -20,7 +20,8 @@ std::vector<MdpLevel*> levelsOf(LearningNpc& npc) {
 }
 } // namespace
 
-BackgroundSolver::BackgroundSolver(LearningNpc& npc) : npc_(npc), config_(npc.config()) {
+BackgroundSolver::BackgroundSolver(LearningNpc& npc)
+    : npc_(npc), settings_(solveSettings(npc.config())) {
     const auto levels = levelsOf(npc);
     for (std::size_t i = 0; i < levels.size(); ++i) {
         MdpLevel& l = *levels[i];
@@ -166,7 +167,7 @@ void BackgroundSolver::run() {
             const auto t0 = std::chrono::steady_clock::now();
             if (l.changed.all() || !l.model) {
                 const std::size_t S = l.counts.experience.stateCount();
-                l.model.emplace(l.counts.experience, learning::alphaOr(config_.alpha, S));
+                l.model.emplace(l.counts.experience, learning::alphaOr(settings_.alpha, S));
             } else {
                 // O(changed rows) in the usual case
                 l.model->update(l.counts.experience, l.changed.rows());
@@ -176,16 +177,16 @@ void BackgroundSolver::run() {
             const double modelMs =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                     .count();
-            result[i] = solveExperience(l.counts.experience,
-                                        l.counts.humanActions.values(),
-                                        config_,
-                                        true,
-                                        l.warm.size() > 0 ? &l.warm : nullptr,
-                                        tick,
-                                        &*l.model,
-                                        l.shape,
-                                        l.counts.optionsOrNull(),
-                                        l.reward ? &*l.reward : nullptr);
+            result[i] = learning::solveExperience(l.counts.experience,
+                                                  l.counts.humanActions.values(),
+                                                  settings_,
+                                                  true,
+                                                  l.warm.size() > 0 ? &l.warm : nullptr,
+                                                  tick,
+                                                  &*l.model,
+                                                  l.shape,
+                                                  l.counts.optionsOrNull(),
+                                                  l.reward ? &*l.reward : nullptr);
             result[i]->solveMs += modelMs;
             l.warm = result[i]->values;
             l.reward = result[i]->reward;

@@ -80,7 +80,7 @@ private:
     std::array<std::optional<SolvedPolicy>, 2> done_; // guarded
     bool hasDone_ = false;                            // guarded
     std::vector<Level> levels_;                       // worker thread only, after construction
-    AgentConfig config_;                              // copy, worker thread only
+    learning::LevelSolveSettings settings_;           // the npc config's, worker thread only
     std::int64_t solves_ = 0;
     std::atomic<std::int64_t> incrementalModels_{0};
     double lastSolveMs_ = 0;

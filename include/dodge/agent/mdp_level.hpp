@@ -3,6 +3,7 @@
 
 #include "dodge/agent/agent_config.hpp"
 #include "dodge/agent/encoding_cache.hpp"
+#include "dodge/agent/level_policy.hpp"
 #include "dodge/agent/level_recorder.hpp"
 #include "dodge/agent/reward_features.hpp"
 #include "dodge/agent/state_encoder.hpp"
@@ -52,8 +53,8 @@ SolvedPolicy solveExperience(const learning::Experience& experience,
  * One level, composed of parts with one job each: the encoding cache (EncodingCache), the record
  * rules (LevelRecorder), the counts (learning::LevelCounts, changed only by journal entries),
  * the divergence since the last solve (learning::ModelDivergence), the solve
- * (learning::solveExperience) and acting on its result with the fallback (here). Every change
- * to the counts is one journal entry, applied here and mirrored to a background solver.
+ * (learning::solveExperience) and acting on its result with the fallback (LevelPolicy). Every
+ * change to the counts is one journal entry, applied here and mirrored to a background solver.
  */
 class MdpLevel final : private LevelRecorder::Sink {
 public:
@@ -110,7 +111,7 @@ public:
      * future hits is higher than any tried action's, so the raw argmax walks into balls it has
      * never seen hit anyone.
      */
-    core::Dir act(int s, bool fallback) const;
+    core::Dir act(int s, bool fallback) const { return policy_.act(s, fallback); }
     /**
      * The action to take in s as an index (0..numActions()-1), or -1 when the policy does not
      * decide there (no policy, not confident, a Follow or Forced state: the caller's fallback).
@@ -118,11 +119,15 @@ public:
      * distribution of the solve (drawing from `rng` only when more than one action has
      * probability > 0).
      */
-    int chooseAction(int s, bool fallback, core::Rng& rng, int previous = -1) const;
+    int chooseAction(int s, bool fallback, core::Rng& rng, int previous = -1) const {
+        return policy_.chooseAction(s, fallback, rng, previous);
+    }
     /** The acting distribution in s (numActions() entries; all zero where the policy does not
      *  decide). `previous`: the option self ran just before (a go 0..3 that ended by entering
      *  this zone), or -1; with one, the prior is weighted by persistence() (option level only). */
-    std::array<double, kOptionActions> actionDistribution(int s, int previous = -1) const;
+    std::array<double, kOptionActions> actionDistribution(int s, int previous = -1) const {
+        return policy_.actionDistribution(s, previous);
+    }
 
     /** How the next option relates to a go-d just ended: the same way, back, a turn, a hold. */
     using Relation = LevelRecorder::Relation;
@@ -148,7 +153,7 @@ public:
     bool setPersistenceCounts(const std::array<double, 2 * kRelations>& counts) {
         return recorder_.setPersistenceCounts(counts);
     }
-    bool confident(int s) const;
+    bool confident(int s) const { return policy_.confident(s); }
     double stateVisits(int s) const;
 
     const learning::Experience& experience() const { return counts_.experience; }
@@ -162,8 +167,8 @@ public:
     }
     /** Everything counted (what a background solver copies). */
     const learning::LevelCounts& counts() const override { return counts_; }
-    const std::optional<SolvedPolicy>& solved() const { return solved_; }
-    void setSolved(SolvedPolicy p) { solved_ = std::move(p); }
+    const std::optional<SolvedPolicy>& solved() const { return policy_.solved(); }
+    void setSolved(SolvedPolicy p) { policy_.set(std::move(p)); }
     void clear();
     void decay(double factor);
 
@@ -189,7 +194,7 @@ private:
     learning::LevelCounts counts_;
     EncodingCache cache_;
     LevelRecorder recorder_;
-    std::optional<SolvedPolicy> solved_;
+    LevelPolicy policy_;
     learning::ModelDivergence divergence_;
     std::vector<JournalEntry>* journal_ = nullptr;
     std::uint8_t levelIndex_ = 0;
