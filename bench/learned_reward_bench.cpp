@@ -1,7 +1,7 @@
 /** @file The game's learned-reward update (issue 16) at the default sizes: the option zone
  *  level (5 x 5 zones, 1250 states x 5 options) with its recorded features, after 20 000 ticks
  *  of FSM training against the sidestepper, then 300 more ticks (30 s of play): one warm
- *  update (agent::fitLevelReward at the background solver's budget, on features built once
+ *  update (learning::fitLevelReward at the background solver's budget, on features built once
  *  outside the loop, as a solve builds them once), and the whole re-solve
  *  it is part of (fit plus acting solve, agent::solveExperience). The ego level keeps the
  *  hand-set reward (docs/IRL.md), so this is the whole IRL cost of a re-solve. */
@@ -56,10 +56,11 @@ void BM_LearnedRewardUpdate(benchmark::State& state) {
     const learning::StateActionMatrix human = zone.humanActions();
     const learning::FeatureMatrix phi =
         learning::optionFeatures(zone.optionStats(), t.npc->config().gamma);
+    const learning::LevelSolveSettings settings = agent::solveSettings(t.npc->config());
     agent::LearnedReward r;
     for (auto _ : state) {
-        r = agent::fitLevelReward(
-            t.model, human, t.npc->config(), zone.shape(), phi, t.discounts, &t.previous);
+        r = learning::fitLevelReward(
+            t.model, human, settings, zone.shape(), phi, t.discounts, &t.previous);
         benchmark::DoNotOptimize(r.weights.data());
     }
     state.counters["iterations"] = r.iterations;

@@ -18,7 +18,7 @@ JournalEntry transition(std::uint32_t s, std::uint32_t a, std::uint32_t s1, doub
 }
 } // namespace
 
-TEST_CASE("ChangedRows: each changed row once, in order; a decay or a clear changes all") {
+TEST_CASE("ChangedRows: each changed row once, in order, and every row after a decay or a clear") {
     ChangedRows rows(6, 4);
     CHECK(rows.size() == 0);
     CHECK_FALSE(rows.all());
@@ -42,7 +42,7 @@ TEST_CASE("ChangedRows: each changed row once, in order; a decay or a clear chan
     CHECK(rows.all());
 }
 
-TEST_CASE("LevelCounts::apply: the counts are the journal applied in order; the changed rows "
+TEST_CASE("LevelCounts::apply: the counts are the journal applied in order, and the changed rows "
           "bring a Laplace model up to date") {
     const std::size_t S = 12;
     const std::size_t A = 4;

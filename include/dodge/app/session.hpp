@@ -55,7 +55,7 @@ public:
         std::int64_t trainTicks = 600; ///< FSM training ticks before the first policy
         double tps = 10.0;             ///< for showing ages in seconds
         /** Re-solve on a worker thread when the model has moved by klThreshold (D, see
-         *  agent::ModelDivergence), at most every minSolveInterval ticks. Off: solve only on
+         *  learning::ModelDivergence), at most every minSolveInterval ticks. Off: solve only on
          *  the training deadline and the key, on the game thread. */
         bool background = false;
         double klThreshold = 0.02;
