@@ -1,12 +1,9 @@
-// One learned MDP level: the composition of its parts, the shape of its states, acting.
+// One learned MDP level: the composition of its parts, and the shape of its states.
 #include "dodge/agent/mdp_level.hpp"
 
 #include "dodge/agent/ego_encoder.hpp"
 #include "dodge/agent/paper_encoder.hpp"
 #include "dodge/learning/laplace_model.hpp"
-
-#include <algorithm>
-#include <cmath>
 
 namespace dodge::agent {
 

@@ -6,28 +6,22 @@ namespace dodge::learning {
 LevelCounts::LevelCounts(std::size_t S, std::size_t A)
     : experience(S, A), humanActions(static_cast<Eigen::Index>(S), static_cast<Eigen::Index>(A)) {}
 
-void LevelCounts::apply(const JournalEntry& entry) {
-    applyJournal(entry, experience, humanActions, hasOptions ? &options : nullptr);
-}
-
-void applyJournal(const JournalEntry& e,
-                  Experience& experience,
-                  FadingCounts& humanActions,
-                  OptionStats* options) {
+void LevelCounts::apply(const JournalEntry& e) {
+    OptionStats* const opts = hasOptions ? &options : nullptr;
     switch (e.kind) {
     case JournalEntry::Kind::OptionReward:
-        if (options != nullptr) {
-            options->addRewardAt(e.s, e.a, e.s1, e.value);
+        if (opts != nullptr) {
+            opts->addRewardAt(e.s, e.a, e.s1, e.value);
         }
         break;
     case JournalEntry::Kind::OptionEnd:
-        if (options != nullptr) {
-            options->addExecutions(e.s, e.a, e.s1, e.value);
+        if (opts != nullptr) {
+            opts->addExecutions(e.s, e.a, e.s1, e.value);
         }
         break;
     case JournalEntry::Kind::OptionFeature:
-        if (options != nullptr && e.feature < options->featureCount()) {
-            options->addFeatureAt(e.s, e.a, e.s1, e.feature, e.value);
+        if (opts != nullptr && e.feature < opts->featureCount()) {
+            opts->addFeatureAt(e.s, e.a, e.s1, e.feature, e.value);
         }
         break;
     case JournalEntry::Kind::Transition:
@@ -39,15 +33,15 @@ void applyJournal(const JournalEntry& e,
     case JournalEntry::Kind::Decay:
         experience.decay(e.value);
         humanActions.decay(e.value);
-        if (options != nullptr) {
-            options->decay(e.value);
+        if (opts != nullptr) {
+            opts->decay(e.value);
         }
         break;
     case JournalEntry::Kind::Clear:
         experience.clear();
         humanActions.clear();
-        if (options != nullptr) {
-            options->clear();
+        if (opts != nullptr) {
+            opts->clear();
         }
         break;
     }

@@ -22,7 +22,6 @@ namespace dodge::agent {
 
 // The game-free parts of a level live in learning (level_journal.hpp, level_solve.hpp,
 // model_divergence.hpp); the agent names them as before.
-using learning::applyJournal;
 using learning::FadingCounts;
 using learning::JournalEntry;
 using learning::kColdIrlIterations;

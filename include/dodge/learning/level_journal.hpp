@@ -81,15 +81,10 @@ struct LevelCounts {
     OptionStats options;
     bool hasOptions = false;
     const OptionStats* optionsOrNull() const { return hasOptions ? &options : nullptr; }
-    /** Apply one change (the game's level and the worker's copy both go through here). */
+    /** Apply one change (the game's level and the worker's copy both go through here; the
+     *  option entries only when hasOptions). */
     void apply(const JournalEntry& entry);
 };
-
-/** Apply a journal entry to an experience copy (`options` may be null for a level without). */
-void applyJournal(const JournalEntry& entry,
-                  Experience& experience,
-                  FadingCounts& humanActions,
-                  OptionStats* options = nullptr);
 
 /**
  * The (s, a) rows of an S x A experience that journal entries changed since the last clear(),
