@@ -95,7 +95,8 @@ TEST_CASE("replay loop: plays at the recorded rate, p pauses, o steps one tick, 
           atPause + 2);
 }
 
-TEST_CASE("replay loop: ] seeks 100 ticks on, the end of the recording pauses, a signal ends it") {
+TEST_CASE("replay loop: the forward key seeks 100 ticks on, the end of the recording pauses, a "
+          "signal ends it") {
     Run r;
     r.screen.keyAt(1s, ']');
     r.screen.keyAt(2s, 'p');
