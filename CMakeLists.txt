@@ -90,6 +90,14 @@ target_compile_definitions(dodge_tests PRIVATE DODGE_TEST_DATA="${PROJECT_SOURCE
                                                DODGE_EXAMPLE_BOT="$<TARGET_FILE:example_bot>"
                                                DODGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(dodge_tests dodgeball example_bot)
+# The headers most test files parse, precompiled once (CI builds twice without ccache: issue 14).
+# tests/main.cpp defines DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN before doctest.h, so it parses its own.
+option(DODGE_PCH "Precompile the heavy headers of the test program" ON)
+if(DODGE_PCH)
+    target_precompile_headers(dodge_tests PRIVATE <doctest/doctest.h> <Eigen/Core> <string> <vector>
+                              <algorithm> <sstream> <filesystem> <fstream> <optional>)
+    set_source_files_properties(tests/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+endif()
 # The doctest suite "slow" (`* doctest::test_suite("slow")`) marks the heavy statistical tests,
 # which tools/test runs in the Release build and skips under the sanitizers (ctest -LE slow): its
 # test cases get the CTest label slow from tests/slow_labels.cmake, which ctest runs after the
