@@ -99,10 +99,11 @@ if(DODGE_PCH)
     set_source_files_properties(tests/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 endif()
 # The doctest suite "slow" (`* doctest::test_suite("slow")`) marks the heavy statistical tests,
-# which tools/test runs in the Release build and skips under the sanitizers (ctest -LE slow): its
-# test cases get the CTest label slow from tests/slow_labels.cmake, which ctest runs after the
-# discovered tests (one listing; ADD_LABELS would start the binary once per test case at build
-# time, minutes under the sanitizers).
+# which tools/test runs in the Release build and skips under the sanitizers (-LE slow): its
+# test cases get the CTest label slow, and every discovered case the label doctest, from
+# tests/slow_labels.cmake, which ctest runs after the discovered tests (two listings; ADD_LABELS
+# would start the binary once per test case at build time, minutes under the sanitizers). Under
+# the sanitizers tools/test runs the doctest cases in a few processes and the rest through ctest.
 doctest_discover_tests(dodge_tests)
 # doctest's discovery splits a test name at ';' (a CMake list separator): each fragment matches
 # no test case and "passes", so a name with ';' would never run under ctest. Refuse such names.
