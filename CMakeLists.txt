@@ -105,11 +105,11 @@ endif()
 # would start the binary once per test case at build time, minutes under the sanitizers). Under
 # the sanitizers tools/test runs the doctest cases in a few processes and the rest through ctest.
 doctest_discover_tests(dodge_tests)
-# doctest's discovery splits a test name at ';' (a CMake list separator): each fragment matches
-# no test case and "passes", so a name with ';' would never run under ctest. Refuse such names.
+# doctest's discovery hands the test names to CMake as a list: a ';' splits a name (each fragment
+# matches no test case and "passes", so it never runs under ctest) and an unbalanced '[' or ']'
+# swallows the names after it. tests/check_test_names.sh refuses such names.
 add_test(NAME test_names_have_no_semicolon
-         COMMAND sh -c "out=$(\"$1\" --list-test-cases) && [ -n \"$out\" ] && ! printf '%s' \"$out\" | grep -F ';'"
-                 sh $<TARGET_FILE:dodge_tests>)
+         COMMAND sh ${PROJECT_SOURCE_DIR}/tests/check_test_names.sh $<TARGET_FILE:dodge_tests>)
 file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/dodge_tests_slow.cmake
      CONTENT "set(DODGE_TESTS_EXE [==[$<TARGET_FILE:dodge_tests>]==])
 include([==[${PROJECT_SOURCE_DIR}/tests/slow_labels.cmake]==])
