@@ -91,8 +91,8 @@ TEST_CASE("replay loop: plays at the recorded rate, p pauses, o steps one tick, 
     CHECK(r.screen.frameAt(5s + 50ms)->contains("PAUSED"));
     CHECK(shownTick(r.screen.frameAt(7s)) == atPause + 1);
     CHECK(shownTick(r.screen.frameAt(8s)) == atPause + 2);
-    CHECK(shownTick(r.screen.frames().back().rows.empty() ? nullptr : &r.screen.frames().back()) ==
-          atPause + 2);
+    REQUIRE_FALSE(r.screen.frames().empty());
+    CHECK(shownTick(&r.screen.frames().back()) == atPause + 2); // q quits: no tick after
 }
 
 TEST_CASE("replay loop: the forward key seeks 100 ticks on, the end of the recording pauses, a "
