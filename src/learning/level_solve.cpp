@@ -9,7 +9,6 @@
 #include <cassert>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <optional>
 
 namespace dodge::learning {
@@ -333,12 +332,7 @@ LearnedReward fitLevelReward(const LaplaceModel& model,
     LearnedReward out;
     out.handSet = config.handSet;
     IrlPrior prior = gaussianPrior(out.handSet, config.rewardPrior);
-    prior.lower =
-        Eigen::VectorXd::Constant(out.handSet.size(), -std::numeric_limits<double>::infinity());
-    prior.upper = config.rewardUpper.size() == out.handSet.size()
-                      ? config.rewardUpper
-                      : Eigen::VectorXd::Constant(out.handSet.size(),
-                                                  std::numeric_limits<double>::infinity());
+    prior.upper = config.rewardUpper; // no lower bounds; empty: no upper bounds either
     IrlSettings settings;
     const bool warm = previous != nullptr && previous->weights.size() == out.handSet.size() &&
                       previous->handSet == out.handSet;

@@ -63,7 +63,7 @@ struct LevelSolveSettings {
     double symmetryPrior = 0;
     /** A learned reward (options with handSet.size() features): the hand-set weights (the
      *  prior mean), the prior's standard deviation, the player model's temperature, and the
-     *  weights' upper bounds (handSet.size(); +inf where free). */
+     *  weights' upper bounds (handSet.size(), +inf where free; empty: none). */
     bool rewardLearned = false;
     Eigen::VectorXd handSet;
     double rewardPrior = 1.0;
