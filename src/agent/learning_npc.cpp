@@ -52,6 +52,7 @@ void LearningNpc::reset() {
     selfPos_.reset();
     opponentPos_.reset();
     opponentStill_ = 0;
+    opponentMoved_ = Dir::None;
     selfPrevious_ = CalmStyle::kStand;
     selfMoved_ = Dir::None;
     zone_->breakSegments();
@@ -297,17 +298,36 @@ Dir LearningNpc::engageMove(const core::World& world, int self) {
 
 std::optional<Dir> LearningNpc::keepLineMove(const core::World& world, int self) const {
     // A throwing chance (the opponent in line and in range, a ball ready) lasts only while the
-    // line does, and a throw needs it for the reaction delay: keep the line meanwhile (stand,
-    // or step along it) instead of letting the option walk off it. Close range never gets
-    // here: the opponent poised to throw is the ego level's takeover.
+    // line does, and a throw needs it for the reaction delay: keep the line meanwhile instead of
+    // letting the option walk off it. Close range never gets here: the opponent poised to throw
+    // is the ego level's takeover.
     const auto& me = world.chars[static_cast<std::size_t>(self)];
     if (me.cooldown > 0) {
         return std::nullopt;
     }
-    const Dir aim = control::aimFrom(world, self, me.pos, config_->fsm.throwRange);
+    const int range = config_->fsm.throwRange;
+    const Dir aim = control::aimFrom(world, self, me.pos, range);
     if (aim == Dir::None) {
         return std::nullopt;
     }
+    // The opponent moves as self does: one that stepped across the line (a strafe) is followed
+    // side by side when the same step keeps self in line with where the strafe takes it. Most
+    // of the FSM's throws at a kiting style came from such runs; standing let the line go
+    // (docs/EXPERIMENTS.md, "Keeping a line").
+    const Dir strafe = opponentMoved_;
+    if (strafe != Dir::None && strafe != aim && strafe != core::opposite(aim)) {
+        const int foe = core::other(self);
+        const core::Vec2 them = world.chars[static_cast<std::size_t>(foe)].pos;
+        if (core::canMove(world, foe, strafe) && core::canMove(world, self, strafe) &&
+            control::safeMove(world, self, strafe, 2)) {
+            const core::Vec2 c = core::stepFrom(me.pos, strafe);
+            const core::Vec2 next = core::stepFrom(them, strafe);
+            if (core::manhattan(c, next) <= range && core::inLine(world.arena, c, next)) {
+                return strafe;
+            }
+        }
+    }
+    // Otherwise stand facing it, or step along the line to face it.
     return me.facing == aim || !core::canMove(world, self, aim) ? Dir::None : aim;
 }
 
@@ -472,6 +492,7 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
     selfPos_ = here;
     const core::Vec2 there = world.chars[static_cast<std::size_t>(core::other(self))].pos;
     opponentStill_ = opponentPos_ && *opponentPos_ == there ? opponentStill_ + 1 : 0;
+    opponentMoved_ = opponentPos_ ? CalmStyle::moved(*opponentPos_, there) : Dir::None;
     opponentPos_ = there;
     const Mode m = effectiveMode();
     // Dynamic difficulty (on while `mistakes` > 0, in the learned modes): the further the NPC

@@ -153,6 +153,42 @@ TEST_CASE("option executor: a throwing chance keeps the line until the throw") {
     CHECK(thrownAt == npc.config().reactionTicks()); // after the reaction delay, not before
 }
 
+TEST_CASE("option executor: a strafing opponent is followed side by side until the throw") {
+    agent::AgentConfig cfg; // ego, option zone level
+    cfg.mistakes = 0;
+    // The player one row below the NPC's, 8 cells away: not yet in line.
+    core::World w = test::worldFromAscii({"............",
+                                          "............",
+                                          "............",
+                                          "............",
+                                          "............",
+                                          "............",
+                                          ".........N..",
+                                          ".@..........",
+                                          "............"});
+    agent::LearningNpc npc(cfg, w.arena, 5);
+    npc.computePolicy(0);
+    npc.setMode(agent::Mode::Mdp);
+    REQUIRE(npc.hasPolicy());
+    (void)npc.decide(w, core::kNpc);   // sees where the player stands
+    w.chars[core::kPlayer].pos.y -= 1; // the player steps north, into line
+    w.chars[core::kNpc].facing = Dir::N;
+    int thrownAt = -1;
+    for (int t = 0; t < 5 && thrownAt < 0; ++t) {
+        CAPTURE(t);
+        REQUIRE(w.chars[core::kNpc].pos.y == w.chars[core::kPlayer].pos.y); // the line holds
+        const core::Command c = npc.decide(w, core::kNpc);
+        if (c.throwDir != Dir::None) {
+            CHECK(c.throwDir == Dir::W); // turned to the player with the throw
+            thrownAt = t;
+        } else {
+            CHECK(c.move == Dir::N); // the player keeps strafing north: so does the NPC
+        }
+        core::step(w, {core::Command{Dir::N, Dir::None}, c});
+    }
+    CHECK(thrownAt == npc.config().reactionTicks()); // after the reaction delay, not before
+}
+
 TEST_CASE("return fire: under threat, a ripening chance is kept only while standing is safe") {
     agent::AgentConfig cfg; // ego, option zone level
     cfg.mistakes = 0;

@@ -149,13 +149,14 @@ private:
     CalmStyle style_;
     int playerSituation_ = -1; ///< the player's calm situation at beginTick (-1: not calm)
     core::Vec2 playerPos_{};   ///< the player's cell at beginTick
-    int playerPrevious_ = CalmStyle::kStand; ///< the player's last tick's move
-    std::optional<core::Vec2> selfPos_;      ///< self's cell at the last decide()
-    int selfPrevious_ = CalmStyle::kStand;   ///< self's last tick's move
-    core::Dir selfMoved_ = core::Dir::None;  ///< self's last actual move (standing skipped)
-    int calmTicks_ = 0;                      ///< ticks since either side last threw
-    std::optional<core::Vec2> opponentPos_;  ///< the opponent's cell at the last decide()
-    int opponentStill_ = 0;                  ///< ticks the opponent has not moved
+    int playerPrevious_ = CalmStyle::kStand;    ///< the player's last tick's move
+    std::optional<core::Vec2> selfPos_;         ///< self's cell at the last decide()
+    int selfPrevious_ = CalmStyle::kStand;      ///< self's last tick's move
+    core::Dir selfMoved_ = core::Dir::None;     ///< self's last actual move (standing skipped)
+    int calmTicks_ = 0;                         ///< ticks since either side last threw
+    std::optional<core::Vec2> opponentPos_;     ///< the opponent's cell at the last decide()
+    int opponentStill_ = 0;                     ///< ticks the opponent has not moved
+    core::Dir opponentMoved_ = core::Dir::None; ///< the opponent's last tick's move
     int reaction_ = 0; ///< this tick's throw reaction delay (the difficulty's, plus the lead)
     std::array<int, 2> lastCooldown_{}; ///< cooldowns seen last tick (a rise is a throw)
     std::int64_t ticksObserved_ = 0;
