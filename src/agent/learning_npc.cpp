@@ -261,6 +261,13 @@ Dir LearningNpc::engageMove(const core::World& world, int self) {
         // it every tick), but it crosses the lines of one who stands: stand, and let it come
         // into line (it throws, or the chance ripens).
         engageTarget_.reset();
+        // Out of throwing range of it, though, its lines pass by too far away (a runner along
+        // the far walls): wait at the middle of the arena, whose row and column reach every wall.
+        const core::Vec2 mid{world.arena.width() / 2, world.arena.height() / 2};
+        if (apart > hi && core::manhattan(me.pos, mid) > 1) {
+            const Dir d = control::stepToward(world, self, mid, rng_);
+            return d != Dir::None && control::safeMove(world, self, d, 2) ? d : Dir::None;
+        }
         return Dir::None;
     }
     const auto good = [&](core::Vec2 c) {

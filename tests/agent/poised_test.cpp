@@ -302,6 +302,45 @@ TEST_CASE("engagement: the walk reaches a throwing line against a standing playe
     CHECK(npc.lastSource() == agent::LearningNpc::MoveSource::Engage);
 }
 
+TEST_CASE("engagement: an opponent on the move out of throwing range is waited for mid-arena") {
+    agent::AgentConfig cfg;
+    cfg.mistakes = 0;
+    cfg.fallback = false;
+    cfg.engageTicks = 1;
+    // 50 cells wide: the walk phase (29 ticks) cannot bring the NPC within throwing range of a
+    // player pacing at the west wall, so the stand phase begins out of range.
+    const std::string open(50, '.');
+    std::vector<std::string> rows(9, open);
+    rows[4][1] = '@';
+    rows[4][48] = 'N';
+    core::World w = test::worldFromAscii(std::vector<std::string_view>(rows.begin(), rows.end()));
+    const core::Vec2 mid{w.arena.width() / 2, w.arena.height() / 2};
+    agent::LearningNpc npc(cfg, w.arena, 9);
+    npc.computePolicy(0);
+    npc.setMode(agent::Mode::Mdp);
+    int outOfRange = 0;
+    int towardMiddle = 0;
+    for (int t = 0; t < 60; ++t) {
+        core::Command c = npc.decide(w, core::kNpc);
+        c.throwDir = Dir::None; // keep it calm
+        const int calm = t + 1;
+        const bool standPhase = ((calm - cfg.engageTicks) / 30) % 2 == 1;
+        const core::Vec2 at = w.chars[core::kNpc].pos;
+        if (standPhase && core::manhattan(at, w.chars[core::kPlayer].pos) > cfg.fsm.throwRange) {
+            REQUIRE(npc.lastSource() == agent::LearningNpc::MoveSource::Engage);
+            ++outOfRange;
+            const bool closer =
+                c.move != Dir::None &&
+                core::manhattan(core::stepFrom(at, c.move), mid) < core::manhattan(at, mid);
+            towardMiddle += closer || core::manhattan(at, mid) <= 1 ? 1 : 0;
+        }
+        const core::Command pace{t % 2 == 0 ? Dir::S : Dir::N, Dir::None};
+        core::step(w, {pace, c});
+    }
+    CHECK(outOfRange > 5);
+    CHECK(towardMiddle == outOfRange); // every such tick: a step to the middle, or there
+}
+
 TEST_CASE("engagement: an opponent on the move, in range, is waited for in alternate phases") {
     agent::AgentConfig cfg;
     cfg.mistakes = 0;
