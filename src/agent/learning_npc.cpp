@@ -252,6 +252,10 @@ Dir LearningNpc::engageMove(const core::World& world, int self) {
     // does not make the walk turn back and forth.
     const auto& me = world.chars[static_cast<std::size_t>(self)];
     const core::Vec2 them = world.chars[static_cast<std::size_t>(core::other(self))].pos;
+    // Lines beyond the window in which the opponent counts as poised, and a walk that does not
+    // enter it: the ego level would take over there and step back, and an engagement walk that
+    // led in again made a two-tick cycle (a kiter cornered, standing, for 120 ticks).
+    const int window = EgoEncoder::kPoisedEtaBuckets * std::max(1, world.config.ballSpeed);
     const int lo = config_->fsm.nearDistance;
     const int hi = config_->fsm.throwRange;
     const int apart = core::manhattan(me.pos, them);
@@ -288,7 +292,8 @@ Dir LearningNpc::engageMove(const core::World& world, int self) {
                 if (!good(c)) {
                     continue;
                 }
-                const int cost = core::manhattan(me.pos, c);
+                // A line inside the window only when it is much nearer (a close fighter).
+                const int cost = core::manhattan(me.pos, c) + (k <= window ? 3 : 0);
                 if (!engageTarget_ || cost < best) {
                     engageTarget_ = c;
                     best = cost;
@@ -299,8 +304,25 @@ Dir LearningNpc::engageMove(const core::World& world, int self) {
     if (!engageTarget_ || *engageTarget_ == me.pos) {
         return fsm_.chooseMove(world, self);
     }
+    const auto fine = [&](Dir d) {
+        if (d == Dir::None || !control::safeMove(world, self, d, 2)) {
+            return false;
+        }
+        const core::Vec2 to = core::stepFrom(me.pos, d);
+        return to == *engageTarget_ || !core::poisedOpponentAt(world, self, to, window).found;
+    };
     const Dir d = control::stepToward(world, self, *engageTarget_, rng_);
-    return d != Dir::None && control::safeMove(world, self, d, 2) ? d : Dir::None;
+    if (fine(d)) {
+        return d;
+    }
+    const int togo = core::manhattan(me.pos, *engageTarget_);
+    for (const Dir alt : core::kDirs) {
+        if (alt != d && core::canMove(world, self, alt) &&
+            core::manhattan(core::stepFrom(me.pos, alt), *engageTarget_) < togo && fine(alt)) {
+            return alt;
+        }
+    }
+    return Dir::None;
 }
 
 std::optional<Dir> LearningNpc::keepLineMove(const core::World& world, int self) const {

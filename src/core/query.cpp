@@ -88,7 +88,10 @@ Threat nearestThreat(const World& w, int self, int window, int lateral) {
 }
 
 Threat poisedOpponent(const World& w, int self, int window) {
-    const Character& me = w.chars[static_cast<std::size_t>(self)];
+    return poisedOpponentAt(w, self, w.chars[static_cast<std::size_t>(self)].pos, window);
+}
+
+Threat poisedOpponentAt(const World& w, int self, Vec2 at, int window) {
     const int them = other(self);
     const Character& op = w.chars[static_cast<std::size_t>(them)];
     if (op.cooldown > 1) {
@@ -101,8 +104,8 @@ Threat poisedOpponent(const World& w, int self, int window) {
     if (inFlight >= std::min(w.config.maxBallsPerSide, kMaxBallsPerSide)) {
         return {};
     }
-    const int dx = me.pos.x - op.pos.x;
-    const int dy = me.pos.y - op.pos.y;
+    const int dx = at.x - op.pos.x;
+    const int dy = at.y - op.pos.y;
     // The line closer to the opponent's: horizontal when |dy| <= |dx| (x on ties, as dominantDir).
     const bool horizontal = std::abs(dy) <= std::abs(dx);
     Ball virtualBall;
@@ -111,11 +114,11 @@ Threat poisedOpponent(const World& w, int self, int window) {
     virtualBall.dir = horizontal ? (dx > 0 ? Dir::E : Dir::W) : (dy > 0 ? Dir::S : Dir::N);
     int along = 0;
     int offset = 0;
-    if (!approach(virtualBall, me.pos, along, offset) || along < 1 || along > window ||
+    if (!approach(virtualBall, at, along, offset) || along < 1 || along > window ||
         std::abs(offset) > 1) {
         return {};
     }
-    const Vec2 cross = crossing(virtualBall, me.pos);
+    const Vec2 cross = crossing(virtualBall, at);
     if (!clearLine(w.arena, op.pos, cross) || !w.arena.free(cross)) {
         return {};
     }

@@ -302,6 +302,47 @@ TEST_CASE("engagement: the walk reaches a throwing line against a standing playe
     CHECK(npc.lastSource() == agent::LearningNpc::MoveSource::Engage);
 }
 
+TEST_CASE("engagement: the walk to a line does not step where the opponent is poised") {
+    agent::AgentConfig cfg;
+    cfg.mistakes = 0;
+    cfg.fallback = false;
+    cfg.engageTicks = 1;
+    // The player stands in a corner. The line cells 4 away are inside the window where the
+    // player is poised to throw, and so are the cells beside them: a walk stepping there was
+    // walked back by the ego level's takeover the next tick, and stepped in again (a cycle).
+    core::World w = test::worldFromAscii({"............",
+                                          "............",
+                                          "............",
+                                          "............",
+                                          "............",
+                                          "....N.......",
+                                          "............",
+                                          "............",
+                                          "@..........."});
+    agent::LearningNpc npc(cfg, w.arena, 9);
+    npc.computePolicy(0);
+    npc.setMode(agent::Mode::Mdp);
+    const int window = agent::EgoEncoder::kPoisedEtaBuckets * w.config.ballSpeed;
+    int walked = 0;
+    for (int t = 0; t < 40; ++t) {
+        core::Command c = npc.decide(w, core::kNpc);
+        c.throwDir = Dir::None; // keep it calm
+        const bool engaged = npc.lastSource() == agent::LearningNpc::MoveSource::Engage;
+        core::step(w, {core::Command{}, c});
+        if (engaged && c.move != Dir::None) {
+            ++walked;
+            const core::Vec2 at = w.chars[core::kNpc].pos;
+            const core::Vec2 them = w.chars[core::kPlayer].pos;
+            CAPTURE(at.x);
+            CAPTURE(at.y);
+            // Into the window only onto the line itself, where the chance ripens.
+            CHECK((!core::poisedOpponent(w, core::kNpc, window).found || at.x == them.x ||
+                   at.y == them.y));
+        }
+    }
+    CHECK(walked > 0);
+}
+
 TEST_CASE("engagement: an opponent on the move out of throwing range is waited for mid-arena") {
     agent::AgentConfig cfg;
     cfg.mistakes = 0;
