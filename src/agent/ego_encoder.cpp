@@ -93,8 +93,7 @@ EgoEncoder::Features EgoEncoder::features(const core::World& w, int self) const 
             f.ballDir = t.dir;
             f.offset = t.offset;
             f.eta = std::min(t.eta, kEtaBuckets);
-        } else if (const core::Threat p = core::poisedOpponent(w, self, kPoisedEtaBuckets * speed);
-                   p.found) {
+        } else if (const core::Threat p = core::poisedOpponent(w, self, poisedWindow(w)); p.found) {
             f.ball = 2;
             f.poised = true;
             f.ballDir = p.dir;
@@ -124,7 +123,7 @@ bool EgoEncoder::takeover(const core::World& w, int self) {
     }
     const int speed = std::max(1, w.config.ballSpeed);
     return core::nearestThreat(w, self, kEtaBuckets * speed, 1).found ||
-           core::poisedOpponent(w, self, kPoisedEtaBuckets * speed).found;
+           core::poisedOpponent(w, self, poisedWindow(w)).found;
 }
 
 int EgoEncoder::encode(const core::World& w, int self) const {

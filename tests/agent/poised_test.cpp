@@ -322,7 +322,7 @@ TEST_CASE("engagement: the walk to a line does not step where the opponent is po
     agent::LearningNpc npc(cfg, w.arena, 9);
     npc.computePolicy(0);
     npc.setMode(agent::Mode::Mdp);
-    const int window = agent::EgoEncoder::kPoisedEtaBuckets * w.config.ballSpeed;
+    const int window = agent::EgoEncoder::poisedWindow(w);
     int walked = 0;
     for (int t = 0; t < 40; ++t) {
         core::Command c = npc.decide(w, core::kNpc);
@@ -348,12 +348,11 @@ TEST_CASE("engagement: an opponent on the move out of throwing range is waited f
     cfg.mistakes = 0;
     cfg.fallback = false;
     cfg.engageTicks = 1;
-    // 50 cells wide: the walk phase (29 ticks) cannot bring the NPC within throwing range of a
-    // player pacing at the west wall, so the stand phase begins out of range.
-    const std::string open(50, '.');
-    std::vector<std::string> rows(9, open);
-    rows[4][1] = '@';
-    rows[4][48] = 'N';
+    // The default arena's size: the middle's row and column reach every wall within range.
+    const std::string open(25, '.');
+    std::vector<std::string> rows(15, open);
+    rows[7][0] = '@';
+    rows[0][24] = 'N';
     core::World w = test::worldFromAscii(std::vector<std::string_view>(rows.begin(), rows.end()));
     const core::Vec2 mid{w.arena.width() / 2, w.arena.height() / 2};
     agent::LearningNpc npc(cfg, w.arena, 9);
@@ -375,11 +374,42 @@ TEST_CASE("engagement: an opponent on the move out of throwing range is waited f
                 core::manhattan(core::stepFrom(at, c.move), mid) < core::manhattan(at, mid);
             towardMiddle += closer || core::manhattan(at, mid) <= 1 ? 1 : 0;
         }
+        if (!standPhase) {
+            c.move = Dir::None; // held in its corner through the walk phase: out of range
+        }
         const core::Command pace{t % 2 == 0 ? Dir::S : Dir::N, Dir::None};
         core::step(w, {pace, c});
     }
     CHECK(outOfRange > 5);
     CHECK(towardMiddle == outOfRange); // every such tick: a step to the middle, or there
+}
+
+TEST_CASE("engagement: a walk whose line is behind the poised window finds another line") {
+    agent::AgentConfig cfg;
+    cfg.mistakes = 0;
+    cfg.fallback = false;
+    cfg.engageTicks = 1;
+    // The player stands 4 below the NPC's wall row. The nearest line cell, the corner 4 cells
+    // from the player, is reached only through the cell beside it, inside the poised window.
+    const std::string open(25, '.');
+    std::vector<std::string> rows(15, open);
+    rows[4][0] = '@';
+    rows[0][2] = 'N';
+    core::World w = test::worldFromAscii(std::vector<std::string_view>(rows.begin(), rows.end()));
+    agent::LearningNpc npc(cfg, w.arena, 9);
+    npc.computePolicy(0);
+    npc.setMode(agent::Mode::Mdp);
+    const int window = agent::EgoEncoder::poisedWindow(w);
+    bool lined = false;
+    for (int t = 0; t < 60 && !lined; ++t) {
+        core::Command c = npc.decide(w, core::kNpc);
+        c.throwDir = Dir::None; // keep it calm
+        core::step(w, {core::Command{}, c});
+        const core::Vec2 at = w.chars[core::kNpc].pos;
+        const core::Vec2 them = w.chars[core::kPlayer].pos;
+        lined = (at.x == them.x || at.y == them.y) && core::manhattan(at, them) > window;
+    }
+    CHECK(lined); // in line beyond the window, instead of standing by the corner
 }
 
 TEST_CASE("engagement: an opponent on the move, in range, is waited for in alternate phases") {

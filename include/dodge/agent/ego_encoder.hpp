@@ -4,6 +4,8 @@
 
 #include "dodge/agent/state_encoder.hpp"
 
+#include <algorithm>
+
 namespace dodge::agent {
 
 /**
@@ -63,6 +65,11 @@ public:
      *  dominant direction breaks the tie x first) turns only approximately. */
     int turned(int s, int quarterTurns) const;
     Features features(const core::World& world, int self) const;
+    /** Cells along its line within which the opponent counts as poised: kPoisedEtaBuckets
+     *  ticks of the ball's flight. */
+    static int poisedWindow(const core::World& world) {
+        return kPoisedEtaBuckets * std::max(1, world.config.ballSpeed);
+    }
     /** The ego level's takeover condition: self was hit, a ball comes, or the opponent is
      *  poised to throw (the zone level's threat bit says the same). */
     static bool takeover(const core::World& world, int self);
