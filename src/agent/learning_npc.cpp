@@ -245,41 +245,16 @@ Dir LearningNpc::keepOffPointBlank(const core::World& world, int self, Dir move)
 }
 
 Dir LearningNpc::engageMove(const core::World& world, int self) {
-    // Line up: walk to a free cell that shares a row or column with the opponent, with a clear
-    // path, between the FSM's near distance and its throwing range, the nearest one (the FSM's
-    // approach walks at the opponent and wanders in between, reversing ~40% of its moves against
-    // a retreating style). The target is kept while it stays such a cell, so a moving opponent
+    // Line up: walk to the nearest free cell that shares a row or column with the opponent, with
+    // a clear path, between the FSM's near distance and its throwing range (the FSM's approach
+    // walks at the opponent and wanders in between, reversing ~40% of its moves against a
+    // retreating style). The target is kept while it stays such a cell, so a moving opponent
     // does not make the walk turn back and forth.
     const auto& me = world.chars[static_cast<std::size_t>(self)];
     const core::Vec2 them = world.chars[static_cast<std::size_t>(core::other(self))].pos;
-    // Lines beyond the window in which the opponent counts as poised are preferred, and the walk
-    // does not enter that window but onto its line: the ego level takes over there and steps
-    // back, and a walk that led in again made a two-tick cycle (a kiter standing in a corner).
-    const int window = EgoEncoder::poisedWindow(world);
     const int lo = config_->fsm.nearDistance;
     const int hi = config_->fsm.throwRange;
     const int apart = core::manhattan(me.pos, them);
-    // A step towards `to` that is safe and not into the window (but onto `to` itself).
-    const auto walk = [&](core::Vec2 to) -> std::optional<Dir> {
-        const auto fine = [&](Dir d) {
-            if (d == Dir::None || !control::safeMove(world, self, d, 2)) {
-                return false;
-            }
-            const core::Vec2 at = core::stepFrom(me.pos, d);
-            return at == to || !core::poisedOpponentAt(world, self, at, window).found;
-        };
-        const Dir d = control::stepToward(world, self, to, rng_);
-        if (fine(d)) {
-            return d;
-        }
-        const int togo = core::manhattan(me.pos, to);
-        for (const Dir alt : core::kDirs) {
-            if (alt != d && fine(alt) && core::manhattan(core::stepFrom(me.pos, alt), to) < togo) {
-                return alt;
-            }
-        }
-        return std::nullopt;
-    };
     const bool standPhase = ((calmTicks_ - config_->engageTicks) / 30) % 2 == 1;
     if (standPhase && opponentStill_ < kStillTicks && apart >= lo) {
         // An opponent on the move does not stay on a line walked to (a circling style steps off
@@ -295,7 +270,8 @@ Dir LearningNpc::engageMove(const core::World& world, int self) {
         const bool reaches =
             std::max(mid.x, w - 1 - mid.x) <= hi && std::max(mid.y, h - 1 - mid.y) <= hi;
         if (reaches && apart > hi && core::manhattan(me.pos, mid) > 1) {
-            return walk(mid).value_or(Dir::None);
+            const Dir d = control::stepToward(world, self, mid, rng_);
+            return d != Dir::None && control::safeMove(world, self, d, 2) ? d : Dir::None;
         }
         return Dir::None;
     }
@@ -307,47 +283,29 @@ Dir LearningNpc::engageMove(const core::World& world, int self) {
         return (c.x == them.x || c.y == them.y) && d >= lo && d <= hi &&
                core::clearLine(world.arena, c, them);
     };
-    // The target: the nearest line cell, one inside the window costing 3 steps more (a close
-    // fighter keeps 3-4 cells: lines only beyond it ended in stalemates), or none inside.
-    const auto pick = [&](bool inside) {
+    if (!(engageTarget_ && good(*engageTarget_) && *engageTarget_ != me.pos)) {
         engageTarget_.reset();
         int best = 0;
         for (const Dir d : core::kDirs) {
             for (int k = lo; k <= hi; ++k) {
                 const core::Vec2 step = core::delta(d);
                 const core::Vec2 c{them.x + step.x * k, them.y + step.y * k};
-                if (!good(c) || (!inside && k <= window)) {
+                if (!good(c)) {
                     continue;
                 }
-                const int cost = core::manhattan(me.pos, c) + (k <= window ? 3 : 0);
+                const int cost = core::manhattan(me.pos, c);
                 if (!engageTarget_ || cost < best) {
                     engageTarget_ = c;
                     best = cost;
                 }
             }
         }
-    };
-    if (!(engageTarget_ && good(*engageTarget_) && *engageTarget_ != me.pos)) {
-        pick(true);
     }
     if (!engageTarget_ || *engageTarget_ == me.pos) {
         return fsm_.chooseMove(world, self);
     }
-    if (const std::optional<Dir> d = walk(*engageTarget_)) {
-        return *d;
-    }
-    // Every way to a line inside the window passes through it (self by a wall or in a corner):
-    // a line beyond it, or else the FSM moves.
-    if (core::manhattan(*engageTarget_, them) <= window) {
-        pick(false);
-        if (engageTarget_ && *engageTarget_ != me.pos) {
-            if (const std::optional<Dir> d = walk(*engageTarget_)) {
-                return *d;
-            }
-        }
-    }
-    engageTarget_.reset();
-    return fsm_.chooseMove(world, self);
+    const Dir d = control::stepToward(world, self, *engageTarget_, rng_);
+    return d != Dir::None && control::safeMove(world, self, d, 2) ? d : Dir::None;
 }
 
 std::optional<Dir> LearningNpc::keepLineMove(const core::World& world, int self) const {

@@ -88,10 +88,7 @@ Threat nearestThreat(const World& w, int self, int window, int lateral) {
 }
 
 Threat poisedOpponent(const World& w, int self, int window) {
-    return poisedOpponentAt(w, self, w.chars[static_cast<std::size_t>(self)].pos, window);
-}
-
-Threat poisedOpponentAt(const World& w, int self, Vec2 at, int window) {
+    const Character& me = w.chars[static_cast<std::size_t>(self)];
     const int them = other(self);
     const Character& op = w.chars[static_cast<std::size_t>(them)];
     if (op.cooldown > 1) {
@@ -104,8 +101,8 @@ Threat poisedOpponentAt(const World& w, int self, Vec2 at, int window) {
     if (inFlight >= std::min(w.config.maxBallsPerSide, kMaxBallsPerSide)) {
         return {};
     }
-    const int dx = at.x - op.pos.x;
-    const int dy = at.y - op.pos.y;
+    const int dx = me.pos.x - op.pos.x;
+    const int dy = me.pos.y - op.pos.y;
     // The line closer to the opponent's: horizontal when |dy| <= |dx| (x on ties, as dominantDir).
     const bool horizontal = std::abs(dy) <= std::abs(dx);
     Ball virtualBall;
@@ -114,11 +111,11 @@ Threat poisedOpponentAt(const World& w, int self, Vec2 at, int window) {
     virtualBall.dir = horizontal ? (dx > 0 ? Dir::E : Dir::W) : (dy > 0 ? Dir::S : Dir::N);
     int along = 0;
     int offset = 0;
-    if (!approach(virtualBall, at, along, offset) || along < 1 || along > window ||
+    if (!approach(virtualBall, me.pos, along, offset) || along < 1 || along > window ||
         std::abs(offset) > 1) {
         return {};
     }
-    const Vec2 cross = crossing(virtualBall, at);
+    const Vec2 cross = crossing(virtualBall, me.pos);
     if (!clearLine(w.arena, op.pos, cross) || !w.arena.free(cross)) {
         return {};
     }

@@ -302,14 +302,14 @@ TEST_CASE("engagement: the walk reaches a throwing line against a standing playe
     CHECK(npc.lastSource() == agent::LearningNpc::MoveSource::Engage);
 }
 
-TEST_CASE("engagement: the walk to a line does not step where the opponent is poised") {
+TEST_CASE("engagement: the walk to a line does not step back where the takeover stepped away") {
     agent::AgentConfig cfg;
     cfg.mistakes = 0;
     cfg.fallback = false;
     cfg.engageTicks = 1;
-    // The player stands in a corner. The line cells 4 away are inside the window where the
-    // player is poised to throw, and so are the cells beside them: a walk stepping there was
-    // walked back by the ego level's takeover the next tick, and stepped in again (a cycle).
+    // The player stands in a corner. The line cells 4 away are reached through cells beside
+    // them where the player is poised to throw: the ego level took over there and stepped back,
+    // the walk stepped in again, and so on (a two-tick cycle).
     core::World w = test::worldFromAscii({"............",
                                           "............",
                                           "............",
@@ -322,25 +322,24 @@ TEST_CASE("engagement: the walk to a line does not step where the opponent is po
     agent::LearningNpc npc(cfg, w.arena, 9);
     npc.computePolicy(0);
     npc.setMode(agent::Mode::Mdp);
-    const int window = agent::EgoEncoder::poisedWindow(w);
-    int walked = 0;
-    for (int t = 0; t < 40; ++t) {
+    bool lined = false;
+    std::vector<core::Vec2> cells;
+    for (int t = 0; t < 40 && !lined; ++t) {
         core::Command c = npc.decide(w, core::kNpc);
         c.throwDir = Dir::None; // keep it calm
-        const bool engaged = npc.lastSource() == agent::LearningNpc::MoveSource::Engage;
         core::step(w, {core::Command{}, c});
-        if (engaged && c.move != Dir::None) {
-            ++walked;
-            const core::Vec2 at = w.chars[core::kNpc].pos;
-            const core::Vec2 them = w.chars[core::kPlayer].pos;
-            CAPTURE(at.x);
-            CAPTURE(at.y);
-            // Into the window only onto the line itself, where the chance ripens.
-            CHECK((!core::poisedOpponent(w, core::kNpc, window).found || at.x == them.x ||
-                   at.y == them.y));
-        }
+        const core::Vec2 at = w.chars[core::kNpc].pos;
+        const core::Vec2 them = w.chars[core::kPlayer].pos;
+        cells.push_back(at);
+        lined =
+            (at.x == them.x || at.y == them.y) && core::manhattan(at, them) >= cfg.fsm.nearDistance;
     }
-    CHECK(walked > 0);
+    CHECK(lined);  // it reaches a line instead of cycling between two cells
+    int flips = 0; // A-B-A steps
+    for (std::size_t i = 2; i < cells.size(); ++i) {
+        flips += cells[i] == cells[i - 2] && cells[i] != cells[i - 1] ? 1 : 0;
+    }
+    CHECK(flips <= 2);
 }
 
 TEST_CASE("engagement: an opponent on the move out of throwing range is waited for mid-arena") {
@@ -384,13 +383,13 @@ TEST_CASE("engagement: an opponent on the move out of throwing range is waited f
     CHECK(towardMiddle == outOfRange); // every such tick: a step to the middle, or there
 }
 
-TEST_CASE("engagement: a walk whose line is behind the poised window finds another line") {
+TEST_CASE("engagement: a walk whose way to a line is barred finds another line") {
     agent::AgentConfig cfg;
     cfg.mistakes = 0;
     cfg.fallback = false;
     cfg.engageTicks = 1;
     // The player stands 4 below the NPC's wall row. The nearest line cell, the corner 4 cells
-    // from the player, is reached only through the cell beside it, inside the poised window.
+    // from the player, is reached only through the cell beside it, where the player is poised.
     const std::string open(25, '.');
     std::vector<std::string> rows(15, open);
     rows[4][0] = '@';
@@ -399,7 +398,6 @@ TEST_CASE("engagement: a walk whose line is behind the poised window finds anoth
     agent::LearningNpc npc(cfg, w.arena, 9);
     npc.computePolicy(0);
     npc.setMode(agent::Mode::Mdp);
-    const int window = agent::EgoEncoder::poisedWindow(w);
     bool lined = false;
     for (int t = 0; t < 60 && !lined; ++t) {
         core::Command c = npc.decide(w, core::kNpc);
@@ -407,9 +405,9 @@ TEST_CASE("engagement: a walk whose line is behind the poised window finds anoth
         core::step(w, {core::Command{}, c});
         const core::Vec2 at = w.chars[core::kNpc].pos;
         const core::Vec2 them = w.chars[core::kPlayer].pos;
-        lined = (at.x == them.x || at.y == them.y) && core::manhattan(at, them) > window;
+        lined = at.x == them.x || at.y == them.y;
     }
-    CHECK(lined); // in line beyond the window, instead of standing by the corner
+    CHECK(lined); // in line (and its throw ripens), instead of standing by the corner
 }
 
 TEST_CASE("engagement: an opponent on the move, in range, is waited for in alternate phases") {

@@ -119,7 +119,6 @@ TEST_CASE("fair throwing: the learning NPC's reaction delay grows with its diffi
     // One tick per full 10%: (share, expected reaction).
     for (const auto& [mistakes, expected] : {std::pair{0.0, 3},
                                              std::pair{0.065, 3},
-                                             std::pair{0.09, 3},
                                              std::pair{0.099, 3},
                                              std::pair{0.1, 4},
                                              std::pair{0.2, 5},

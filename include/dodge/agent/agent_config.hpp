@@ -84,10 +84,10 @@ struct AgentConfig {
      *  dynamic difficulty doubles it per point the NPC leads the match and halves it per point
      *  behind, scales the FSM helper's own mistake rate the same way (never above it), and
      *  delays the NPC's throws a tick per point of lead (LearningNpc::decide). 0 = no difficulty
-     *  at all. 0.09: the keyboard-model bot then wins at least 35% of its first matches
+     *  at all. 0.065: the keyboard-model bot then wins at least 35% of its first matches
      *  (tests/control/keyboard_model_test.cpp prints the record); from 0.1 reactionTicks()
      *  adds a tick (which loses the NPC nearly every first match). */
-    double mistakes = 0.09;
+    double mistakes = 0.065;
     /** The ego level's rotation prior: up to this many pseudo-observations per (state, action)
      *  from the same situation turned by quarter turns (withSymmetryPrior); 0 = none. */
     double symmetryPrior = 3;

@@ -124,9 +124,9 @@ private:
      *  safe until the throw is due and one tick after (AgentConfig::returnFire). */
     bool holdFire(const core::World& world, int self) const;
     core::Dir holdMove(const core::World& world, int self, int zone);
-    /** The engagement rule's walk: to a cell in line with the opponent, in throwing range, not
-     *  through the window where it is poised; against an opponent on the move, alternate
-     *  30-tick phases of standing (at the middle of the arena when out of range). */
+    /** The engagement rule's walk: to a cell in line with the opponent, in throwing range;
+     *  against an opponent on the move, alternate 30-tick phases of standing (at the middle of
+     *  the arena when out of range). */
     core::Dir engageMove(const core::World& world, int self);
     /** `move`, unless it ends within point-blank range of an opponent who can throw (a ball
      *  from there hits before any dodge): then a move that stays out of it, or standing. */

@@ -32,8 +32,6 @@ Threat nearestThreat(const World& world, int self, int window, int lateral = 1);
  * made, before any dodge, so a thrown ball's threat does not cover it.
  */
 Threat poisedOpponent(const World& world, int self, int window);
-/** poisedOpponent as if `self` stood on `at` instead (a move being weighed). */
-Threat poisedOpponentAt(const World& world, int self, Vec2 at, int window);
 
 /**
  * A throwing chance for `self`: it can throw now (cooldown 0, a ball left to throw) and the
