@@ -9,6 +9,7 @@
 #include "support/board.hpp"
 
 #include <doctest/doctest.h>
+#include <memory>
 
 using namespace dodge;
 using core::Dir;
@@ -25,6 +26,34 @@ core::World row(int gap, const std::string& between = "") {
     }
     return test::worldFromAscii(
         {"............", "............", line, "............", "............"});
+}
+
+/** An open board of the default arena's size (25 x 15) with the player and the NPC on the given
+ *  cells. */
+core::World openBoard(core::Vec2 player, core::Vec2 npc) {
+    std::vector<std::string> rows(15, std::string(25, '.'));
+    rows[static_cast<std::size_t>(player.y)][static_cast<std::size_t>(player.x)] = '@';
+    rows[static_cast<std::size_t>(npc.y)][static_cast<std::size_t>(npc.x)] = 'N';
+    return test::worldFromAscii(std::vector<std::string_view>(rows.begin(), rows.end()));
+}
+
+/** The engagement tests' configuration: no difficulty, no FSM fallback, the engagement rule
+ *  after one calm tick. */
+agent::AgentConfig engagingConfig() {
+    agent::AgentConfig cfg;
+    cfg.mistakes = 0;
+    cfg.fallback = false;
+    cfg.engageTicks = 1;
+    return cfg;
+}
+
+/** An NPC in mdp mode with a policy from no data, so that the rules under test move it. */
+std::unique_ptr<agent::LearningNpc>
+engagingNpc(const agent::AgentConfig& cfg, const core::World& w, std::uint64_t seed) {
+    auto npc = std::make_unique<agent::LearningNpc>(cfg, w.arena, seed);
+    npc->computePolicy(0);
+    npc->setMode(agent::Mode::Mdp);
+    return npc;
 }
 
 } // namespace
@@ -302,14 +331,11 @@ TEST_CASE("engagement: the walk reaches a throwing line against a standing playe
     CHECK(npc.lastSource() == agent::LearningNpc::MoveSource::Engage);
 }
 
-TEST_CASE("engagement: the walk to a line does not step back where the takeover stepped away") {
-    agent::AgentConfig cfg;
-    cfg.mistakes = 0;
-    cfg.fallback = false;
-    cfg.engageTicks = 1;
+TEST_CASE("engagement: against a player in a corner the walk reaches a line, no two-cell cycle") {
+    const agent::AgentConfig cfg = engagingConfig();
     // The player stands in a corner. The line cells 4 away are reached through cells beside
-    // them where the player is poised to throw: the ego level took over there and stepped back,
-    // the walk stepped in again, and so on (a two-tick cycle).
+    // them where the player is poised to throw, where the ego level takes over (against a
+    // kiter in a corner, trained, the NPC cycled between such a cell and the one before it).
     core::World w = test::worldFromAscii({"............",
                                           "............",
                                           "............",
@@ -319,13 +345,11 @@ TEST_CASE("engagement: the walk to a line does not step back where the takeover 
                                           "............",
                                           "............",
                                           "@..........."});
-    agent::LearningNpc npc(cfg, w.arena, 9);
-    npc.computePolicy(0);
-    npc.setMode(agent::Mode::Mdp);
+    const auto npc = engagingNpc(cfg, w, 9);
     bool lined = false;
     std::vector<core::Vec2> cells;
     for (int t = 0; t < 40 && !lined; ++t) {
-        core::Command c = npc.decide(w, core::kNpc);
+        core::Command c = npc->decide(w, core::kNpc);
         c.throwDir = Dir::None; // keep it calm
         core::step(w, {core::Command{}, c});
         const core::Vec2 at = w.chars[core::kNpc].pos;
@@ -343,30 +367,21 @@ TEST_CASE("engagement: the walk to a line does not step back where the takeover 
 }
 
 TEST_CASE("engagement: an opponent on the move out of throwing range is waited for mid-arena") {
-    agent::AgentConfig cfg;
-    cfg.mistakes = 0;
-    cfg.fallback = false;
-    cfg.engageTicks = 1;
+    const agent::AgentConfig cfg = engagingConfig();
     // The default arena's size: the middle's row and column reach every wall within range.
-    const std::string open(25, '.');
-    std::vector<std::string> rows(15, open);
-    rows[7][0] = '@';
-    rows[0][24] = 'N';
-    core::World w = test::worldFromAscii(std::vector<std::string_view>(rows.begin(), rows.end()));
+    core::World w = openBoard({0, 7}, {24, 0});
     const core::Vec2 mid{w.arena.width() / 2, w.arena.height() / 2};
-    agent::LearningNpc npc(cfg, w.arena, 9);
-    npc.computePolicy(0);
-    npc.setMode(agent::Mode::Mdp);
+    const auto npc = engagingNpc(cfg, w, 9);
     int outOfRange = 0;
     int towardMiddle = 0;
     for (int t = 0; t < 60; ++t) {
-        core::Command c = npc.decide(w, core::kNpc);
+        core::Command c = npc->decide(w, core::kNpc);
         c.throwDir = Dir::None; // keep it calm
         const int calm = t + 1;
         const bool standPhase = ((calm - cfg.engageTicks) / 30) % 2 == 1;
         const core::Vec2 at = w.chars[core::kNpc].pos;
         if (standPhase && core::manhattan(at, w.chars[core::kPlayer].pos) > cfg.fsm.throwRange) {
-            REQUIRE(npc.lastSource() == agent::LearningNpc::MoveSource::Engage);
+            REQUIRE(npc->lastSource() == agent::LearningNpc::MoveSource::Engage);
             ++outOfRange;
             const bool closer =
                 c.move != Dir::None &&
@@ -384,23 +399,14 @@ TEST_CASE("engagement: an opponent on the move out of throwing range is waited f
 }
 
 TEST_CASE("engagement: a walk whose way to a line is barred finds another line") {
-    agent::AgentConfig cfg;
-    cfg.mistakes = 0;
-    cfg.fallback = false;
-    cfg.engageTicks = 1;
+    const agent::AgentConfig cfg = engagingConfig();
     // The player stands 4 below the NPC's wall row. The nearest line cell, the corner 4 cells
     // from the player, is reached only through the cell beside it, where the player is poised.
-    const std::string open(25, '.');
-    std::vector<std::string> rows(15, open);
-    rows[4][0] = '@';
-    rows[0][2] = 'N';
-    core::World w = test::worldFromAscii(std::vector<std::string_view>(rows.begin(), rows.end()));
-    agent::LearningNpc npc(cfg, w.arena, 9);
-    npc.computePolicy(0);
-    npc.setMode(agent::Mode::Mdp);
+    core::World w = openBoard({0, 4}, {2, 0});
+    const auto npc = engagingNpc(cfg, w, 9);
     bool lined = false;
     for (int t = 0; t < 60 && !lined; ++t) {
-        core::Command c = npc.decide(w, core::kNpc);
+        core::Command c = npc->decide(w, core::kNpc);
         c.throwDir = Dir::None; // keep it calm
         core::step(w, {core::Command{}, c});
         const core::Vec2 at = w.chars[core::kNpc].pos;
