@@ -74,7 +74,6 @@ struct JournalEntry {
 /** What a level has counted: transitions, the human's actions, option statistics (used only
  *  when the level records options). */
 struct LevelCounts {
-    LevelCounts() = default;
     LevelCounts(std::size_t S, std::size_t A);
     Experience experience;
     FadingCounts humanActions; ///< O(1) decay (a half-life decays every tick)
