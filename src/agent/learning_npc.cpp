@@ -255,6 +255,11 @@ Dir LearningNpc::engageMove(const core::World& world, int self) {
     const int lo = config_->fsm.nearDistance;
     const int hi = config_->fsm.throwRange;
     const int apart = core::manhattan(me.pos, them);
+    // A step towards `to` that is safe for 2 ticks, or standing.
+    const auto safeStep = [&](core::Vec2 to) {
+        const Dir d = control::stepToward(world, self, to, rng_);
+        return d != Dir::None && control::safeMove(world, self, d, 2) ? d : Dir::None;
+    };
     const bool standPhase = ((calmTicks_ - config_->engageTicks) / 30) % 2 == 1;
     if (standPhase && opponentStill_ < kStillTicks && apart >= lo) {
         // An opponent on the move does not stay on a line walked to (a circling style steps off
@@ -270,8 +275,7 @@ Dir LearningNpc::engageMove(const core::World& world, int self) {
         const bool reaches =
             std::max(mid.x, w - 1 - mid.x) <= hi && std::max(mid.y, h - 1 - mid.y) <= hi;
         if (reaches && apart > hi && core::manhattan(me.pos, mid) > 1) {
-            const Dir d = control::stepToward(world, self, mid, rng_);
-            return d != Dir::None && control::safeMove(world, self, d, 2) ? d : Dir::None;
+            return safeStep(mid);
         }
         return Dir::None;
     }
@@ -304,8 +308,7 @@ Dir LearningNpc::engageMove(const core::World& world, int self) {
     if (!engageTarget_ || *engageTarget_ == me.pos) {
         return fsm_.chooseMove(world, self);
     }
-    const Dir d = control::stepToward(world, self, *engageTarget_, rng_);
-    return d != Dir::None && control::safeMove(world, self, d, 2) ? d : Dir::None;
+    return safeStep(*engageTarget_);
 }
 
 std::optional<Dir> LearningNpc::keepLineMove(const core::World& world, int self) const {
@@ -330,8 +333,7 @@ std::optional<Dir> LearningNpc::keepLineMove(const core::World& world, int self)
     if (strafe != Dir::None && strafe != aim && strafe != core::opposite(aim)) {
         const int foe = core::other(self);
         const core::Vec2 them = world.chars[static_cast<std::size_t>(foe)].pos;
-        if (core::canMove(world, foe, strafe) && core::canMove(world, self, strafe) &&
-            control::safeMove(world, self, strafe, 2)) {
+        if (core::canMove(world, foe, strafe) && control::safeMove(world, self, strafe, 2)) {
             const core::Vec2 c = core::stepFrom(me.pos, strafe);
             const core::Vec2 next = core::stepFrom(them, strafe);
             if (core::manhattan(c, next) <= range && core::inLine(world.arena, c, next)) {
