@@ -553,7 +553,11 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
         break;
     }
     if (difficulty && rng_.chance(std::min(1.0, config_->mistakes * ease))) {
-        move = core::kDirs[static_cast<std::size_t>(rng_.below(4))];
+        // A person's mistake, not a twitch: it reacts a tick late and does again what it did
+        // last tick (stands if it stood, keeps its step if it moved, so a dodge comes late or a
+        // walk overshoots). A random step instead reversed the last move a quarter of the time,
+        // and the decided move then reversed it back: jitter, against every style.
+        move = moved;
         source_ = MoveSource::Mistake;
     }
     if (move != Dir::None) {
@@ -587,7 +591,7 @@ const char* moveSourceName(LearningNpc::MoveSource s) {
     case S::Goal:
         return "goal zone";
     case S::Mistake:
-        return "mistake (difficulty)";
+        return "late reaction (difficulty)";
     case S::Patrol:
         return "hold (patrols the zone)";
     }

@@ -219,7 +219,7 @@ TEST_CASE("agent settings: save info's learner rows come from the rows, in save 
     CHECK(rows[0].second == "ego, zones 5, ego opponent off");
     CHECK(rows[1].second == "record option (zone) / tick (ego), observe both, alpha auto, gamma "
                             "0.95, epsilon 1e-06, imitation 1, half-life 0");
-    CHECK(rows[2].second == "fallback on, confidence 3, replan 20, mdp-share 0.9, mistakes 0.065");
+    CHECK(rows[2].second == "fallback on, confidence 3, replan 20, mdp-share 0.9, mistakes 0.085");
     CHECK(rows[5].second == "reward line 1, return fire on, engage after 60");
     CHECK(rows[6].second == "calm style on, persistence on");
 }

@@ -118,7 +118,7 @@ TEST_CASE("keyboard model: wins 35-65% of first matches against the default NPC 
 TEST_CASE("fair throwing: the learning NPC's reaction delay grows with its difficulty (mistakes)") {
     // One tick per full 10%: (share, expected reaction).
     for (const auto& [mistakes, expected] : {std::pair{0.0, 3},
-                                             std::pair{0.065, 3},
+                                             std::pair{0.085, 3},
                                              std::pair{0.099, 3},
                                              std::pair{0.1, 4},
                                              std::pair{0.2, 5},
@@ -178,6 +178,37 @@ TEST_CASE("dynamic difficulty: the learned NPC's mistakes double per point of le
           doctest::Approx(0.2 * (1 << dodge::agent::LearningNpc::kMaxEaseLead)).epsilon(0.1));
     npc.setMode(dodge::agent::Mode::Fsm);
     CHECK(share(0, 0) == 0.0); // the FSM has its own mistake rate, not the difficulty's
+}
+
+TEST_CASE("difficulty: a mistake is a late reaction, last tick's move again, never a random "
+          "step") {
+    // Every move a mistake (share 1 at a level score): whatever it decides, the NPC does what
+    // it did the tick before. Moved east, it steps east again; stood, it stands.
+    dodge::agent::AgentConfig config;
+    config.mistakes = 1;
+    World w = worldFromAscii({".............",
+                              ".............",
+                              "..@..........",
+                              ".............",
+                              "......N......",
+                              ".............",
+                              "............."},
+                             {});
+    dodge::agent::LearningNpc npc(config, w.arena, 9);
+    npc.computePolicy(0);
+    npc.setMode(dodge::agent::Mode::Mdp);
+    (void)npc.decide(w, kNpc); // the first tick: nothing done before, so it stands
+    CHECK(npc.lastSource() == dodge::agent::LearningNpc::MoveSource::Mistake);
+    for (const Dir d : {Dir::E, Dir::S, Dir::W, Dir::N}) {
+        CAPTURE(d);
+        w.chars[kNpc].pos = dodge::core::stepFrom(w.chars[kNpc].pos, d); // what it did
+        const Command c = npc.decide(w, kNpc);
+        CHECK(npc.lastSource() == dodge::agent::LearningNpc::MoveSource::Mistake);
+        CHECK(c.move == d);
+    }
+    for (int t = 0; t < 5; ++t) { // it stood: it stands
+        CHECK(npc.decide(w, kNpc).move == Dir::None);
+    }
 }
 
 TEST_CASE("dynamic difficulty: a lead of the learned NPC delays its throws a tick per point") {

@@ -80,14 +80,15 @@ struct AgentConfig {
     int confidence = 3;    ///< visits of a state before its policy is trusted
     int replan = 20;       ///< ticks between zone goals (mdp-fsm, and ego's zone level)
     double mdpShare = 0.9; ///< hybrid: share of ticks the MDP steers
-    /** Share of learned-mode moves replaced by random ones (difficulty) at a level score; the
-     *  dynamic difficulty doubles it per point the NPC leads the match and halves it per point
-     *  behind, scales the FSM helper's own mistake rate the same way (never above it), and
-     *  delays the NPC's throws a tick per point of lead (LearningNpc::decide). 0 = no difficulty
-     *  at all. 0.065: the keyboard-model bot then wins at least 35% of its first matches
+    /** Share of learned-mode moves replaced by a late reaction (difficulty) at a level score:
+     *  the NPC does again what it did last tick instead of the decided move. The dynamic
+     *  difficulty doubles it per point the NPC leads the match and halves it per point behind,
+     *  scales the FSM helper's own mistake rate the same way (never above it), and delays the
+     *  NPC's throws a tick per point of lead (LearningNpc::decide). 0 = no difficulty at all.
+     *  0.085: the keyboard-model bot then wins at least 35% of its first matches
      *  (tests/control/keyboard_model_test.cpp prints the record); from 0.1 reactionTicks()
      *  adds a tick (which loses the NPC nearly every first match). */
-    double mistakes = 0.065;
+    double mistakes = 0.085;
     /** The ego level's rotation prior: up to this many pseudo-observations per (state, action)
      *  from the same situation turned by quarter turns (withSymmetryPrior); 0 = none. */
     double symmetryPrior = 3;

@@ -326,8 +326,9 @@ inline constexpr std::array kAgentSettings{
                  .r = DODGE_AGENT_FIELD(double, mistakes),
                  .lo = 0,
                  .hi = 1,
-                 .help = "Difficulty: share of the learned NPC's moves replaced by random ones "
-                         "at a level score (doubled per point it leads, halved per point behind)",
+                 .help = "Difficulty: share of the learned NPC's moves replaced by a late "
+                         "reaction (last tick's move again) at a level score (doubled per point "
+                         "it leads, halved per point behind)",
                  .label = "mistakes",
                  .infoRow = "play",
                  .info = "mistakes {}",

@@ -40,8 +40,9 @@ public:
         Go,         ///< option: walking to the neighbouring zone
         Hold,       ///< option: moving about inside the zone
         Goal,       ///< the one-tick zone level's goal zone, walked to
-        Mistake,    ///< the difficulty's random move replaced the decided one
-        Patrol,     ///< option: a hold before the player's calm style is known (or it is off)
+        Mistake, ///< the difficulty's late reaction (last tick's move again) replaced the decided
+                 ///< one
+        Patrol,  ///< option: a hold before the player's calm style is known (or it is off)
     };
 
     LearningNpc(const AgentConfig& config, const core::Arena& arena, std::uint64_t seed);
