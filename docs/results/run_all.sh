@@ -69,6 +69,9 @@ ablation engage-0 --state ego --conditions mdp --engage-after 0
 ablation mistakes-0.03 --state ego --conditions mdp --mistakes 0.03
 # No difficulty at all (the dynamic difficulty off with it): what the NPC does at full skill.
 ablation mistakes-0 --state ego --conditions mdp --mistakes 0
+# The difficulty's mistakes as random steps, at the share they were set to for a fair first
+# match (0.065): the NPC before mistakes became late reactions (paired with the default by seed).
+paired_run random-mistakes --state ego --conditions mdp --random-mistakes --mistakes 0.065
 # The rotation prior off, at two training lengths (paired with curve-T by seed).
 for t in 1800 20000; do
     paired_run "symmetry-0-$t" --state ego --conditions mdp --train-ticks "$t" --symmetry-prior 0

@@ -3,7 +3,8 @@
 
 Usage: docs/results/targets.py [DIR]   (DIR defaults to this script's folder)
 Reads DIR/results.csv (the default run), DIR/ablations/fsm-no-mistakes/results.csv,
-DIR/ablations/curve-T/results.csv (T = 600, 1800, 6000, 20000), DIR/ablations/symmetry-0-T and
+DIR/ablations/curve-T/results.csv (T = 600, 1800, 6000, 20000), DIR/ablations/symmetry-0-T,
+DIR/ablations/random-mistakes/results.csv and
 DIR/ablations/reward-{fixed,learned,learned-beta0}/results.csv and
 DIR/ablations/reward-walker-{ref,fixed,learned}/results.csv (issue 16), and prints Markdown tables, each
 after a '<!-- table: NAME -->' line (fill_doc.py puts them in docs/EXPERIMENTS.md).
@@ -265,6 +266,30 @@ def main():
             seeds = float(r["n"]) if r.get("n") else math.nan
             print(f"| {name} | {d} | {g('npc_hit_rate'):.4f} | {g('npc_throws_per_1000'):.1f} | "
                   f"{g('npc_balls_at_per_1000'):.1f} | {g('stalemates') * seeds:.0f} |")
+    print()
+
+    print("<!-- table: late-reaction -->")
+    print("| demonstrator | hits per ball: late / random | late − random (paired) | "
+          "jitter: late / random | late − random (paired) | stuck index: late / random | "
+          "late − random (paired) | cell coverage: late / random | stalemates: late / random |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    rnd = load(os.path.join(HERE, "ablations", "random-mistakes", "results.csv"))
+    if rnd:
+        for d in demos_of(rnd):
+            cells = []
+            for c, digits in (("npc_hit_rate", 4), ("npc_jitter", 3), ("stuck_index", 3)):
+                a, b = col(SHIPPED, d, c), per_seed(rnd, SHIPPED, d, c)
+                am, _, _ = ci(a.values())
+                bm, _, _ = ci(b.values())
+                dm, dh, _ = paired(a, b)
+                cells += [f"{fmt(am, None, digits)} / {fmt(bm, None, digits)}",
+                          fmt(dm, dh, digits)]
+            cm, _, _ = ci(col(SHIPPED, d, "cell_coverage").values())
+            cr, _, _ = ci(per_seed(rnd, SHIPPED, d, "cell_coverage").values())
+            sl = sum(col(SHIPPED, d, "stalemates").values())
+            sr = sum(per_seed(rnd, SHIPPED, d, "stalemates").values())
+            print(f"| {d} | " + " | ".join(cells) +
+                  f" | {fmt(cm, None, 3)} / {fmt(cr, None, 3)} | {sl:.0f} / {sr:.0f} |")
     print()
 
     print("<!-- table: learning-curve -->")

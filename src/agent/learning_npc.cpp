@@ -557,7 +557,8 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
         // last tick (stands if it stood, keeps its step if it moved, so a dodge comes late or a
         // walk overshoots). A random step instead reversed the last move a quarter of the time,
         // and the decided move then reversed it back: jitter, against every style.
-        move = moved;
+        move =
+            config_->randomMistakes ? core::kDirs[static_cast<std::size_t>(rng_.below(4))] : moved;
         source_ = MoveSource::Mistake;
     }
     if (move != Dir::None) {

@@ -209,6 +209,16 @@ TEST_CASE("difficulty: a mistake is a late reaction, last tick's move again, nev
     for (int t = 0; t < 5; ++t) { // it stood: it stands
         CHECK(npc.decide(w, kNpc).move == Dir::None);
     }
+    // --random-mistakes, the rule before: a random step, standing still or not.
+    npc.mutableConfig().randomMistakes = true;
+    std::array<int, 5> seen{};
+    for (int t = 0; t < 200; ++t) {
+        seen[dodge::core::index(npc.decide(w, kNpc).move)] += 1;
+    }
+    CHECK(seen[dodge::core::index(Dir::None)] == 0);
+    for (const Dir d : dodge::core::kDirs) {
+        CHECK(seen[dodge::core::index(d)] > 20);
+    }
 }
 
 TEST_CASE("dynamic difficulty: a lead of the learned NPC delays its throws a tick per point") {

@@ -89,6 +89,9 @@ struct AgentConfig {
      *  (tests/control/keyboard_model_test.cpp prints the record); from 0.1 reactionTicks()
      *  adds a tick (which loses the NPC nearly every first match). */
     double mistakes = 0.085;
+    /** A difficulty mistake is a random step (the rule before the late reaction, kept for the
+     *  experiment that compares them), not last tick's move again. Not saved. */
+    bool randomMistakes = false;
     /** The ego level's rotation prior: up to this many pseudo-observations per (state, action)
      *  from the same situation turned by quarter turns (withSymmetryPrior); 0 = none. */
     double symmetryPrior = 3;

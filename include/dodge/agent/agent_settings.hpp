@@ -623,6 +623,13 @@ inline constexpr std::array kAgentSettings{
                  .minor = 6,
                  .withSave = WithSave::Free,
                  .use = kAgentFlag | kAgentSave},
+    AgentSetting{.name = "random-mistakes",
+                 .type = AgentSettingType::Bool,
+                 .b = DODGE_AGENT_FIELD(bool, randomMistakes),
+                 .help = "Difficulty: a mistake is a random step instead of a late reaction (for "
+                         "comparison; not saved)",
+                 .flagSlot = 30,
+                 .use = kAgentFlag},
 };
 
 #undef DODGE_AGENT_FIELD
