@@ -59,6 +59,7 @@ void latency(benchmark::State& state, bool background, std::chrono::microseconds
     double divergence = 0;
     double installUs = 0; // the slowest tick that installed a finished solve
     agent::TickDriver driver(world, player, npc, &npc);
+    driver.setAutoRestart(true);
     for (auto _ : state) {
         auto next = std::chrono::steady_clock::now();
         for (std::int64_t t = 0; t < ticks; ++t) {
@@ -67,9 +68,6 @@ void latency(benchmark::State& state, bool background, std::chrono::microseconds
                 std::this_thread::sleep_until(next);
             }
             const auto t0 = std::chrono::steady_clock::now();
-            if (world.matchOver) {
-                driver.startNextMatch();
-            }
             const bool installed = solver && solver->install();
             driver.tick();
             if (solver && world.tick % 10 == 0) {

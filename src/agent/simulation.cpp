@@ -20,10 +20,8 @@ PlayStats play(core::World& world,
                 observer(after, cmds, ev);
             }
         });
+    driver.setAutoRestart(true);
     for (std::int64_t t = 0; t < ticks; ++t) {
-        if (world.matchOver) {
-            driver.startNextMatch();
-        }
         driver.tick();
     }
     return stats;

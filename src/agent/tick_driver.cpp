@@ -17,6 +17,9 @@ void TickDriver::setTraining(std::int64_t trainTicks, std::function<void()> solv
 }
 
 Tick TickDriver::tick() {
+    if (autoRestart_ && world_.matchOver) {
+        startNextMatch();
+    }
     Tick t;
     t.commands = {player_.decide(world_, core::kPlayer), npc_.decide(world_, core::kNpc)};
     if (learner_ != nullptr) {

@@ -138,6 +138,32 @@ TEST_CASE("tick driver: the next match resets each controller once, the world's 
     CHECK(npc.resets == 1);
 }
 
+TEST_CASE("tick driver: with auto-restart a tick that finds the match over starts the next one "
+          "first; without, the match stays over") {
+    std::vector<std::string> log;
+    core::World w = openWorld();
+    Probe player(log, "player");
+    Probe npc(log, "npc");
+    agent::TickDriver driver(w, player, npc, nullptr);
+    driver.tick();
+    w.matchOver = true;
+    const int match = w.match;
+    driver.tick(); // off (the default): the caller restarts
+    CHECK(w.match == match);
+    CHECK(w.matchOver);
+    CHECK(player.resets == 0);
+    driver.setAutoRestart(true);
+    driver.tick();
+    CHECK(w.match == match + 1);
+    CHECK_FALSE(w.matchOver);
+    CHECK(w.matchTick == 1); // restarted, then this tick played in the new match
+    CHECK(player.resets == 1);
+    CHECK(npc.resets == 1);
+    driver.tick(); // not over: no restart
+    CHECK(w.match == match + 1);
+    CHECK(player.resets == 1);
+}
+
 TEST_CASE("tick driver: a state edited between ticks is encoded afresh") {
     // The learner reuses the state it encoded after a tick as the next tick's state before,
     // guarded by a fingerprint (tick, positions, ball count) that cannot see a ball moved by an

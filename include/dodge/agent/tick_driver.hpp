@@ -48,8 +48,12 @@ public:
      *  0 (the default): never. */
     void setTraining(std::int64_t trainTicks, std::function<void()> solve = {});
     void setObserver(Observer observer) { observer_ = std::move(observer); }
+    /** On: a tick that finds the match over starts the next one first (startNextMatch), as
+     *  batch drivers want. Off (the default): the caller decides when, e.g. the game after its
+     *  "match over" card, headless only with --ticks. */
+    void setAutoRestart(bool on) { autoRestart_ = on; }
 
-    /** One tick, in the order above. */
+    /** One tick, in the order above (after the restart, when auto-restart is on). */
     Tick tick();
     /** After a match ended: core::startNextMatch, then reset both controllers and the learner
      *  (once, when it is one of them); what was learned is kept. */
@@ -76,6 +80,7 @@ private:
     Observer observer_;
     std::int64_t trainTicks_ = 0;
     std::function<void()> solve_;
+    bool autoRestart_ = false;
 };
 
 } // namespace dodge::agent
