@@ -90,7 +90,7 @@ struct FreeSettings {
 
 class SaveSession {
 public:
-    struct Result {
+    struct [[nodiscard]] Result {
         std::unique_ptr<SaveSession> session;    ///< null on error
         std::unique_ptr<agent::LearningNpc> npc; ///< the restored or fresh NPC; null on error
         std::optional<persist::SaveError> error;

@@ -163,7 +163,7 @@ struct ScriptError {
 };
 
 /** Either a Script or the first error found. The parser never throws (except bad_alloc). */
-class ParseResult {
+class [[nodiscard]] ParseResult {
 public:
     ParseResult(Script script) : value_(std::move(script)) {}
     ParseResult(ScriptError error) : value_(std::move(error)) {}

@@ -57,7 +57,7 @@ struct MdpFile {
  * "line N: <what was expected>", e.g. "line 7: count: state 1300 out of range [0, 1250)", and
  * `line` is N (1-based).
  */
-struct MdpParseResult {
+struct [[nodiscard]] MdpParseResult {
     MdpFile mdp;
     std::string error;
     std::size_t line = 0;

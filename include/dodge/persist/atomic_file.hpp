@@ -18,7 +18,7 @@ std::string lockPath(const std::string& path);
 std::string tempPrefix(const std::string& path);
 
 /** The outcome of reading a whole file. */
-struct ReadResult {
+struct [[nodiscard]] ReadResult {
     enum class Status { Ok, Missing, Error, TooLarge };
     Status status = Status::Ok;
     std::string bytes;

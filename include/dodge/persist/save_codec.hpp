@@ -64,7 +64,7 @@ struct FrameInfo {
  * A decoded save, or why not. `kind` and `problem` are set on failure; `problem` reads like
  * "bad checksum (the file is corrupt)" and has no path (see SaveError).
  */
-struct DecodeResult {
+struct [[nodiscard]] DecodeResult {
     std::optional<SaveData> data;
     FrameInfo frame;
     SaveProblem kind = SaveProblem::Corrupt;
