@@ -578,6 +578,20 @@ private:
 
 } // namespace
 
+std::vector<DirectiveDoc> directiveDocs() {
+    std::vector<DirectiveDoc> rows;
+    for (const core::GameSetting& g : core::kGameSettings) {
+        if ((g.use & core::kUseDirective) != 0) {
+            rows.push_back({std::string(g.name), core::settingExpects(g), std::string(g.help)});
+        }
+    }
+    rows.push_back({std::string(kTicks),
+                    ticksExpects(),
+                    "How long a headless run lasts (not a GameConfig field)"});
+    rows.push_back({std::string(kTps), tpsExpects(), "Ticks per second (not a GameConfig field)"});
+    return rows;
+}
+
 ParseResult parseScript(std::string_view text, std::string_view sourceName) {
     return Parser(sourceName).run(text);
 }

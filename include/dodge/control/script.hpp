@@ -179,6 +179,16 @@ private:
     std::variant<Script, ScriptError> value_;
 };
 
+/** A directive as docs/SCRIPTS.md lists it: `@name`, what its value must be (the words of the
+ *  parser's error) and what it sets. The game settings' rows (core/settings.hpp), then ticks
+ *  and tps; a test checks that the document holds exactly this table. */
+struct DirectiveDoc {
+    std::string name;
+    std::string expects;
+    std::string help;
+};
+std::vector<DirectiveDoc> directiveDocs();
+
 /**
  * Parse a whole script (see docs/SCRIPTS.md). Everything is checked before anything runs;
  * `sourceName` (a path, or "-" for stdin) prefixes error messages. O(length of text).
