@@ -37,11 +37,11 @@ struct ExperimentFlags {
 
 void addExperimentLearnerFlags(CLI::App& app, ExperimentFlags& f) {
     app::addLearnerFlags(app, f.game); // the same learner flags, checks and defaults as the game
-    app.add_option("--fsm-mistakes",
-                   f.fsmMistakes,
-                   "The FSM's deliberate random moves (training, fsm condition, fallback)")
-        ->check(kFinite)
-        ->check(CLI::Range(0.0, 1.0))
+    checkAgentRange(app.add_option("--fsm-mistakes",
+                                   f.fsmMistakes,
+                                   "The FSM's deliberate random moves (training, fsm condition, "
+                                   "fallback)"),
+                    "fsm mistake rate") // the row a save holds it in
         ->capture_default_str();
     addMemoryFlag(app);
 }

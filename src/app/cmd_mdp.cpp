@@ -2,6 +2,7 @@
 #include "dodge/app/budget.hpp"
 #include "dodge/app/commands.hpp"
 #include "dodge/app/mdp_solve.hpp"
+#include "dodge/app/options.hpp"
 
 #include <iostream>
 #include <memory>
@@ -18,12 +19,13 @@ void addMdpCommands(CLI::App& root, CommandContext& ctx) {
     auto alpha = std::make_shared<double>(0.0);
     CLI::App* solve = mdp->add_subcommand("solve", "Solve a model by value iteration (Jacobi)");
     solve->add_option("FILE", opts->file, "Model file, or - for stdin")->required();
-    auto* g = solve->add_option("--gamma", *gamma, "Discount in (0, 1] (overrides the file)")
-                  ->check(CLI::Range(1e-12, 1.0));
-    auto* e = solve->add_option("--epsilon", *epsilon, "Stop when the max change <= epsilon")
-                  ->check(CLI::PositiveNumber);
-    auto* a = solve->add_option("--alpha", *alpha, "Laplace prior per successor (>= 0)")
-                  ->check(CLI::NonNegativeNumber);
+    // The ranges are the learner settings' rows (agent/agent_settings.hpp), as for the game.
+    auto* g = checkAgentRange(
+        solve->add_option("--gamma", *gamma, "Discount in (0, 1] (overrides the file)"), "gamma");
+    auto* e = checkAgentRange(
+        solve->add_option("--epsilon", *epsilon, "Stop when the max change <= epsilon"), "epsilon");
+    auto* a = checkAgentRange(
+        solve->add_option("--alpha", *alpha, "Laplace prior per successor (>= 0)"), "alpha");
     solve->add_option("--max-sweeps", opts->maxSweeps, "Cap on sweeps")
         ->check(CLI::Range(1, 1000000000))
         ->capture_default_str();

@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <fmt/format.h>
+#include <stdexcept>
 #include <string_view>
 #include <vector>
 
@@ -84,6 +85,38 @@ std::vector<std::string> splitChoices(std::string_view list) {
     return out;
 }
 
+/** kFinite, then the row's range: CLI::Range, or a message that shows an open or missing end. */
+CLI::Option* checkRowRange(CLI::Option* opt, const agent::AgentSetting& s) {
+    opt->check(kFinite);
+    if (s.loOpen) {
+        // Not CLI::Range, whose message ("not in range 0.000000 to 1.000000") hides the open
+        // end. kFinite ran first: a finite number.
+        opt->check(CLI::Validator(
+            [&s](std::string& text) -> std::string {
+                return agent::agentSettingInRange(s, std::stod(text))
+                           ? std::string()
+                           : fmt::format("expected a number in ({}, {}] ({} excluded), got '{}'",
+                                         s.lo,
+                                         s.hi,
+                                         s.lo,
+                                         text);
+            },
+            fmt::format("({}, {}]", s.lo, s.hi)));
+    } else if (s.hi == agent::kUnbounded) {
+        opt->check(CLI::Validator(
+            [&s](std::string& text) -> std::string {
+                return agent::agentSettingInRange(s, std::stod(text))
+                           ? std::string()
+                           : fmt::format(
+                                 "expected {}, got '{}'", agent::agentSettingExpects(s), text);
+            },
+            agent::agentSettingExpects(s)));
+    } else {
+        opt->check(CLI::Range(s.lo, s.hi)); // zeroOr: finalize()
+    }
+    return opt;
+}
+
 /** Register row `i` of agent::kAgentSettings as its type asks (the range is the row's). */
 void addAgentSettingFlag(CLI::App& app, GameOptions& o, std::size_t i) {
     using agent::AgentSettingType;
@@ -98,25 +131,7 @@ void addAgentSettingFlag(CLI::App& app, GameOptions& o, std::size_t i) {
                   ->capture_default_str();
         break;
     case AgentSettingType::Real:
-        opt = app.add_option(flag, s.r(o.agent), help)->check(kFinite);
-        if (s.loOpen) {
-            // Not CLI::Range, whose message ("not in range 0.000000 to 1.000000") hides the open
-            // end. kFinite ran first: a finite number.
-            opt->check(CLI::Validator(
-                [&s](std::string& text) -> std::string {
-                    return agent::agentSettingInRange(s, std::stod(text))
-                               ? std::string()
-                               : fmt::format(
-                                     "expected a number in ({}, {}] ({} excluded), got '{}'",
-                                     s.lo,
-                                     s.hi,
-                                     s.lo,
-                                     text);
-                },
-                fmt::format("({}, {}]", s.lo, s.hi)));
-        } else {
-            opt->check(CLI::Range(s.lo, s.hi)); // zeroOr: finalize()
-        }
+        opt = checkRowRange(app.add_option(flag, s.r(o.agent), help), s);
         opt->capture_default_str();
         break;
     case AgentSettingType::Bool:
@@ -251,6 +266,16 @@ core::Status finalize(GameOptions& o) {
         return over;
     }
     return {};
+}
+
+CLI::Option* checkAgentRange(CLI::Option* opt, std::string_view name) {
+    const agent::AgentSetting* s = agent::findAgentSetting(name);
+    if (s == nullptr ||
+        (s->type != agent::AgentSettingType::Real && s->type != agent::AgentSettingType::Auto) ||
+        s->zeroOr > 0) {
+        throw std::logic_error("checkAgentRange: no number row '" + std::string(name) + "'");
+    }
+    return checkRowRange(opt, *s);
 }
 
 } // namespace dodge::app

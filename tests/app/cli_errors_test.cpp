@@ -97,3 +97,37 @@ TEST_CASE("cli: the game and experiment refuse nan and inf for every real learne
     CHECK(kl.code == 2);
     CHECK(kl.err.find("--kl-threshold") != std::string::npos);
 }
+
+// `mdp solve --gamma/--epsilon/--alpha` and `experiment --fsm-mistakes` declared their own
+// ranges (`mdp solve --epsilon 5` ran while the game refuses epsilon > 1): they now check the
+// learner rows' ranges, so each refuses exactly what the game's flag (or a save) refuses.
+TEST_CASE("cli: mdp solve and experiment --fsm-mistakes check the learner rows' ranges") {
+    const auto refused = [](const std::string& args, const std::string& flag) {
+        const Run r = runBinary(args);
+        return r.code == 2 && r.err.find(flag) != std::string::npos;
+    };
+    struct Probe {
+        const char* flag;
+        const char* row;
+    };
+    for (const Probe p :
+         {Probe{"--gamma", "gamma"}, Probe{"--epsilon", "epsilon"}, Probe{"--alpha", "alpha"}}) {
+        const dodge::agent::AgentSetting* s = dodge::agent::findAgentSetting(p.row);
+        REQUIRE(s != nullptr);
+        for (const char* value : {"5", "1", "1e-13", "0", "-1", "0.5"}) {
+            const double v = std::stod(value);
+            const bool inRange = dodge::agent::agentSettingInRange(*s, v);
+            const std::string args =
+                std::string("mdp solve /nonexistent/dodge.mdp ") + p.flag + " " + value;
+            CAPTURE(args);
+            CHECK(refused(args, p.flag) == !inRange);
+        }
+    }
+    const dodge::agent::AgentSetting* fsm = dodge::agent::findAgentSetting("fsm mistake rate");
+    REQUIRE(fsm != nullptr);
+    const std::string experiment = "experiment -q -o /nonexistent/dodge --seeds 1 --train-ticks 1 "
+                                   "--eval-ticks 1 --state paper --fsm-mistakes ";
+    CHECK(refused(experiment + std::to_string(fsm->hi + 0.5), "--fsm-mistakes"));
+    CHECK(refused(experiment + std::to_string(fsm->lo - 0.5), "--fsm-mistakes"));
+    CHECK_FALSE(refused(experiment + std::to_string(fsm->hi), "--fsm-mistakes"));
+}

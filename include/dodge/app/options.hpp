@@ -56,6 +56,11 @@ void addLearnerFlags(CLI::App& app, GameOptions& o);
 void addAgentFlags(CLI::App& app, GameOptions& o);
 /** A CLI11 check that a number is finite (CLI::Range lets NaN through). */
 extern const CLI::Validator kFinite;
+/** Check a number flag against the learner setting `name`'s row (agent/agent_settings.hpp) as
+ *  the learner flag is checked: finite, then the row's range. For a flag of another command that
+ *  sets the same value (`mdp solve --gamma`, `experiment --fsm-mistakes`), so one range holds.
+ *  A Real or Auto row without zeroOr (checked in finalize()). */
+CLI::Option* checkAgentRange(CLI::Option* opt, std::string_view name);
 /** Turn raw flag strings into config values and check cross-flag rules (zones vs arena).
  *  Fails with a message naming the flag. */
 [[nodiscard]] core::Status finalize(GameOptions& o);
