@@ -1,6 +1,8 @@
 // The learner settings' table (agent/agent_settings.hpp): lookup, values, text and ranges.
 #include "dodge/agent/agent_settings.hpp"
 
+#include "dodge/agent/zones.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -126,6 +128,45 @@ bool agentSettingInRange(const AgentSetting& s, double v) {
         return false;
     }
     return (s.loOpen ? v > s.lo : v >= s.lo) && v <= s.hi;
+}
+
+int agentSettingMax(const AgentSetting& s, const AgentConfig& a, const core::GameConfig& g) {
+    const int top = s.type == AgentSettingType::Choice ? s.maxCode : static_cast<int>(s.hi);
+    switch (s.cross) {
+    case CrossRule::None:
+        break;
+    case CrossRule::FitsArena:
+        return std::min(top, ZoneGrid::maxZones(g.width, g.height));
+    case CrossRule::OptionNeedsEgo:
+        return a.state == StateKind::Ego ? top : top - 1;
+    }
+    return top;
+}
+
+std::string crossRuleError(const AgentSetting& s, const AgentConfig& a, const core::GameConfig& g) {
+    const int most = agentSettingMax(s, a, g);
+    switch (s.cross) {
+    case CrossRule::None:
+        break;
+    case CrossRule::FitsArena: {
+        const int v = s.i(readable(a));
+        if (v > most) {
+            return "--" + std::string(agentFlagName(s)) + ": " + std::to_string(v) +
+                   " zones per side do not fit a " + std::to_string(g.width) + "x" +
+                   std::to_string(g.height) + " arena (at most " + std::to_string(most) + ")";
+        }
+        break;
+    }
+    case CrossRule::OptionNeedsEgo: {
+        const int code = s.code(a);
+        if (code > most) {
+            return "--" + std::string(agentFlagName(s)) + " " + std::string(s.codeName(code)) +
+                   ": only the ego state has an option zone level";
+        }
+        break;
+    }
+    }
+    return {};
 }
 
 std::string agentSettingExpects(const AgentSetting& s) {

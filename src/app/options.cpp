@@ -2,7 +2,6 @@
 #include "dodge/app/options.hpp"
 
 #include "dodge/agent/mdp_level.hpp"
-#include "dodge/agent/zones.hpp"
 #include "dodge/app/budget.hpp"
 #include "dodge/core/limits.hpp"
 
@@ -11,6 +10,7 @@
 #include <fmt/format.h>
 #include <stdexcept>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace dodge::app {
@@ -243,23 +243,17 @@ core::Status finalize(GameOptions& o) {
             break;
         }
     }
-    if (o.agent.zoneRecord == agent::RecordRule::Option && o.agent.state != agent::StateKind::Ego) {
-        return core::Status::fail(
-            std::string("--record-rule option: only the ego state has an option zone level"));
+    // The bounds one setting puts on another (zones fit the arena, the option rule is ego only):
+    // agent::agentSettingMax, which the save reader checks too.
+    for (const agent::AgentSetting& s : agent::kAgentSettings) {
+        if (std::string e = agent::crossRuleError(s, o.agent, o.game); !e.empty()) {
+            return core::Status::fail(std::move(e));
+        }
     }
     if (o.agent.learnedReward && !o.agent.zoneOptions()) {
         return core::Status::fail(std::string(
             "--reward learned: only the option zone level learns a reward (the ego state with "
             "the default --record-rule)"));
-    }
-    const int maxG = agent::ZoneGrid::maxZones(o.game.width, o.game.height);
-    if (o.agent.zones > maxG) {
-        return core::Status::fail(
-            fmt::format("--zones: {} zones per side do not fit a {}x{} arena (at most {})",
-                        o.agent.zones,
-                        o.game.width,
-                        o.game.height,
-                        maxG));
     }
     // Estimated before anything is allocated: --zones 100 would be 2e8 states.
     if (core::Status over = checkLearnerBudget(o.agent); !over) {

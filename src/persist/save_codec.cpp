@@ -382,14 +382,12 @@ agent::AgentConfig readAgent(Reader& r, const core::GameConfig& g, std::uint16_t
         }
         const std::string label(s.label);
         switch (s.type) {
-        case AgentSettingType::Int: {
-            auto hi = static_cast<std::int64_t>(s.hi);
-            if (s.name == "zones") {
-                hi = std::min({hi, std::int64_t{g.width}, std::int64_t{g.height}});
-            }
-            s.i(a) = r.intIn(label.c_str(), static_cast<std::int64_t>(s.lo), hi);
+        case AgentSettingType::Int:
+            // The row's top, or less where another setting bounds it (zones: the arena).
+            s.i(a) = r.intIn(label.c_str(),
+                             static_cast<std::int64_t>(s.lo),
+                             std::int64_t{agent::agentSettingMax(s, a, g)});
             break;
-        }
         case AgentSettingType::Real:
             s.r(a) = readNumber(r, s);
             break;
@@ -397,9 +395,11 @@ agent::AgentConfig readAgent(Reader& r, const core::GameConfig& g, std::uint16_t
             s.b(a) = r.boolean(label.c_str());
             break;
         case AgentSettingType::Choice: {
-            int maxCode = s.maxCode;
-            if (s.name == "record-rule" && (minor < 2 || a.state != agent::StateKind::Ego)) {
-                maxCode = 1; // the option rule: ego only, from format 1.2
+            // The row's top, or less where another setting bounds it (the option rule: ego
+            // only, agentSettingMax); the option rule is also new in format 1.2.
+            int maxCode = agent::agentSettingMax(s, a, g);
+            if (s.cross == agent::CrossRule::OptionNeedsEgo && minor < 2) {
+                maxCode = std::min(maxCode, s.maxCode - 1);
             }
             const std::uint8_t v = r.u8(label.c_str());
             if (v > maxCode) {

@@ -240,3 +240,62 @@ TEST_CASE("agent settings: a free setting given with a save replaces the save's,
     CHECK_FALSE(o.agent.imitation.has_value());
     CHECK_FALSE(o.agent.fallback);
 }
+
+// The bounds one setting puts on another (zones fit the arena; the option record rule is the
+// ego state's only) were written twice, in app::finalize and in the save reader (which matched
+// the rows by name). Both now ask agent::agentSettingMax: each refuses exactly past it.
+TEST_CASE("agent settings: the flags and the save reader refuse exactly past agentSettingMax") {
+    const persist::SaveData base = smallSaveData(); // a 12x8 arena
+    const std::string arena =
+        std::to_string(base.game.width) + "x" + std::to_string(base.game.height);
+    int rules = 0;
+    for (const AgentSetting& s : kAgentSettings) {
+        if (s.cross == agent::CrossRule::None) {
+            continue;
+        }
+        ++rules;
+        for (const agent::StateKind state : {agent::StateKind::Paper, agent::StateKind::Ego}) {
+            agent::AgentConfig a = base.agent;
+            a.state = state;
+            const int most = agent::agentSettingMax(s, a, base.game);
+            const bool choice = s.type == AgentSettingType::Choice;
+            CAPTURE(s.name);
+            CAPTURE(agent::stateKindName(state));
+            CAPTURE(most);
+            const bool ego = state == agent::StateKind::Ego;
+            CHECK(most == (choice ? (ego ? s.maxCode : s.maxCode - 1)
+                                  : std::min(base.game.width, base.game.height)));
+            const auto text = [&](int v) {
+                return choice ? std::string(s.codeName(v)) : std::to_string(v);
+            };
+            const auto flags = [&](int v) {
+                app::GameOptions o;
+                return parseGame({"--arena",
+                                  arena,
+                                  "--state",
+                                  std::string(agent::stateKindName(state)),
+                                  "--" + std::string(agent::agentFlagName(s)),
+                                  text(v)},
+                                 o);
+            };
+            CHECK_FALSE(flags(most));
+            if (!choice || most < s.maxCode) {
+                const std::optional<std::string> refused = flags(most + 1);
+                REQUIRE(refused);
+                agent::AgentConfig over = a;
+                if (choice) {
+                    s.setCode(over, most + 1);
+                } else {
+                    s.i(over) = most + 1;
+                }
+                CHECK(*refused == agent::crossRuleError(s, over, base.game));
+                persist::SaveData d = base;
+                d.agent = over;
+                const persist::DecodeResult r = persist::decodeFile(persist::encodeFile(d));
+                REQUIRE_FALSE(r.ok());
+                CHECK(r.problem.find(std::string(s.label) + ": ") != std::string::npos);
+            }
+        }
+    }
+    CHECK(rules == 2);
+}

@@ -48,6 +48,14 @@ enum class WithSave : std::uint8_t {
     Silent, ///< the save's value is kept without a note (see the rows: not yet Free or Kept)
 };
 
+/** A bound another setting puts on a row, beyond the row's own range: each rule is written once,
+ *  in agentSettingMax, which the flags (app::finalize) and the save reader both use. */
+enum class CrossRule : std::uint8_t {
+    None,
+    FitsArena,      ///< Int: at most min(W, H), the zones a W x H arena holds (ZoneGrid)
+    OptionNeedsEgo, ///< Choice: the top code (the option rule) only with the ego state
+};
+
 /** Where a setting appears (a bit set). */
 enum AgentSettingUse : unsigned {
     kAgentFlag = 1u,     ///< a learner flag (the game and `dodgeball experiment`)
@@ -90,6 +98,7 @@ struct AgentSetting {
     int minor = 0;                   ///< save format minor that introduced it
     bool countsDepend = false;       ///< the learned counts depend on it
     WithSave withSave = WithSave::Kept;
+    CrossRule cross = CrossRule::None; ///< a bound set by another setting (agentSettingMax)
     unsigned use = 0;
 };
 
@@ -148,6 +157,7 @@ inline constexpr std::array kAgentSettings{
                  .flagSlot = 0,
                  .countsDepend = true,
                  .withSave = WithSave::Shape,
+                 .cross = CrossRule::FitsArena,
                  .use = kAgentFlag | kAgentSave | kAgentJson},
     AgentSetting{.name = "ego-opponent",
                  .type = AgentSettingType::Bool,
@@ -177,6 +187,7 @@ inline constexpr std::array kAgentSettings{
                  .info = "record {} (zone)",
                  .flagSlot = 10,
                  .countsDepend = true,
+                 .cross = CrossRule::OptionNeedsEgo,
                  .use = kAgentFlag | kAgentSave},
     AgentSetting{.name = "ego-record-rule",
                  .type = AgentSettingType::Choice,
@@ -640,6 +651,13 @@ std::string_view agentFlagName(const AgentSetting& s);
 
 /** Is `v` within the row's range (lo, hi, loOpen, zeroOr)? */
 bool agentSettingInRange(const AgentSetting& s, double v);
+/** The largest value (Int) or code (Choice) row `s` may hold given the arena `g` and the
+ *  rows before it in `a` (a save reads them in row order): the row's top (hi, maxCode), lowered
+ *  by its CrossRule (zones: min(W, H); the option record rule: the ego state only). */
+int agentSettingMax(const AgentSetting& s, const AgentConfig& a, const core::GameConfig& g);
+/** The flags' error when `a` holds more than agentSettingMax for row `s` ("--zones: 9 zones per
+ *  side do not fit a 12x8 arena (at most 8)"), else "". */
+std::string crossRuleError(const AgentSetting& s, const AgentConfig& a, const core::GameConfig& g);
 /** What a number must be, for errors: "a number in 0..100", "a number >= 0". */
 std::string agentSettingExpects(const AgentSetting& s);
 /** The value in effect as a number: Int, Real, Bool 0/1, Choice code, Auto in effect; nullopt
