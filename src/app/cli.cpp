@@ -14,6 +14,7 @@
 #include "dodge/app/trace.hpp"
 #include "dodge/control/demonstrators.hpp"
 #include "dodge/control/external_controller.hpp"
+#include "dodge/core/limits.hpp"
 #include "dodge/core/rng.hpp"
 #include "dodge/persist/atomic_file.hpp"
 #include "dodge/persist/save_store.hpp"
@@ -220,7 +221,7 @@ int runCliUnguarded(int argc, char** argv) {
         "--script", h.script, "Script of per-tick commands (- for stdin); see docs/SCRIPTS.md");
     ticksOpt =
         app.add_option("--ticks", ticks, "Headless: run this many ticks (default: one match)")
-            ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
+            ->check(CLI::Range(std::int64_t{0}, core::kMaxRunTicks)); // @ticks's range too
     const std::string demos = control::demonstratorNamesText();
     const CLI::Validator playerSpec(
         [demos](std::string& text) -> std::string {

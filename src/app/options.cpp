@@ -67,9 +67,16 @@ void addGameFlags(CLI::App& app, GameOptions& o) {
         }
         o.gameFlags[i] = opt->capture_default_str();
     }
+    // The directive's parser (core::parseTps): the same digits and range as @tps.
     o.tpsOpt = app.add_option("--tps", o.tps, "Ticks per second")
-                   ->check(kFinite)
-                   ->check(CLI::Range(core::kMinTps, core::kMaxTps))
+                   ->check(CLI::Validator(
+                       [](std::string& text) -> std::string {
+                           double tps = 0;
+                           return core::parseTps(text, tps)
+                                      ? std::string()
+                                      : "expected " + core::tpsExpects() + ", got '" + text + "'";
+                       },
+                       core::tpsExpects()))
                    ->capture_default_str();
 }
 

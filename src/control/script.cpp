@@ -139,16 +139,6 @@ std::string hexByte(unsigned char b) {
     return s;
 }
 
-bool parseIntIn(std::string_view s, int lo, int hi, int& out) {
-    std::uint64_t v = 0;
-    if (!core::parseDigits(s, static_cast<std::uint64_t>(hi), v) ||
-        v < static_cast<std::uint64_t>(lo)) {
-        return false;
-    }
-    out = static_cast<int>(v);
-    return true;
-}
-
 /**
  * Checks one line's bytes: no control bytes but tab, valid UTF-8 (no overlongs, surrogates or
  * code points past U+10FFFF). Returns the empty string when fine, else what is wrong.
@@ -198,31 +188,6 @@ std::string checkBytes(std::string_view line) {
 /** The directives that are not game settings (core/settings.hpp holds those). */
 constexpr std::string_view kTicks = "ticks";
 constexpr std::string_view kTps = "tps";
-
-std::string tpsExpects() {
-    return "a decimal number " + std::to_string(static_cast<int>(core::kMinTps)) + ".." +
-           std::to_string(static_cast<int>(core::kMaxTps)) + " (digits and at most one '.')";
-}
-
-std::string ticksExpects() {
-    return "an integer 1.." + std::to_string(kIntMax);
-}
-
-/** `12`, `12.5`, `.5`: digits with at most one '.', at least one digit; no sign or exponent. */
-bool plainDecimal(std::string_view v) {
-    bool digit = false;
-    bool dot = false;
-    for (const char c : v) {
-        if (c >= '0' && c <= '9') {
-            digit = true;
-        } else if (c == '.' && !dot) {
-            dot = true;
-        } else {
-            return false;
-        }
-    }
-    return digit;
-}
 
 std::string knownDirectives() {
     std::string s;
@@ -388,8 +353,8 @@ private:
                         "unknown directive " + quote(word) + " (known: " + knownDirectives() + ")");
         }
         const std::string expects = setting != nullptr   ? core::settingExpects(*setting)
-                                    : slot == kTicksSlot ? ticksExpects()
-                                                         : tpsExpects();
+                                    : slot == kTicksSlot ? core::runTicksExpects()
+                                                         : core::tpsExpects();
         std::string at = "@"; // (not "@" + string: GCC's -O3 -Wrestrict false positive)
         at += canonical;
         if (firstCommandLine_ != 0) {
@@ -421,14 +386,12 @@ private:
                 directives_.set(*setting, parsed);
             }
         } else if (slot == kTicksSlot) {
-            int n = 0;
-            good = parseIntIn(v, 1, kIntMax, n);
+            std::int64_t n = 0;
+            good = core::parseRunTicks(v, n); // --ticks's range and digits (core/settings.hpp)
             directives_.ticks = n;
         } else {
             double tps = 0.0;
-            const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), tps);
-            good = plainDecimal(v) && ec == std::errc{} && ptr == v.data() + v.size() &&
-                   std::isfinite(tps) && tps >= core::kMinTps && tps <= core::kMaxTps;
+            good = core::parseTps(v, tps); // --tps's parser (core/settings.hpp)
             directives_.tps = tps;
         }
         if (!good) {
@@ -586,9 +549,10 @@ std::vector<DirectiveDoc> directiveDocs() {
         }
     }
     rows.push_back({std::string(kTicks),
-                    ticksExpects(),
+                    core::runTicksExpects(),
                     "How long a headless run lasts (not a GameConfig field)"});
-    rows.push_back({std::string(kTps), tpsExpects(), "Ticks per second (not a GameConfig field)"});
+    rows.push_back(
+        {std::string(kTps), core::tpsExpects(), "Ticks per second (not a GameConfig field)"});
     return rows;
 }
 
@@ -606,7 +570,9 @@ ScriptWriter::~ScriptWriter() {
 }
 
 namespace {
-void writeDirective(std::ostream& out, std::string_view name, const std::optional<int>& v) {
+void writeDirective(std::ostream& out,
+                    std::string_view name,
+                    const std::optional<std::int64_t>& v) {
     if (v) {
         out << '@' << name << ' ' << *v << '\n';
     }
@@ -648,12 +614,8 @@ void ScriptWriter::header(const ScriptDirectives& d, std::string_view comment) {
     }
     writeDirective(out_, kTicks, d.ticks);
     if (d.tps) {
-        std::array<char, 64> buf{};
-        const auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), *d.tps);
-        if (ec == std::errc{}) {
-            out_ << "@tps "
-                 << std::string_view(buf.data(), static_cast<std::size_t>(ptr - buf.data()))
-                 << '\n';
+        if (const std::string text = core::tpsText(*d.tps); !text.empty()) {
+            out_ << "@tps " << text << '\n';
         }
     }
 }

@@ -1,7 +1,9 @@
 // The game settings' table (core/settings.hpp): lookup, text, parsing and range checks.
 #include "dodge/core/settings.hpp"
 
+#include <array>
 #include <charconv>
+#include <cmath>
 
 namespace dodge::core {
 
@@ -175,6 +177,53 @@ std::string describeSettings(const GameConfig& c, bool countsDepend) {
         out += settingInfo(s, c);
     }
     return out;
+}
+
+bool parseRunTicks(std::string_view text, std::int64_t& out) {
+    std::uint64_t v = 0;
+    if (!parseDigits(text, static_cast<std::uint64_t>(kMaxRunTicks), v)) {
+        return false;
+    }
+    out = static_cast<std::int64_t>(v);
+    return true;
+}
+
+std::string runTicksExpects() {
+    return "an integer 0.." + std::to_string(kMaxRunTicks);
+}
+
+bool parseTps(std::string_view text, double& out) {
+    // `12`, `12.5`, `.5`: digits with at most one '.', at least one digit.
+    bool digit = false;
+    bool dot = false;
+    for (const char c : text) {
+        if (c >= '0' && c <= '9') {
+            digit = true;
+        } else if (c == '.' && !dot) {
+            dot = true;
+        } else {
+            return false;
+        }
+    }
+    double v = 0.0;
+    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (!digit || ec != std::errc{} || ptr != text.data() + text.size() || !std::isfinite(v) ||
+        v < kMinTps || v > kMaxTps) {
+        return false;
+    }
+    out = v;
+    return true;
+}
+
+std::string tpsExpects() {
+    return "a decimal number " + std::to_string(static_cast<int>(kMinTps)) + ".." +
+           std::to_string(static_cast<int>(kMaxTps)) + " (digits and at most one '.')";
+}
+
+std::string tpsText(double tps) {
+    std::array<char, 64> buf{};
+    const auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), tps);
+    return ec == std::errc{} ? std::string(buf.data(), ptr) : std::string();
 }
 
 } // namespace dodge::core

@@ -150,3 +150,38 @@ TEST_CASE("settings: directives round-trip through the recording header") {
     }
     CHECK(out.str() == expected);
 }
+
+// `--ticks` took 0..2^40 and `@ticks` 1..2^31-1; `--tps` was CLI11's number (1e3 passed) and
+// `@tps` its own parser. Now one range (core::kMaxRunTicks) and one parser (core::parseTps).
+TEST_CASE("settings: @ticks takes --ticks's range, --tps and @tps one parser") {
+    for (const char* ticks : {"0", "1", "2147483648", "1099511627776"}) {
+        CAPTURE(ticks);
+        const control::ParseResult r =
+            control::parseScript(std::string("@ticks ") + ticks + "\n", "t");
+        REQUIRE(r.ok());
+        CHECK(r.script().directives().ticks == std::stoll(ticks));
+    }
+    CHECK_FALSE(control::parseScript("@ticks 1099511627777\n", "t").ok());
+    CHECK(core::kMaxRunTicks == std::int64_t{1} << 40);
+    for (const char* tps :
+         {"1", "12.5", "1000", ".5", "0.5", "1000.5", "1e3", "+5", "nan", "", "12.5.1"}) {
+        CAPTURE(tps);
+        CLI::App cli;
+        app::GameOptions o;
+        app::addGameFlags(cli, o);
+        bool flag = true;
+        try {
+            cli.parse(std::vector<std::string>{tps, "--tps"});
+        } catch (const CLI::ParseError&) {
+            flag = false;
+        }
+        const control::ParseResult r = control::parseScript(std::string("@tps ") + tps + "\n", "t");
+        double parsed = 0;
+        CHECK(flag == core::parseTps(tps, parsed));
+        CHECK(r.ok() == flag);
+        if (flag) {
+            CHECK(o.tps == parsed);
+            CHECK(r.script().directives().tps == parsed);
+        }
+    }
+}

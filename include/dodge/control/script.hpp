@@ -59,10 +59,10 @@ struct ScriptCommand {
  * settings among them are the rows of core/settings.hpp with kUseDirective.
  */
 struct ScriptDirectives {
-    core::GameConfig game;     ///< the values of the game settings given (the others: defaults)
-    std::uint32_t given = 0;   ///< bit i: kGameSettings[i] was given
-    std::optional<int> ticks;  ///< run length for a headless run (not a GameConfig field)
-    std::optional<double> tps; ///< ticks per second (not a GameConfig field)
+    core::GameConfig game;   ///< the values of the game settings given (the others: defaults)
+    std::uint32_t given = 0; ///< bit i: kGameSettings[i] was given
+    std::optional<std::int64_t> ticks; ///< a headless run's length (not a GameConfig field)
+    std::optional<double> tps;         ///< ticks per second (not a GameConfig field)
     bool has(const core::GameSetting& s) const;
     /** Was the directive `name` (a row of kGameSettings) given? */
     bool has(std::string_view name) const;

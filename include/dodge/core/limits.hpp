@@ -1,5 +1,6 @@
 /**
- * The bounds not held by a settings table: the engine's ball capacity and ticks per second. The
+ * The bounds not held by a settings table: the engine's ball capacity, ticks per second and a
+ * headless run's length (their parsers: core/settings.hpp, parseTps and parseRunTicks). The
  * game settings' bounds are their rows in core/settings.hpp, the learner's (zones, gamma, ...)
  * their rows in agent/agent_settings.hpp. The command line,
  * the script directives (docs/SCRIPTS.md) and the save reader all use these, so whatever one
@@ -7,6 +8,8 @@
  * neighbour, core/budget.hpp.
  */
 #pragma once
+
+#include <cstdint>
 
 namespace dodge::core {
 
@@ -21,5 +24,9 @@ inline constexpr int kMaxBallsPerSide = 7;
 
 inline constexpr double kMinTps = 1.0;
 inline constexpr double kMaxTps = 1000.0;
+
+/** A headless run's length, `--ticks` and `@ticks` alike: 0 (no tick: the start's JSON) up to
+ *  2^40 ticks. */
+inline constexpr std::int64_t kMaxRunTicks = std::int64_t{1} << 40;
 
 } // namespace dodge::core

@@ -188,6 +188,21 @@ std::string settingInfo(const GameSetting& s, const GameConfig& c);
  *  joined by ", ": true gives the layout ("25x15, 6 obstacles, seed 1"), false the rules. */
 std::string describeSettings(const GameConfig& c, bool countsDepend);
 
+// ---- a run's settings outside GameConfig (their bounds: core/limits.hpp) --------------------
+
+/** A headless run's length as `@ticks` takes it: decimal digits, 0..kMaxRunTicks (the range
+ *  `--ticks` checks too). */
+bool parseRunTicks(std::string_view text, std::int64_t& out);
+/** What a run length must be, for errors: "an integer 0..1099511627776". */
+std::string runTicksExpects();
+/** Ticks per second as `--tps` and `@tps` take it: decimal digits with at most one '.' (no
+ *  sign, exponent or spaces), kMinTps..kMaxTps. On failure `out` is left alone. */
+bool parseTps(std::string_view text, double& out);
+/** What ticks per second must be, for errors. */
+std::string tpsExpects();
+/** The shortest text parseTps reads back as `tps` exactly (a recording's `@tps`). */
+std::string tpsText(double tps);
+
 /** Decimal digits only (no sign, no spaces), at most `max`: the parser behind every integer
  *  setting, shared with the script parser's counts. */
 bool parseDigits(std::string_view s, std::uint64_t max, std::uint64_t& out);
