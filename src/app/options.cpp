@@ -2,14 +2,15 @@
 #include "dodge/app/options.hpp"
 
 #include "dodge/agent/mdp_level.hpp"
-#include "dodge/agent/zones.hpp"
 #include "dodge/app/budget.hpp"
 #include "dodge/core/limits.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <fmt/format.h>
+#include <stdexcept>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace dodge::app {
@@ -66,9 +67,16 @@ void addGameFlags(CLI::App& app, GameOptions& o) {
         }
         o.gameFlags[i] = opt->capture_default_str();
     }
+    // The directive's parser (core::parseTps): the same digits and range as @tps.
     o.tpsOpt = app.add_option("--tps", o.tps, "Ticks per second")
-                   ->check(kFinite)
-                   ->check(CLI::Range(core::kMinTps, core::kMaxTps))
+                   ->check(CLI::Validator(
+                       [](std::string& text) -> std::string {
+                           double tps = 0;
+                           return core::parseTps(text, tps)
+                                      ? std::string()
+                                      : "expected " + core::tpsExpects() + ", got '" + text + "'";
+                       },
+                       core::tpsExpects()))
                    ->capture_default_str();
 }
 
@@ -82,6 +90,38 @@ std::vector<std::string> splitChoices(std::string_view list) {
         list = comma == std::string_view::npos ? std::string_view() : list.substr(comma + 1);
     }
     return out;
+}
+
+/** kFinite, then the row's range: CLI::Range, or a message that shows an open or missing end. */
+CLI::Option* checkRowRange(CLI::Option* opt, const agent::AgentSetting& s) {
+    opt->check(kFinite);
+    if (s.loOpen) {
+        // Not CLI::Range, whose message ("not in range 0.000000 to 1.000000") hides the open
+        // end. kFinite ran first: a finite number.
+        opt->check(CLI::Validator(
+            [&s](std::string& text) -> std::string {
+                return agent::agentSettingInRange(s, std::stod(text))
+                           ? std::string()
+                           : fmt::format("expected a number in ({}, {}] ({} excluded), got '{}'",
+                                         s.lo,
+                                         s.hi,
+                                         s.lo,
+                                         text);
+            },
+            fmt::format("({}, {}]", s.lo, s.hi)));
+    } else if (s.hi == agent::kUnbounded) {
+        opt->check(CLI::Validator(
+            [&s](std::string& text) -> std::string {
+                return agent::agentSettingInRange(s, std::stod(text))
+                           ? std::string()
+                           : fmt::format(
+                                 "expected {}, got '{}'", agent::agentSettingExpects(s), text);
+            },
+            agent::agentSettingExpects(s)));
+    } else {
+        opt->check(CLI::Range(s.lo, s.hi)); // zeroOr: finalize()
+    }
+    return opt;
 }
 
 /** Register row `i` of agent::kAgentSettings as its type asks (the range is the row's). */
@@ -98,25 +138,7 @@ void addAgentSettingFlag(CLI::App& app, GameOptions& o, std::size_t i) {
                   ->capture_default_str();
         break;
     case AgentSettingType::Real:
-        opt = app.add_option(flag, s.r(o.agent), help)->check(kFinite);
-        if (s.loOpen) {
-            // Not CLI::Range, whose message ("not in range 0.000000 to 1.000000") hides the open
-            // end. kFinite ran first: a finite number.
-            opt->check(CLI::Validator(
-                [&s](std::string& text) -> std::string {
-                    return agent::agentSettingInRange(s, std::stod(text))
-                               ? std::string()
-                               : fmt::format(
-                                     "expected a number in ({}, {}] ({} excluded), got '{}'",
-                                     s.lo,
-                                     s.hi,
-                                     s.lo,
-                                     text);
-                },
-                fmt::format("({}, {}]", s.lo, s.hi)));
-        } else {
-            opt->check(CLI::Range(s.lo, s.hi)); // zeroOr: finalize()
-        }
+        opt = checkRowRange(app.add_option(flag, s.r(o.agent), help), s);
         opt->capture_default_str();
         break;
     case AgentSettingType::Bool:
@@ -228,29 +250,33 @@ core::Status finalize(GameOptions& o) {
             break;
         }
     }
-    if (o.agent.zoneRecord == agent::RecordRule::Option && o.agent.state != agent::StateKind::Ego) {
-        return core::Status::fail(
-            std::string("--record-rule option: only the ego state has an option zone level"));
+    // The bounds one setting puts on another (zones fit the arena, the option rule is ego only):
+    // agent::agentSettingMax, which the save reader checks too.
+    for (const agent::AgentSetting& s : agent::kAgentSettings) {
+        if (std::string e = agent::crossRuleError(s, o.agent, o.game); !e.empty()) {
+            return core::Status::fail(std::move(e));
+        }
     }
     if (o.agent.learnedReward && !o.agent.zoneOptions()) {
         return core::Status::fail(std::string(
             "--reward learned: only the option zone level learns a reward (the ego state with "
             "the default --record-rule)"));
     }
-    const int maxG = agent::ZoneGrid::maxZones(o.game.width, o.game.height);
-    if (o.agent.zones > maxG) {
-        return core::Status::fail(
-            fmt::format("--zones: {} zones per side do not fit a {}x{} arena (at most {})",
-                        o.agent.zones,
-                        o.game.width,
-                        o.game.height,
-                        maxG));
-    }
     // Estimated before anything is allocated: --zones 100 would be 2e8 states.
     if (core::Status over = checkLearnerBudget(o.agent); !over) {
         return over;
     }
     return {};
+}
+
+CLI::Option* checkAgentRange(CLI::Option* opt, std::string_view name) {
+    const agent::AgentSetting* s = agent::findAgentSetting(name);
+    if (s == nullptr ||
+        (s->type != agent::AgentSettingType::Real && s->type != agent::AgentSettingType::Auto) ||
+        s->zeroOr > 0) {
+        throw std::logic_error("checkAgentRange: no number row '" + std::string(name) + "'");
+    }
+    return checkRowRange(opt, *s);
 }
 
 } // namespace dodge::app

@@ -59,10 +59,10 @@ struct ScriptCommand {
  * settings among them are the rows of core/settings.hpp with kUseDirective.
  */
 struct ScriptDirectives {
-    core::GameConfig game;     ///< the values of the game settings given (the others: defaults)
-    std::uint32_t given = 0;   ///< bit i: kGameSettings[i] was given
-    std::optional<int> ticks;  ///< run length for a headless run (not a GameConfig field)
-    std::optional<double> tps; ///< ticks per second (not a GameConfig field)
+    core::GameConfig game;   ///< the values of the game settings given (the others: defaults)
+    std::uint32_t given = 0; ///< bit i: kGameSettings[i] was given
+    std::optional<std::int64_t> ticks; ///< a headless run's length (not a GameConfig field)
+    std::optional<double> tps;         ///< ticks per second (not a GameConfig field)
     bool has(const core::GameSetting& s) const;
     /** Was the directive `name` (a row of kGameSettings) given? */
     bool has(std::string_view name) const;
@@ -178,6 +178,16 @@ public:
 private:
     std::variant<Script, ScriptError> value_;
 };
+
+/** A directive as docs/SCRIPTS.md lists it: `@name`, what its value must be (the words of the
+ *  parser's error) and what it sets. The game settings' rows (core/settings.hpp), then ticks
+ *  and tps; a test checks that the document holds exactly this table. */
+struct DirectiveDoc {
+    std::string name;
+    std::string expects;
+    std::string help;
+};
+std::vector<DirectiveDoc> directiveDocs();
 
 /**
  * Parse a whole script (see docs/SCRIPTS.md). Everything is checked before anything runs;
