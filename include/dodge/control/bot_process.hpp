@@ -66,7 +66,7 @@ public:
     BotProcess(const BotProcess&) = delete;
     BotProcess& operator=(const BotProcess&) = delete;
 
-    enum class [[nodiscard]] Status { Ok, Timeout, Closed, TooLong, Error };
+    enum class Status { Ok, Timeout, Closed, TooLong, Error };
     /**
      * Writes `line` and a newline, in one write when the pipe has room. A dead reader gives
      * Closed, not SIGPIPE: SIGPIPE is blocked in the calling thread from the first write until
