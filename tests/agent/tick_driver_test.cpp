@@ -139,7 +139,7 @@ TEST_CASE("tick driver: the next match resets each controller once, the world's 
 }
 
 TEST_CASE("tick driver: with auto-restart a tick that finds the match over starts the next one "
-          "first; without, the match stays over") {
+          "first, and without it the match stays over") {
     std::vector<std::string> log;
     core::World w = openWorld();
     Probe player(log, "player");
