@@ -183,9 +183,7 @@ void addExperimentCommand(CLI::App& root, CommandContext& ctx) {
     sub->add_option("--seeds", f->seeds, "Seeds per (state, condition, demonstrator)")
         ->check(CLI::Range(1, 100000))
         ->capture_default_str();
-    sub->add_option("--train-ticks", f->trainTicks, "Training ticks (FSM drives, learner watches)")
-        ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40))
-        ->capture_default_str();
+    addExperimentRunFlag(*sub, "train-ticks", f->trainTicks); // the game's range
     sub->add_option("--eval-ticks", f->evalTicks, "Evaluation ticks per condition")
         ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40))
         ->capture_default_str();

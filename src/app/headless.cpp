@@ -164,8 +164,20 @@ nlohmann::ordered_json configJson(const GameOptions& o) {
             break;
         }
     }
-    j["mode"] = agent::modeName(o.mode);
-    j["train_ticks"] = o.trainTicks;
+    for (const RunSetting& s : kRunSettings) {
+        if ((s.use & kRunJson) == 0) {
+            continue;
+        }
+        const std::string key(s.json);
+        switch (s.type) {
+        case RunSettingType::Choice:
+            j[key] = std::string(s.valueName(o));
+            break;
+        case RunSettingType::Ticks:
+            j[key] = o.*s.ticks;
+            break;
+        }
+    }
     return j;
 }
 

@@ -157,7 +157,44 @@ void addAgentSettingFlag(CLI::App& app, GameOptions& o, std::size_t i) {
     o.agentFlags[i] = opt;
 }
 
+/** Register run setting `s` (kRunSettings): a Choice as the flag's text, Ticks in its range. */
+CLI::Option*
+addRunSettingFlag(CLI::App& app, const RunSetting& s, GameOptions& o, const std::string& help) {
+    const std::string flag = "--" + std::string(s.name);
+    switch (s.type) {
+    case RunSettingType::Choice:
+        return app.add_option(flag, o.*s.text, help)
+            ->check(CLI::IsMember(splitChoices(s.choices)))
+            ->capture_default_str(); // finalize()
+    case RunSettingType::Ticks:
+        return app.add_option(flag, o.*s.ticks, help)
+            ->check(CLI::Range(s.lo, s.hi))
+            ->capture_default_str();
+    }
+    return nullptr;
+}
+
 } // namespace
+
+const RunSetting* findRunSetting(std::string_view name) {
+    for (const RunSetting& s : kRunSettings) {
+        if (s.name == name) {
+            return &s;
+        }
+    }
+    return nullptr;
+}
+
+CLI::Option* addExperimentRunFlag(CLI::App& app, std::string_view name, std::int64_t& ticks) {
+    const RunSetting* s = findRunSetting(name);
+    if (s == nullptr || s->type != RunSettingType::Ticks || (s->use & kRunExperimentFlag) == 0) {
+        throw std::logic_error("addExperimentRunFlag: no experiment row '" + std::string(name) +
+                               "'");
+    }
+    return app.add_option("--" + std::string(s->name), ticks, std::string(s->experimentHelp))
+        ->check(CLI::Range(s->lo, s->hi))
+        ->capture_default_str();
+}
 
 std::array<std::string, agent::kAgentSettingCount> GameOptions::agentDefaultTexts() {
     std::array<std::string, agent::kAgentSettingCount> texts;
@@ -179,14 +216,11 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
             addAgentSettingFlag(app, o, i); // --state
         }
     }
-    app.add_option("--mode", o.modeName, "NPC mode once a policy exists: fsm, mdp, mdp-fsm, hybrid")
-        ->check(CLI::IsMember({"fsm", "mdp", "mdp-fsm", "hybrid"}))
-        ->capture_default_str();
-    app.add_option("--train-ticks",
-                   o.trainTicks,
-                   "Ticks of FSM training before the policy is computed (0 = only by key)")
-        ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40))
-        ->capture_default_str();
+    for (const RunSetting& s : kRunSettings) {
+        if ((s.use & kRunGameFlag) != 0) {
+            addRunSettingFlag(app, s, o, std::string(s.help));
+        }
+    }
     addLearnerFlags(app, o);
     app.add_option("--kl-threshold",
                    o.klThreshold,
@@ -210,7 +244,12 @@ core::Status finalize(GameOptions& o) {
                 "--{}: expected {}, got '{}'", s.name, core::settingExpects(s), o.arena));
         }
     }
-    o.mode = *agent::parseMode(o.modeName);
+    for (const RunSetting& s : kRunSettings) {
+        if (s.type == RunSettingType::Choice && !s.parse(o.*s.text, o)) {
+            return core::Status::fail(
+                fmt::format("--{}: expected one of {}, got '{}'", s.name, s.choices, o.*s.text));
+        }
+    }
     for (std::size_t i = 0; i < agent::kAgentSettingCount; ++i) {
         using agent::AgentSettingType;
         const agent::AgentSetting& s = agent::kAgentSettings[i];
