@@ -200,7 +200,8 @@ Recording loadRecording(const std::string& path, const std::string& startSave) {
                     ok = m.has_value();
                     o.mode = m.value_or(agent::Mode::Mdp);
                 } else if (key == "train") {
-                    ok = parseInt(value, n);
+                    const RunSetting& train = *findRunSetting("train-ticks"); // --train-ticks
+                    ok = parseInt(value, n) && n >= train.lo && n <= train.hi;
                     o.trainTicks = n;
                 } else if (key == "tps") {
                     ok = parseDouble(value, x);

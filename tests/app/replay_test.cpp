@@ -221,3 +221,35 @@ TEST_CASE("replay: a start save that does not match, a commands-only recording, 
         }(),
         ReplayError);
 }
+
+TEST_CASE("replay: a session line's train ticks outside the --train-ticks range are refused") {
+    const dodge::test::TempDir dir("replay_train");
+    const std::string record = dir.file("game.rec");
+    playRecorded(record, dir.file("t"));
+    const std::string text = readFile(record);
+    const std::size_t at = text.find(" train=150 ");
+    REQUIRE(at != std::string::npos);
+    const dodge::app::RunSetting* train = dodge::app::findRunSetting("train-ticks");
+    REQUIRE(train != nullptr);
+    for (const std::int64_t v : {train->lo - 1, train->hi + 1, train->lo, train->hi}) {
+        CAPTURE(v);
+        std::string edited = text;
+        edited.replace(at, 11, " train=" + std::to_string(v) + " ");
+        {
+            std::ofstream out(dir.file("edited.rec"), std::ios::binary);
+            out << edited;
+        }
+        if (v >= train->lo && v <= train->hi) {
+            const dodge::app::Recording r =
+                dodge::app::loadRecording(dir.file("edited.rec"), record + ".start.dbsave");
+            CHECK(r.options.trainTicks == v);
+            continue;
+        }
+        try {
+            (void)dodge::app::loadRecording(dir.file("edited.rec"), record + ".start.dbsave");
+            FAIL("a train value outside the flag's range was accepted");
+        } catch (const ReplayError& e) {
+            CHECK(std::string(e.what()).find("bad value for 'train'") != std::string::npos);
+        }
+    }
+}
