@@ -4,6 +4,7 @@
 #include "dodge/agent/agent_settings.hpp"
 #include "dodge/app/options.hpp"
 #include "dodge/persist/save_store.hpp"
+#include "support/game_flags.hpp"
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -21,20 +22,7 @@ using agent::kAgentSettings;
 
 namespace {
 
-/** Parse `args` with the game's flags and finalize them: the CLI11 or finalize error, if any. */
-std::optional<std::string> parseGame(std::vector<std::string> args, app::GameOptions& o) {
-    CLI::App cli;
-    app::addGameFlags(cli, o);
-    app::addAgentFlags(cli, o);
-    std::reverse(args.begin(), args.end()); // CLI11 takes a reversed vector
-    try {
-        cli.parse(args);
-    } catch (const CLI::ParseError& e) {
-        return std::string(e.what());
-    }
-    const core::Status done = app::finalize(o);
-    return done ? std::nullopt : std::optional<std::string>(done.message());
-}
+const auto parseGame = test::parseGameFlags; // the CLI11 or finalize error, if any
 
 /** A value of the row other than the one `c` holds, within the row's range. */
 void changeSetting(const AgentSetting& s, agent::AgentConfig& c) {

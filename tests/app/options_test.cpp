@@ -1,6 +1,7 @@
 /** @file The shared flags: defaults that depend on the state, and the checks every flag gets. */
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/app/options.hpp"
+#include "support/game_flags.hpp"
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -13,16 +14,7 @@
 using namespace dodge;
 
 namespace {
-/** Parse `args` with the game's flags and finalize them; the finalize error, if any. */
-std::optional<std::string> parseGame(std::vector<std::string> args, app::GameOptions& o) {
-    CLI::App cli;
-    app::addGameFlags(cli, o);
-    app::addAgentFlags(cli, o);
-    std::reverse(args.begin(), args.end()); // CLI11 takes a reversed vector
-    cli.parse(args);
-    const core::Status done = app::finalize(o);
-    return done ? std::nullopt : std::optional<std::string>(done.message());
-}
+const auto parseGame = test::parseGameFlagsOrThrow; // a CLI11 error is thrown
 } // namespace
 
 TEST_CASE("the zone record rule defaults to the state's own: change for paper, option for ego") {

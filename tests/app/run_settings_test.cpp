@@ -2,6 +2,7 @@
  *  the game's flags, finalize(), the experiment's flag and the headless JSON follow each row. */
 #include "dodge/agent/agent_config.hpp"
 #include "dodge/app/options.hpp"
+#include "support/game_flags.hpp"
 #include "support/run_binary.hpp"
 
 #include <CLI/CLI.hpp>
@@ -16,20 +17,7 @@ using namespace dodge;
 
 namespace {
 
-/** Parse `args` with the game's flags and finalize them: the error (parser or finalize), if any. */
-std::optional<std::string> parseGame(std::vector<std::string> args, app::GameOptions& o) {
-    CLI::App cli;
-    app::addGameFlags(cli, o);
-    app::addAgentFlags(cli, o);
-    std::reverse(args.begin(), args.end()); // CLI11 takes a reversed vector
-    try {
-        cli.parse(args);
-    } catch (const CLI::ParseError& e) {
-        return std::string(e.what());
-    }
-    const core::Status done = app::finalize(o);
-    return done ? std::nullopt : std::optional<std::string>(done.message());
-}
+const auto parseGame = test::parseGameFlags; // the CLI11 or finalize error, if any
 
 /** Parse `--NAME text` with the experiment's flag of row `name`: accepted? */
 bool experimentTakes(std::string_view name, const std::string& text, std::int64_t& ticks) {

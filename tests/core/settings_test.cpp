@@ -3,6 +3,7 @@
 #include "dodge/control/script.hpp"
 #include "dodge/core/settings.hpp"
 #include "dodge/persist/save_codec.hpp"
+#include "support/game_flags.hpp"
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -18,19 +19,8 @@ namespace {
 
 /** The flags' verdict on `--NAME VALUE`: nullopt when accepted, else the error. */
 std::optional<std::string> flagError(const core::GameSetting& s, const std::string& value) {
-    CLI::App cli;
     app::GameOptions o;
-    app::addGameFlags(cli, o);
-    app::addAgentFlags(cli, o);
-    std::vector<std::string> args{"--" + std::string(s.name), value};
-    std::reverse(args.begin(), args.end());
-    try {
-        cli.parse(args);
-    } catch (const CLI::ParseError& e) {
-        return std::string(e.what());
-    }
-    const core::Status done = app::finalize(o);
-    return done ? std::nullopt : std::optional<std::string>(done.message());
+    return test::parseGameFlags({"--" + std::string(s.name), value}, o);
 }
 
 bool scriptAccepts(const core::GameSetting& s, const std::string& value) {
