@@ -157,19 +157,24 @@ void addAgentSettingFlag(CLI::App& app, GameOptions& o, std::size_t i) {
     o.agentFlags[i] = opt;
 }
 
+/** A Ticks run setting's flag `--NAME` into `ticks`, in the row's range. */
+CLI::Option*
+addTicksFlag(CLI::App& app, const RunSetting& s, std::int64_t& ticks, const std::string& help) {
+    return app.add_option("--" + std::string(s.name), ticks, help)
+        ->check(CLI::Range(s.lo, s.hi))
+        ->capture_default_str();
+}
+
 /** Register run setting `s` (kRunSettings): a Choice as the flag's text, Ticks in its range. */
 CLI::Option*
 addRunSettingFlag(CLI::App& app, const RunSetting& s, GameOptions& o, const std::string& help) {
-    const std::string flag = "--" + std::string(s.name);
     switch (s.type) {
     case RunSettingType::Choice:
-        return app.add_option(flag, o.*s.text, help)
+        return app.add_option("--" + std::string(s.name), o.*s.text, help)
             ->check(CLI::IsMember(splitChoices(s.choices)))
             ->capture_default_str(); // finalize()
     case RunSettingType::Ticks:
-        return app.add_option(flag, o.*s.ticks, help)
-            ->check(CLI::Range(s.lo, s.hi))
-            ->capture_default_str();
+        return addTicksFlag(app, s, o.*s.ticks, help);
     }
     return nullptr;
 }
@@ -191,9 +196,7 @@ CLI::Option* addExperimentRunFlag(CLI::App& app, std::string_view name, std::int
         throw std::logic_error("addExperimentRunFlag: no experiment row '" + std::string(name) +
                                "'");
     }
-    return app.add_option("--" + std::string(s->name), ticks, std::string(s->experimentHelp))
-        ->check(CLI::Range(s->lo, s->hi))
-        ->capture_default_str();
+    return addTicksFlag(app, *s, ticks, std::string(s->experimentHelp));
 }
 
 std::array<std::string, agent::kAgentSettingCount> GameOptions::agentDefaultTexts() {
