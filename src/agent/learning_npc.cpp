@@ -565,7 +565,12 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
         lastMove_ = move;
     }
     // Fair throwing: only the way it faces, after the reaction delay (issue 12), eased above.
-    return {move, fsm_.throwFor(world, self, move, reaction_)};
+    // Nobody has thrown for a while: a chance that flickers (the opponent stepping on and off
+    // the line every tick or two, as the keyboard model did for 200 ticks, 14 times in 10 seeds,
+    // each sidestepping the other's line) is remembered, as a player sees it coming.
+    const bool standoff = m != Mode::Fsm && config_->zoneOptions() && config_->engageTicks > 0 &&
+                          calmTicks_ > config_->engageTicks;
+    return {move, fsm_.throwFor(world, self, move, reaction_, standoff ? kChanceMemory : 0)};
 }
 
 const char* moveSourceName(LearningNpc::MoveSource s) {

@@ -39,6 +39,7 @@ void FsmController::reset() {
     enter(State::Wander, "new match");
     wanderDir_ = Dir::None;
     chanceTicks_ = 0;
+    unseenTicks_ = 0;
 }
 
 void FsmController::enter(State s, const char* why) {
@@ -145,12 +146,20 @@ Dir FsmController::throwFor(const core::World& w, int self, Dir move) {
     return throwFor(w, self, move, params_.reactionTicks);
 }
 
-Dir FsmController::throwFor(const core::World& w, int self, Dir move, int reaction) {
+Dir FsmController::throwFor(const core::World& w, int self, Dir move, int reaction, int memory) {
     const auto& me = w.chars[static_cast<std::size_t>(self)];
     lastReaction_ = reaction;
     // Seeing a chance: the opponent in line from where self stands, whichever way it faces.
     const bool inSight = aimFrom(w, self, me.pos, params_.throwRange) != Dir::None;
-    chanceTicks_ = inSight ? chanceTicks_ + 1 : 0;
+    if (inSight) {
+        ++chanceTicks_;
+        unseenTicks_ = 0;
+    } else if (chanceTicks_ > 0 && ++unseenTicks_ <= memory) {
+        // remembered: the count waits for the chance to come back
+    } else {
+        chanceTicks_ = 0;
+        unseenTicks_ = 0;
+    }
     if (me.cooldown > 0 || chanceTicks_ <= reaction) {
         return Dir::None;
     }

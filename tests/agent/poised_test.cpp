@@ -544,3 +544,40 @@ TEST_CASE("calm moves keep out of point-blank range of an opponent who can throw
     }
     CHECK(calmMoves > 50);
 }
+
+TEST_CASE("engagement: in a stand-off a chance that flickers is remembered and taken in line") {
+    // The player steps on and off the NPC's row every tick, 6 cells away (out of the poised
+    // window): the keyboard model's dance. The NPC faces it; the world is not stepped, so only
+    // the NPC's counters move on.
+    core::World w = openBoard({4, 7}, {10, 7});
+    core::World off = openBoard({4, 8}, {10, 7});
+    w.chars[core::kNpc].facing = Dir::W;
+    off.chars[core::kNpc].facing = Dir::W;
+    const auto firstThrow = [&](agent::AgentConfig cfg, agent::Mode mode) {
+        agent::LearningNpc npc(cfg, w.arena, 9);
+        npc.computePolicy(0);
+        npc.setMode(mode);
+        for (int t = 1; t <= 60; ++t) {
+            const bool inLine = t % 2 == 1;
+            const core::Command c = npc.decide(inLine ? w : off, core::kNpc);
+            if (c.throwDir != Dir::None) {
+                CHECK(inLine);
+                CHECK(c.throwDir == Dir::W);
+                return t;
+            }
+        }
+        return 0;
+    };
+    agent::AgentConfig cfg;
+    cfg.mistakes = 0;
+    cfg.engageTicks = 20;
+    const int t = firstThrow(cfg, agent::Mode::Mdp);
+    // Not before the stand-off begins (engageTicks calm ticks), and soon after it: the fourth
+    // sighting after it began outlasts the reaction of 3.
+    CHECK(t > cfg.engageTicks);
+    CHECK(t <= cfg.engageTicks + 10);
+    // The FSM (the training mode) and an NPC that never engages forget every flicker.
+    CHECK(firstThrow(cfg, agent::Mode::Fsm) == 0);
+    cfg.engageTicks = 0;
+    CHECK(firstThrow(cfg, agent::Mode::Mdp) == 0);
+}

@@ -430,6 +430,38 @@ TEST_CASE("fsm: a chance lost restarts the reaction delay") {
     CHECK(ticksToThrow(fsm, w, Dir::None, &d) == 4);
 }
 
+TEST_CASE("fsm: with a memory, a chance that flickers ripens, and is taken only in line") {
+    // The player steps on and off the NPC's row every tick (the stand-off the learning NPC
+    // remembers chances in): without a memory the count restarts and it never throws.
+    World w = worldFromAscii({"@......N......."}, {});
+    World off = worldFromAscii({"@..............", ".......N......."}, {});
+    const auto flicker = [&](int memory, int gap) {
+        FsmController fsm(1, noMistakes());
+        for (int t = 1; t <= 40; ++t) {
+            const bool inLine = t % (gap + 1) == 1;
+            const Dir d = fsm.throwFor(inLine ? w : off, kNpc, Dir::None, 3, memory);
+            if (d != Dir::None) {
+                CHECK(inLine); // never at a line that is not there
+                return t;
+            }
+        }
+        return 0;
+    };
+    CHECK(flicker(0, 1) == 0);
+    // Seen on ticks 1, 3, 5, 7: the fourth sighting is more than the reaction of 3.
+    CHECK(flicker(2, 1) == 7);
+    CHECK(flicker(2, 2) == 10);
+    // Out of sight longer than the memory: forgotten, as without one.
+    CHECK(flicker(2, 3) == 0);
+    // In sight all along, a memory changes nothing.
+    FsmController fsm(1, noMistakes());
+    Dir d = Dir::None;
+    for (int t = 1; t <= 4 && d == Dir::None; ++t) {
+        d = fsm.throwFor(w, kNpc, Dir::None, 3, 2);
+        CHECK((d == Dir::None) == (t < 4));
+    }
+}
+
 TEST_CASE("fsm: when a throw is due it turns to face the opponent, then throws that way") {
     for (std::uint64_t seed = 0; seed < 50; ++seed) {
         CAPTURE(seed);

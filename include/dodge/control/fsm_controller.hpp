@@ -70,17 +70,22 @@ public:
      * The FSM's throwing rule for a tick in which self makes `move` (None = no throw): the
      * direction it faces after the move, if the opponent is in line that way and the chance has
      * been in sight for more than `reaction` ticks (params().reactionTicks in the first form).
-     * Call it once per tick: it counts the ticks a chance has been in sight.
+     * Call it once per tick: it counts the ticks a chance has been in sight. With `memory` > 0,
+     * a chance out of sight for at most `memory` ticks in a row is remembered: the count is kept
+     * (not raised) meanwhile, so one that flickers (the opponent stepping on and off the line)
+     * ripens too; the throw itself still needs the opponent in line.
      */
     core::Dir throwFor(const core::World& world, int self, core::Dir move);
-    core::Dir throwFor(const core::World& world, int self, core::Dir move, int reaction);
+    core::Dir
+    throwFor(const core::World& world, int self, core::Dir move, int reaction, int memory = 0);
 
     /** The move that turns self to throw when a throw is due this tick (the chance in sight
      *  longer than the reaction, cooldown over): None to stand when already facing the
      *  opponent, else the step towards them; nullopt when no throw is due. The FSM's Aim
      *  state; the learning NPC uses it too, so both sides turn to throw as the player must. */
     std::optional<core::Dir> aimMove(const core::World& world, int self) const;
-    /** Consecutive ticks (up to the last throwFor) in which a throw chance was in sight. */
+    /** Ticks (up to the last throwFor) in which a throw chance was in sight, consecutive but
+     *  for the gaps throwFor's `memory` bridges. */
     int chanceTicks() const { return chanceTicks_; }
 
     State state() const { return state_; }
@@ -100,6 +105,7 @@ private:
     core::Dir wanderDir_ = core::Dir::None;
     std::optional<core::Vec2> goal_;
     int chanceTicks_ = 0;   ///< see chanceTicks()
+    int unseenTicks_ = 0;   ///< ticks in a row the remembered chance has been out of sight
     int lastReaction_ = -1; ///< the reaction throwFor last used (-1: params_.reactionTicks)
 };
 
