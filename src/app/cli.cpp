@@ -132,10 +132,11 @@ int play(GameOptions& o,
         session.setRecorder(recorder.get());
         // The learner's start and what shapes it, for `dodgeball replay` (replay.hpp). If that
         // cannot be written the game still runs; the error is shown and reported at the end.
-        if (auto e = beginReplayRecording(
-                *recorder, record, session, botFlags.npc.empty(), saves.session->path())) {
-            replayError = *e;
-            session.flash(notice.empty() ? *e : notice + "; " + *e);
+        if (const core::Status e = beginReplayRecording(
+                *recorder, record, session, botFlags.npc.empty(), saves.session->path());
+            !e) {
+            replayError = e.message();
+            session.flash(notice.empty() ? e.message() : notice + "; " + e.message());
         }
     }
     std::unique_ptr<Tracer> tracer;
@@ -174,8 +175,9 @@ int play(GameOptions& o,
     if (!session.botError().empty()) {
         std::cerr << "dodgeball: " << session.botError() << "\n";
     }
-    if (auto error = saves.session->saveNow(*session.npc(), session.world().tick)) {
-        std::cerr << "dodgeball: " << *error << "\n";
+    if (const core::Status error = saves.session->saveNow(*session.npc(), session.world().tick);
+        !error) {
+        std::cerr << "dodgeball: " << error.message() << "\n";
         return code == 0 ? 1 : code;
     }
     return code;

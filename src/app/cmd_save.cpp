@@ -4,6 +4,7 @@
 #include "dodge/app/budget.hpp"
 #include "dodge/app/commands.hpp"
 #include "dodge/app/save_session.hpp"
+#include "dodge/core/result.hpp"
 #include "dodge/core/settings.hpp"
 #include "dodge/learning/value_iteration.hpp"
 #include "dodge/persist/atomic_file.hpp"
@@ -108,20 +109,20 @@ std::string learnedRewardLine(const persist::SavedPolicy& p) {
 }
 
 /**
- * Why writing to `output` would destroy a save, or nullopt: it is the save being exported, its
+ * Fails with why writing to `output` would destroy a save: it is the save being exported, its
  * backup, or any file that starts like a save (checked through the same inode, so a link or
  * another spelling of the path counts too).
  */
-std::optional<std::string> wouldDestroySave(const std::string& output, const std::string& save) {
+core::Status wouldDestroySave(const std::string& output, const std::string& save) {
     struct stat out {};
     if (::stat(output.c_str(), &out) != 0) {
-        return std::nullopt; // nothing there yet
+        return {}; // nothing there yet
     }
     for (const std::string& p : {save, persist::backupPath(save)}) {
         struct stat st {};
         if (::stat(p.c_str(), &st) == 0 && st.st_dev == out.st_dev && st.st_ino == out.st_ino) {
-            return p == save ? std::string("it is the save being exported")
-                             : std::string("it is the save's backup");
+            return core::Status::fail(p == save ? "it is the save being exported"
+                                                : "it is the save's backup");
         }
     }
     if (S_ISREG(out.st_mode)) {
@@ -132,11 +133,11 @@ std::optional<std::string> wouldDestroySave(const std::string& output, const std
             const ssize_t n = ::read(fd, head.data(), head.size());
             ::close(fd);
             if (n == static_cast<ssize_t>(head.size()) && head == persist::kMagic) {
-                return std::string("it is a dodgeball save");
+                return core::Status::fail("it is a dodgeball save");
             }
         }
     }
-    return std::nullopt;
+    return {};
 }
 
 /**
@@ -266,8 +267,8 @@ int runMdpExport(const MdpExportOptions& o, std::ostream& out, std::ostream& err
         return 0;
     }
     if (!o.force) {
-        if (auto why = wouldDestroySave(o.output, o.save)) {
-            err << "dodgeball mdp export: -o " << o.output << ": " << *why
+        if (const core::Status why = wouldDestroySave(o.output, o.save); !why) {
+            err << "dodgeball mdp export: -o " << o.output << ": " << why.message()
                 << "; refusing to overwrite it with text (give --force to replace it anyway)\n";
             return 2;
         }

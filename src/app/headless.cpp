@@ -349,11 +349,11 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
     }
 
     if (saves) {
-        if (auto error = saves->saveNow(learner, world.tick)) {
+        if (const core::Status error = saves->saveNow(learner, world.tick); !error) {
             if (botError) {
                 err << "dodgeball: " << *botError << "\n";
             }
-            err << "dodgeball: " << *error << "\n";
+            err << "dodgeball: " << error.message() << "\n";
             return 1;
         }
     }

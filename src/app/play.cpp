@@ -163,8 +163,8 @@ Loop::KeyResult Loop::requestQuit() {
         // A failed save may work now (the folder is writable again): retry first, ask only if
         // the retry fails, saying why.
         quitReason_.clear();
-        if (auto why = session_.retrySave()) {
-            quitReason_ = *why;
+        if (const core::Status why = session_.retrySave(); !why) {
+            quitReason_ = why.message();
         } else {
             return KeyResult::Quit;
         }

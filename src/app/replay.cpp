@@ -89,11 +89,11 @@ std::uint64_t fnv1a64(std::string_view bytes) {
     return h;
 }
 
-std::optional<std::string> beginReplayRecording(Recorder& recorder,
-                                                const std::string& recordPath,
-                                                const Session& session,
-                                                bool npcIsLearner,
-                                                const std::string& savePath) {
+core::Status beginReplayRecording(Recorder& recorder,
+                                  const std::string& recordPath,
+                                  const Session& session,
+                                  bool npcIsLearner,
+                                  const std::string& savePath) {
     persist::SaveData data = persist::capture(*session.npc(), session.options().game);
     data.meta.created = 0; // the same learner gives the same bytes
     data.meta.updated = 0;
@@ -105,10 +105,11 @@ std::optional<std::string> beginReplayRecording(Recorder& recorder,
         out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
         out.flush();
         if (!out) {
-            return fmt::format("--record: cannot write the start save '{}': {} (the recording "
-                               "replays only its commands: --headless --script)",
-                               startPath,
-                               std::strerror(errno));
+            return core::Status::fail(
+                fmt::format("--record: cannot write the start save '{}': {} (the recording "
+                            "replays only its commands: --headless --script)",
+                            startPath,
+                            std::strerror(errno)));
         }
     }
     const Session::Options& o = session.options();
@@ -127,9 +128,9 @@ std::optional<std::string> beginReplayRecording(Recorder& recorder,
                                fnv1a64(bytes),
                                printable(savePath.empty() ? "-" : savePath)));
     if (!recorder.good()) {
-        return fmt::format("--record: writing '{}' failed", recordPath);
+        return core::Status::fail(fmt::format("--record: writing '{}' failed", recordPath));
     }
-    return std::nullopt;
+    return {};
 }
 
 Recording loadRecording(const std::string& path, const std::string& startSave) {

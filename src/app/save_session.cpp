@@ -164,16 +164,16 @@ SaveSession::Result SaveSession::open(const std::string& requestedPath,
             const bool good =
                 r.status == persist::ReadResult::Status::Ok && persist::decodeFile(r.bytes).ok();
             auto kept = persist::keepBeforeReset(path, clock(), !good);
-            if (auto* e = std::get_if<std::string>(&kept)) {
+            if (!kept) {
                 result.error = persist::SaveError{
                     persist::SaveProblem::Io,
                     path,
-                    "cannot keep the old save before starting fresh: " + *e,
+                    "cannot keep the old save before starting fresh: " + kept.message(),
                     "Nothing was changed. Free some space, or pick another file with --save PATH."};
                 return result;
             }
             std::string line = "starting fresh (--new): the old save is kept as";
-            const auto& files = std::get<std::vector<std::string>>(kept);
+            const std::vector<std::string>& files = *kept;
             for (std::size_t i = 0; i < files.size(); ++i) {
                 line += (i == 0 ? " " : " and ") + files[i];
             }
@@ -296,22 +296,22 @@ SaveSession::Snapshot SaveSession::snapshot(const agent::LearningNpc& npc, std::
     return Snapshot{nextSeq_++, persist::encodePayload(data)};
 }
 
-std::optional<std::string> SaveSession::write(const Snapshot& s) {
+core::Status SaveSession::write(const Snapshot& s) {
     const std::lock_guard<std::mutex> file(fileMutex_);
     if (s.seq <= writtenSeq_) {
-        return std::nullopt; // a newer snapshot is already on disk
+        return {}; // a newer snapshot is already on disk
     }
     const std::string bytes = persist::framePayload(s.payload);
     if (const core::Status w = persist::writeFileAtomic(path_, bytes); !w) {
-        return path_ + ": saving failed: " + w.message();
+        return core::Status::fail(path_ + ": saving failed: " + w.message());
     }
     writtenSeq_ = s.seq;
     const std::lock_guard<std::mutex> lock(mutex_);
     ++writes_;
-    return std::nullopt;
+    return {};
 }
 
-std::optional<std::string> SaveSession::saveNow(const agent::LearningNpc& npc, std::int64_t tick) {
+core::Status SaveSession::saveNow(const agent::LearningNpc& npc, std::int64_t tick) {
     Snapshot s = snapshot(npc, tick);
     {
         const std::lock_guard<std::mutex> lock(mutex_);
@@ -367,10 +367,10 @@ void SaveSession::writerLoop() {
         Snapshot s = std::move(*pending_);
         pending_.reset();
         lock.unlock();
-        std::optional<std::string> e = write(s);
+        core::Status e = write(s);
         lock.lock();
-        lastWriteFailed_ = e.has_value();
-        if (e) {
+        lastWriteFailed_ = !e.ok();
+        if (!e) {
             error_ = std::move(e);
         }
     }
@@ -386,14 +386,12 @@ bool SaveSession::lastWriteFailed() const {
     return lastWriteFailed_;
 }
 
-std::optional<std::string> SaveSession::takeError() {
+core::Status SaveSession::takeError() {
     const std::lock_guard<std::mutex> lock(mutex_);
-    auto e = std::move(error_);
-    error_.reset();
-    return e;
+    return std::exchange(error_, core::Status());
 }
 
-std::optional<std::string> SaveSession::finish() {
+core::Status SaveSession::finish() {
     {
         const std::lock_guard<std::mutex> lock(mutex_);
         stop_ = true;
@@ -405,18 +403,18 @@ std::optional<std::string> SaveSession::finish() {
     return takeError();
 }
 
-SaveSession::ResetBackup SaveSession::backupBeforeReset(const agent::LearningNpc& npc,
-                                                        std::int64_t tick) {
+core::Result<std::string> SaveSession::backupBeforeReset(const agent::LearningNpc& npc,
+                                                         std::int64_t tick) {
     Snapshot s = snapshot(npc, tick);
     const std::string bytes = persist::framePayload(s.payload);
     const std::lock_guard<std::mutex> file(fileMutex_);
     const std::string to =
         persist::resetBackupPath(path_, persist::resetStamp(path_, clock_()), false);
     if (const core::Status w = persist::writeFileAtomic(to, bytes, persist::BackupMode::None); !w) {
-        return {to, w.message()};
+        return w;
     }
     persist::pruneResetBackups(path_, persist::kKeptResets);
-    return {to, std::nullopt};
+    return to;
 }
 
 std::uint64_t SaveSession::writes() const {

@@ -104,8 +104,8 @@ core::TickEvents Session::tick() {
         if (saves_->autosaveIfDue(*npc_, world_.tick)) {
             markSaved();
         }
-        if (auto error = saves_->takeError()) {
-            flash_ = *error;
+        if (const core::Status error = saves_->takeError(); !error) {
+            flash_ = error.message();
         }
     }
     return t.events;
@@ -309,11 +309,11 @@ std::optional<std::string> Session::handleKey(int key) {
 std::string Session::resetLearning() {
     std::string kept;
     if (saves_ != nullptr) {
-        const SaveSession::ResetBackup b = saves_->backupBeforeReset(*npc_, world_.tick);
-        if (b.error) {
-            return "not reset: could not keep a backup (" + *b.error + ")";
+        const core::Result<std::string> b = saves_->backupBeforeReset(*npc_, world_.tick);
+        if (!b) {
+            return "not reset: could not keep a backup (" + b.message() + ")";
         }
-        kept = "; the old learning is kept in " + b.file;
+        kept = "; the old learning is kept in " + *b;
     }
     npc_->clearLearning();
     note("reset");
@@ -321,16 +321,16 @@ std::string Session::resetLearning() {
     return "learning cleared: the FSM trains again" + kept;
 }
 
-std::optional<std::string> Session::retrySave() {
+core::Status Session::retrySave() {
     if (saves_ == nullptr) {
-        return std::string("there is no save file");
+        return core::Status::fail("there is no save file");
     }
-    if (auto e = saves_->saveNow(*npc_, world_.tick)) {
+    if (core::Status e = saves_->saveNow(*npc_, world_.tick); !e) {
         return e;
     }
     saves_->clearWriteFailed();
     markSaved();
-    return std::nullopt;
+    return {};
 }
 
 std::vector<KeyHelp> Session::keyHelp() const {

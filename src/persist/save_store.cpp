@@ -273,32 +273,32 @@ void pruneResetBackups(const std::string& path, std::size_t keep) {
     }
 }
 
-std::variant<std::vector<std::string>, std::string>
+core::Result<std::vector<std::string>>
 keepBeforeReset(const std::string& path, std::int64_t utcSeconds, bool withBackup) {
     std::vector<std::string> kept;
     const std::string stamp = resetStamp(path, utcSeconds);
-    auto copy = [&](const std::string& from, bool ofBackup) -> std::optional<std::string> {
+    auto copy = [&](const std::string& from, bool ofBackup) -> core::Status {
         std::error_code ec;
         if (!fs::is_regular_file(from, ec)) {
-            return std::nullopt; // nothing there, or no file to keep (a folder is refused later)
+            return {}; // nothing there, or no file to keep (a folder is refused later)
         }
         const std::string to = resetBackupPath(path, stamp, ofBackup);
         const ReadResult r = readWholeFile(from, kMaxFileBytes);
         if (r.status != ReadResult::Status::Ok) {
-            return "cannot read " + from + ": " + r.error;
+            return core::Status::fail("cannot read " + from + ": " + r.error);
         }
         if (const core::Status w = writeFileAtomic(to, r.bytes, BackupMode::None); !w) {
-            return "cannot keep " + from + " as " + to + ": " + w.message();
+            return core::Status::fail("cannot keep " + from + " as " + to + ": " + w.message());
         }
         kept.push_back(to);
-        return std::nullopt;
+        return {};
     };
-    if (auto e = copy(path, false)) {
-        return *e;
+    if (core::Status e = copy(path, false); !e) {
+        return e;
     }
     if (withBackup) {
-        if (auto e = copy(backupPath(path), true)) {
-            return *e;
+        if (core::Status e = copy(backupPath(path), true); !e) {
+            return e;
         }
     }
     pruneResetBackups(path, kKeptResets);

@@ -43,7 +43,7 @@ TEST_CASE("issue 12.2: a save made during training trains on until its train tic
         app::Session s(app::playSessionOptions(o), std::move(opened.npc));
         tickSome(s, 40); // quit after 4 s of training
         REQUIRE_FALSE(s.npc()->hasPolicy());
-        REQUIRE_FALSE(opened.session->saveNow(*s.npc(), s.world().tick).has_value());
+        REQUIRE(opened.session->saveNow(*s.npc(), s.world().tick).ok());
     }
     auto again = SaveSession::open(path, o, false, fixedClock);
     REQUIRE(again.ok());
@@ -92,7 +92,7 @@ std::string trainedSave(const std::string& path, std::int64_t ticks) {
     app::Session s(app::playSessionOptions(o), std::move(opened.npc));
     tickSome(s, static_cast<int>(ticks));
     REQUIRE(s.npc()->observations() > 0);
-    REQUIRE_FALSE(opened.session->saveNow(*s.npc(), s.world().tick).has_value());
+    REQUIRE(opened.session->saveNow(*s.npc(), s.world().tick).ok());
     return test::readBytes(path);
 }
 
@@ -117,7 +117,7 @@ TEST_CASE("issue 12.3: --new keeps the old save under a name autosave never rota
     CHECK(fresh.notes[0] == "starting fresh (--new): the old save is kept as " + named);
     // The reported case: --autosave rotates .bak twice; the named copy stays.
     for (int i = 0; i < 3; ++i) {
-        REQUIRE_FALSE(fresh.session->saveNow(*fresh.npc, i).has_value());
+        REQUIRE(fresh.session->saveNow(*fresh.npc, i).ok());
     }
     CHECK(observationsIn(path) == 0);
     CHECK(observationsIn(persist::backupPath(path)) == 0); // the original is gone from .bak...
@@ -141,8 +141,8 @@ TEST_CASE("issue 12.3 / 13: --new over a save that fails to load keeps the faile
         REQUIRE(fresh.ok());
         CHECK(test::readBytes(dir.file("c.before-reset-20231114-221320.dbsave")) == corrupt);
         CHECK(test::readBytes(dir.file("c.before-reset-20231114-221320.bak.dbsave")) == bak);
-        REQUIRE_FALSE(fresh.session->saveNow(*fresh.npc, 0).has_value());
-        REQUIRE_FALSE(fresh.session->saveNow(*fresh.npc, 1).has_value());
+        REQUIRE(fresh.session->saveNow(*fresh.npc, 0).ok());
+        REQUIRE(fresh.session->saveNow(*fresh.npc, 1).ok());
     }
     // Three more resets, one a second apart (and one twice in the same second): 3 kept.
     for (const std::int64_t dt : {1, 2, 2}) {
@@ -205,11 +205,12 @@ TEST_CASE("issue 12.6: q retries a failed save first, the learning is safe once 
     std::filesystem::rename(folder, dir.file("moved"));
     test::writeBytes(folder, "not a folder");
     const auto failed = s.retrySave();
-    REQUIRE(failed.has_value());
-    CHECK(failed->find("saving failed") != std::string::npos); // the reason, for the prompt
+    REQUIRE_FALSE(failed.ok());
+    CHECK(failed.message().find("saving failed") !=
+          std::string::npos); // the reason, for the prompt
     std::filesystem::remove(folder);
     std::filesystem::rename(dir.file("moved"), folder); // writable again
-    CHECK_FALSE(s.retrySave().has_value());
+    CHECK(s.retrySave().ok());
     CHECK_FALSE(s.unsavedLearning());
     CHECK(observationsIn(path) == s.npc()->observations());
 }
@@ -224,7 +225,7 @@ TEST_CASE("issue 12.4: gamma, the prior, imitation and difficulty change freely 
         app::Session s(app::playSessionOptions(smallOptions()), std::move(a.npc));
         tickSome(s, 120); // trains (100 ticks) and solves
         REQUIRE(s.npc()->hasPolicy());
-        REQUIRE_FALSE(a.session->saveNow(*s.npc(), s.world().tick).has_value());
+        REQUIRE(a.session->saveNow(*s.npc(), s.world().tick).ok());
     }
     auto parse = [](std::vector<std::string> args) {
         app::GameOptions o = smallOptions();

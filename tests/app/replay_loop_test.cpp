@@ -32,7 +32,7 @@ dodge::app::Recording recorded(const dodge::test::TempDir& dir) {
     auto recorder = dodge::app::Recorder::open(file, so.game, session.options().tps, error);
     REQUIRE(recorder);
     session.setRecorder(recorder.get());
-    REQUIRE_FALSE(dodge::app::beginReplayRecording(*recorder, file, session, true, ""));
+    REQUIRE(dodge::app::beginReplayRecording(*recorder, file, session, true, "").ok());
     for (int t = 0; t < 300; ++t) {
         if (session.world().matchOver) {
             session.startNextMatch();

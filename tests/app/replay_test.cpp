@@ -66,7 +66,7 @@ void playRecorded(const std::string& record, const std::string& trace) {
     REQUIRE(tracer);
     session.setRecorder(recorder.get());
     session.setTracer(tracer.get());
-    REQUIRE_FALSE(dodge::app::beginReplayRecording(*recorder, record, session, true, ""));
+    REQUIRE(dodge::app::beginReplayRecording(*recorder, record, session, true, "").ok());
     for (int t = 0; t < 1400; ++t) {
         if (session.world().matchOver) {
             session.startNextMatch();

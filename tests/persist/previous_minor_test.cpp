@@ -77,7 +77,7 @@ TEST_CASE("a save of the previous minor format (1.0) loads") {
           std::vector<std::size_t>(d.levels[0].solved->policy.begin(),
                                    d.levels[0].solved->policy.end()));
     CHECK(test::decisions(*opened.npc, fixtureConfig().game, 200).size() == 200);
-    REQUIRE_FALSE(opened.session->saveNow(*opened.npc, 200).has_value());
+    REQUIRE(opened.session->saveNow(*opened.npc, 200).ok());
     const persist::DecodeResult upgraded = persist::decodeFile(test::readBytes(path));
     REQUIRE(upgraded.ok());
     CHECK(upgraded.frame.minor == persist::kFormatMinor);
@@ -117,7 +117,7 @@ TEST_CASE("an ego save of format 1.2 loads with its counts kept and its policies
     CHECK(opened.npc->observations() == 555 + 1121);
     CHECK(opened.npc->hasPolicy()); // re-solved from the kept counts
     CHECK(test::decisions(*opened.npc, c.game, 200).size() == 200);
-    REQUIRE_FALSE(opened.session->saveNow(*opened.npc, 200).has_value());
+    REQUIRE(opened.session->saveNow(*opened.npc, 200).ok());
     const persist::DecodeResult upgraded = persist::decodeFile(test::readBytes(path));
     REQUIRE(upgraded.ok());
     CHECK(upgraded.frame.minor == persist::kFormatMinor);

@@ -77,7 +77,7 @@ TEST_CASE("first run starts fresh and creates the save, the next run picks up wh
         playSome(*opened.npc, config.game, 1500);
         observations = opened.npc->observations();
         policy = opened.npc->zoneLevel().solved()->policy;
-        REQUIRE_FALSE(opened.session->saveNow(*opened.npc, 1500).has_value());
+        REQUIRE(opened.session->saveNow(*opened.npc, 1500).ok());
         CHECK(opened.session->writes() == 1);
     }
     auto again = SaveSession::open(path, config, false, [] { return std::int64_t{1700000999}; });
@@ -88,7 +88,7 @@ TEST_CASE("first run starts fresh and creates the save, the next run picks up wh
     CHECK(again.npc->ticksObserved() == 1500);
     REQUIRE(again.npc->hasPolicy());
     CHECK(again.npc->zoneLevel().solved()->policy == policy);
-    REQUIRE_FALSE(again.session->saveNow(*again.npc, 3).has_value());
+    REQUIRE(again.session->saveNow(*again.npc, 3).ok());
     const auto reread = persist::loadSave(path);
     REQUIRE(std::holds_alternative<persist::LoadedSave>(reread));
     const persist::SaveMeta& meta = std::get<persist::LoadedSave>(reread).data.meta;
@@ -105,10 +105,10 @@ TEST_CASE("every write keeps the previous save as PATH.bak, --new keeps the old 
         auto a = SaveSession::open(path, config, false, fixedClock);
         REQUIRE(a.ok());
         playSome(*a.npc, config.game, 400);
-        REQUIRE_FALSE(a.session->saveNow(*a.npc, 1).has_value());
+        REQUIRE(a.session->saveNow(*a.npc, 1).ok());
         CHECK_FALSE(std::filesystem::exists(persist::backupPath(path)));
         playSome(*a.npc, config.game, 400);
-        REQUIRE_FALSE(a.session->saveNow(*a.npc, 2).has_value());
+        REQUIRE(a.session->saveNow(*a.npc, 2).ok());
         REQUIRE(std::filesystem::exists(persist::backupPath(path)));
         const auto bak = persist::decodeFile(test::readBytes(persist::backupPath(path)));
         REQUIRE(bak.ok());
@@ -122,7 +122,7 @@ TEST_CASE("every write keeps the previous save as PATH.bak, --new keeps the old 
     REQUIRE(fresh.notes.size() == 1);
     CHECK(fresh.notes[0].find("starting fresh (--new)") == 0);
     CHECK(test::readBytes(path) == before); // nothing written until the first save
-    REQUIRE_FALSE(fresh.session->saveNow(*fresh.npc, 0).has_value());
+    REQUIRE(fresh.session->saveNow(*fresh.npc, 0).ok());
     CHECK(test::readBytes(persist::backupPath(path)) == before);
     const auto now = persist::decodeFile(test::readBytes(path));
     REQUIRE(now.ok());
@@ -136,7 +136,7 @@ TEST_CASE("a save made for other zones, state or arena: Mismatch naming both, fi
     {
         auto a = SaveSession::open(path, config, false, fixedClock);
         REQUIRE(a.ok());
-        REQUIRE_FALSE(a.session->saveNow(*a.npc, 0).has_value());
+        REQUIRE(a.session->saveNow(*a.npc, 0).ok());
     }
     const std::string before = test::readBytes(path);
     const auto files = dir.list();
@@ -201,7 +201,7 @@ TEST_CASE("a save made with other hold ticks keeps its own and says so (the opti
         auto a = SaveSession::open(path, config, false, fixedClock);
         REQUIRE_MESSAGE(a.ok(), a.error->message());
         playSome(*a.npc, config.game, 300);
-        REQUIRE_FALSE(a.session->saveNow(*a.npc, 300).has_value());
+        REQUIRE(a.session->saveNow(*a.npc, 300).ok());
     }
     {
         persist::SaveConfig asked = config;
@@ -229,7 +229,7 @@ TEST_CASE("without obstacles the seed does not change the arena, so the save sti
     {
         auto a = SaveSession::open(path, config, false, fixedClock);
         REQUIRE(a.ok());
-        REQUIRE_FALSE(a.session->saveNow(*a.npc, 0).has_value());
+        REQUIRE(a.session->saveNow(*a.npc, 0).ok());
     }
     config.game.seed = 77;
     auto b = SaveSession::open(path, config, false, fixedClock);
@@ -245,7 +245,7 @@ TEST_CASE("bad files through SaveSession::open: the typed error, and the file by
         auto a = SaveSession::open(path, config, false, fixedClock);
         REQUIRE(a.ok());
         playSome(*a.npc, config.game, 300);
-        REQUIRE_FALSE(a.session->saveNow(*a.npc, 0).has_value());
+        REQUIRE(a.session->saveNow(*a.npc, 0).ok());
         good = test::readBytes(path);
     }
     std::filesystem::remove(path);
@@ -314,8 +314,8 @@ TEST_CASE("a corrupt save with a good backup: the hint names the backup, a missi
         REQUIRE(a.ok());
         playSome(*a.npc, config.game, 300);
         observations = a.npc->observations();
-        REQUIRE_FALSE(a.session->saveNow(*a.npc, 0).has_value());
-        REQUIRE_FALSE(a.session->saveNow(*a.npc, 1).has_value()); // now PATH.bak exists too
+        REQUIRE(a.session->saveNow(*a.npc, 0).ok());
+        REQUIRE(a.session->saveNow(*a.npc, 1).ok()); // now PATH.bak exists too
     }
     const std::string good = test::readBytes(path);
     test::writeBytes(path, good.substr(0, 100));
@@ -390,7 +390,7 @@ TEST_CASE("autosave writes in the background, the latest snapshot wins, finish()
         playSome(*s.npc, config.game, 20);
         s.session->autosave(*s.npc, tick);
     }
-    CHECK_FALSE(s.session->finish().has_value());
+    CHECK(s.session->finish().ok());
     const std::uint64_t writes = s.session->writes();
     CHECK(writes >= 1);
     CHECK(writes <= 20);
@@ -400,8 +400,8 @@ TEST_CASE("autosave writes in the background, the latest snapshot wins, finish()
     CHECK(saved.data->observations() == s.npc->observations());
     // A synchronous save after autosaves is never overtaken by an older background write.
     s.session->autosave(*s.npc, 21);
-    REQUIRE_FALSE(s.session->saveNow(*s.npc, 22).has_value());
-    CHECK_FALSE(s.session->finish().has_value());
+    REQUIRE(s.session->saveNow(*s.npc, 22).ok());
+    CHECK(s.session->finish().ok());
     CHECK(persist::decodeFile(test::readBytes(path)).data->meta.sessionTick == 22);
     CHECK(std::filesystem::exists(persist::backupPath(path)));
     // autosaveIfDue: not before the interval, and not when nothing changed.
@@ -411,7 +411,7 @@ TEST_CASE("autosave writes in the background, the latest snapshot wins, finish()
     CHECK_FALSE(s.session->autosaveIfDue(*s.npc, 24)); // unchanged since the last snapshot
     playSome(*s.npc, config.game, 5);
     CHECK(s.session->autosaveIfDue(*s.npc, 25));
-    CHECK_FALSE(s.session->finish().has_value());
+    CHECK(s.session->finish().ok());
     CHECK(persist::decodeFile(test::readBytes(path)).data->meta.sessionTick == 25);
 }
 
@@ -422,24 +422,25 @@ TEST_CASE("a write error leaves the old save, is reported, and the session goes 
     const persist::SaveConfig config = smallConfig();
     auto s = SaveSession::open(path, config, false, fixedClock);
     REQUIRE(s.ok());
-    REQUIRE_FALSE(s.session->saveNow(*s.npc, 1).has_value());
+    REQUIRE(s.session->saveNow(*s.npc, 1).ok());
     const std::string before = test::readBytes(path);
     // Make the folder unusable for new files even for root: swap it for a plain file.
     std::filesystem::rename(folder, dir.file("moved"));
     test::writeBytes(folder, "not a folder");
     const auto e = s.session->saveNow(*s.npc, 2);
-    REQUIRE(e.has_value());
-    CHECK(e->find(path + ": saving failed: cannot create a temporary file in " + folder) == 0);
-    CHECK(e->find("the previous save is untouched") != std::string::npos);
+    REQUIRE_FALSE(e.ok());
+    CHECK(e.message().find(path + ": saving failed: cannot create a temporary file in " + folder) ==
+          0);
+    CHECK(e.message().find("the previous save is untouched") != std::string::npos);
     s.session->autosave(*s.npc, 3);
     const auto background = s.session->finish();
-    REQUIRE(background.has_value());
-    CHECK(background->find("saving failed") != std::string::npos);
-    CHECK_FALSE(s.session->takeError().has_value()); // reported once
+    REQUIRE_FALSE(background.ok());
+    CHECK(background.message().find("saving failed") != std::string::npos);
+    CHECK(s.session->takeError().ok()); // reported once
     std::filesystem::remove(folder);
     std::filesystem::rename(dir.file("moved"), folder);
     CHECK(test::readBytes(path) == before);
-    REQUIRE_FALSE(s.session->saveNow(*s.npc, 4).has_value());
+    REQUIRE(s.session->saveNow(*s.npc, 4).ok());
 }
 
 TEST_CASE("orphaned temp files of the save are swept at open, others are left alone") {
@@ -483,8 +484,8 @@ TEST_CASE("a symlinked save is written where it points, a folder in its place is
         auto s = SaveSession::open(link, smallConfig(), false, fixedClock);
         REQUIRE(s.ok());
         CHECK(s.session->path() == target);
-        REQUIRE_FALSE(s.session->saveNow(*s.npc, 1).has_value());
-        REQUIRE_FALSE(s.session->saveNow(*s.npc, 2).has_value());
+        REQUIRE(s.session->saveNow(*s.npc, 1).ok());
+        REQUIRE(s.session->saveNow(*s.npc, 2).ok());
     }
     CHECK(std::filesystem::is_symlink(link));
     CHECK(persist::decodeFile(test::readBytes(link)).ok());
@@ -499,8 +500,8 @@ TEST_CASE("a symlinked save is written where it points, a folder in its place is
     auto fresh = SaveSession::open(folder, smallConfig(), true, fixedClock);
     REQUIRE(fresh.ok());
     const auto e = fresh.session->saveNow(*fresh.npc, 0);
-    REQUIRE(e.has_value());
-    CHECK(e->find("is not a regular file; nothing was written") != std::string::npos);
+    REQUIRE_FALSE(e.ok());
+    CHECK(e.message().find("is not a regular file; nothing was written") != std::string::npos);
     CHECK(std::filesystem::is_directory(folder));
 }
 

@@ -57,13 +57,13 @@ public:
  * Start a replayable recording: writes the learner as it is now to RECORD.start.dbsave and the
  * header lines to `recorder`. `npcIsLearner`: no bot drives the NPC (--npc). `savePath` is the
  * save the session loaded ("" for none). Call after
- * Recorder::open and before the first tick. nullopt, or why it failed.
+ * Recorder::open and before the first tick. Ok, or why it failed.
  */
-std::optional<std::string> beginReplayRecording(Recorder& recorder,
-                                                const std::string& recordPath,
-                                                const Session& session,
-                                                bool npcIsLearner,
-                                                const std::string& savePath);
+core::Status beginReplayRecording(Recorder& recorder,
+                                  const std::string& recordPath,
+                                  const Session& session,
+                                  bool npcIsLearner,
+                                  const std::string& savePath);
 
 /** One event of a recording. */
 struct ReplayEvent {

@@ -3,6 +3,7 @@
 
 #include "dodge/agent/learning_npc.hpp"
 #include "dodge/app/options.hpp"
+#include "dodge/core/result.hpp"
 #include "dodge/persist/save_error.hpp"
 #include "dodge/persist/save_lock.hpp"
 #include "dodge/persist/save_store.hpp"
@@ -131,21 +132,17 @@ public:
     /**
      * Write the NPC's state now (on quit, SIGTERM, SIGHUP). `tick` is the game's tick, stored as
      * metadata. Waits for a background write in flight; drops a waiting autosave (this one is
-     * newer). Returns nullopt on success, else the message ("PATH: saving failed: cannot write
-     * PATH.tmp.x1y2z3: No space left on device; the previous save is untouched").
+     * newer). Fails with the message ("PATH: saving failed: cannot write PATH.tmp.x1y2z3: No
+     * space left on device; the previous save is untouched").
      */
-    [[nodiscard]] std::optional<std::string> saveNow(const agent::LearningNpc& npc,
-                                                     std::int64_t tick);
+    core::Status saveNow(const agent::LearningNpc& npc, std::int64_t tick);
     /**
      * Before X resets the learning: write the NPC's state as it is now to the named pre-reset
      * backup (persist::keepBeforeReset's scheme: NAME.before-reset-STAMP.dbsave, the last 3
-     * kept, never rotated by autosave). On error (then do not reset) nothing is left behind.
+     * kept, never rotated by autosave). The backup's name; on error (then do not reset) nothing
+     * is left behind.
      */
-    struct ResetBackup {
-        std::string file;                 ///< the backup's name
-        std::optional<std::string> error; ///< why it could not be written
-    };
-    ResetBackup backupBeforeReset(const agent::LearningNpc& npc, std::int64_t tick);
+    core::Result<std::string> backupBeforeReset(const agent::LearningNpc& npc, std::int64_t tick);
     /** Queue a background write of the NPC's state as it is now. */
     void autosave(const agent::LearningNpc& npc, std::int64_t tick);
     /**
@@ -156,14 +153,14 @@ public:
     bool autosaveIfDue(const agent::LearningNpc& npc, std::int64_t tick);
     /** Seconds between autosaves; <= 0 turns autosaveIfDue() off. */
     void setAutosaveInterval(double seconds);
-    /** The message of a failed background write, once; nullopt when none failed since. */
     /** The last background write failed (until one succeeds): quitting may lose learning. */
     bool lastWriteFailed() const;
     /** After a successful saveNow() (q retrying a failed save): quitting loses nothing now. */
     void clearWriteFailed();
-    [[nodiscard]] std::optional<std::string> takeError();
+    /** The message of a failed background write, once; ok when none failed since. */
+    core::Status takeError();
     /** Wait for the background writer to finish its queue and stop it; then takeError(). */
-    [[nodiscard]] std::optional<std::string> finish();
+    core::Status finish();
     /** Successful writes so far (both kinds). */
     std::uint64_t writes() const;
 
@@ -186,7 +183,7 @@ private:
 
     SaveSession(std::string path, core::GameConfig game, SaveClock clock, std::int64_t created);
     Snapshot snapshot(const agent::LearningNpc& npc, std::int64_t tick);
-    std::optional<std::string> write(const Snapshot& s);
+    core::Status write(const Snapshot& s);
     void writerLoop();
     static Fingerprint fingerprint(const agent::LearningNpc& npc);
 
@@ -206,7 +203,7 @@ private:
     mutable std::mutex mutex_;
     std::condition_variable wake_;
     std::optional<Snapshot> pending_;
-    std::optional<std::string> error_;
+    core::Status error_;           ///< the last failed background write, until takeError()
     bool lastWriteFailed_ = false; ///< guarded by mutex_
     bool stop_ = false;
     std::thread writer_;

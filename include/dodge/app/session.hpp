@@ -4,6 +4,7 @@
 #include "dodge/agent/agent_config.hpp"
 #include "dodge/app/options.hpp"
 #include "dodge/control/simple_controllers.hpp"
+#include "dodge/core/result.hpp"
 #include "dodge/core/world.hpp"
 
 #include <memory>
@@ -102,8 +103,8 @@ public:
     /** X, once confirmed: keep the learning in a named pre-reset backup (with a save), then
      *  clear it; refuses (and says why) when the backup cannot be written. The message. */
     std::string resetLearning();
-    /** Write the save now (q after a failed save): nullopt on success, else the reason. */
-    std::optional<std::string> retrySave();
+    /** Write the save now (q after a failed save): ok, or why not. */
+    core::Status retrySave();
     /** Help overlay lines for the keys handleKey() takes (and X, which the loop confirms). */
     std::vector<KeyHelp> keyHelp() const;
     /** True when quitting now would lose learning: there is no save to write on the way out, or

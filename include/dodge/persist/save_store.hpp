@@ -1,6 +1,7 @@
 /** Loading a save from disk (with the backup fallback) and matching it to the requested game. */
 #pragma once
 
+#include "dodge/core/result.hpp"
 #include "dodge/persist/save_codec.hpp"
 #include "dodge/persist/save_data.hpp"
 #include "dodge/persist/save_error.hpp"
@@ -59,7 +60,7 @@ std::vector<std::string> keptSettings(const agent::AgentConfig& saved,
  * or the error (then the caller must not reset).
  */
 inline constexpr std::size_t kKeptResets = 3;
-std::variant<std::vector<std::string>, std::string>
+core::Result<std::vector<std::string>>
 keepBeforeReset(const std::string& path, std::int64_t utcSeconds, bool withBackup);
 std::string resetBackupPath(const std::string& path, const std::string& stamp, bool ofBackup);
 /** A stamp for a reset at utcSeconds not yet used by a backup of `path`. */
