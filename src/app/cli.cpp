@@ -123,12 +123,12 @@ int play(GameOptions& o,
     std::unique_ptr<Recorder> recorder;
     std::string replayError;
     if (!record.empty()) {
-        std::string error;
-        recorder = Recorder::open(record, o.game, o.tps, error);
-        if (!recorder) {
-            std::cerr << "dodgeball: " << error << "\n";
+        auto opened = Recorder::open(record, o.game, o.tps);
+        if (!opened) {
+            std::cerr << "dodgeball: " << opened.message() << "\n";
             return 2;
         }
+        recorder = std::move(opened).value();
         session.setRecorder(recorder.get());
         // The learner's start and what shapes it, for `dodgeball replay` (replay.hpp). If that
         // cannot be written the game still runs; the error is shown and reported at the end.
@@ -141,12 +141,12 @@ int play(GameOptions& o,
     }
     std::unique_ptr<Tracer> tracer;
     if (!botFlags.trace.empty()) {
-        std::string error;
-        tracer = Tracer::open(botFlags.trace, error);
-        if (!tracer) {
-            std::cerr << "dodgeball: " << error << "\n";
+        auto opened = Tracer::open(botFlags.trace);
+        if (!opened) {
+            std::cerr << "dodgeball: " << opened.message() << "\n";
             return 2;
         }
+        tracer = std::move(opened).value();
         session.setTracer(tracer.get());
     }
     PlayOptions po;
@@ -160,10 +160,12 @@ int play(GameOptions& o,
                : color == "never" ? ColorMode::Never
                                   : ColorMode::Auto;
     int code = runInteractive(session, po); // quit, SIGTERM, SIGHUP: all return here
-    if (recorder && !recorder->finish()) {
+    if (recorder) {
         // A full disk must not truncate a recording silently (the save is still written below).
-        std::cerr << "dodgeball: --record: writing '" << record << "' failed\n";
-        code = code == 0 ? 1 : code;
+        if (const core::Status finished = recorder->finish(); !finished) {
+            std::cerr << "dodgeball: " << finished.message() << "\n";
+            code = code == 0 ? 1 : code;
+        }
     }
     if (!replayError.empty()) {
         std::cerr << "dodgeball: " << replayError << "\n";

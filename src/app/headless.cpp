@@ -273,22 +273,22 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
 
     std::unique_ptr<Recorder> recorder;
     if (!h.record.empty()) {
-        std::string error;
-        recorder = Recorder::open(h.record, o.game, o.tps, error);
-        if (!recorder) {
-            err << "dodgeball: " << error << "\n";
+        auto opened = Recorder::open(h.record, o.game, o.tps);
+        if (!opened) {
+            err << "dodgeball: " << opened.message() << "\n";
             return 2;
         }
+        recorder = std::move(opened).value();
     }
 
     std::unique_ptr<Tracer> tracer;
     if (!h.trace.empty()) {
-        std::string error;
-        tracer = Tracer::open(h.trace, error);
-        if (!tracer) {
-            err << "dodgeball: " << error << "\n";
+        auto opened = Tracer::open(h.trace);
+        if (!opened) {
+            err << "dodgeball: " << opened.message() << "\n";
             return 2;
         }
+        tracer = std::move(opened).value();
     }
 
     agent::PlayStats stats;
@@ -342,8 +342,8 @@ int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std:
         }
     }
     if (recorder) {
-        if (!recorder->finish()) {
-            err << "dodgeball: --record: writing '" << h.record << "' failed\n";
+        if (const core::Status finished = recorder->finish(); !finished) {
+            err << "dodgeball: " << finished.message() << "\n";
             return 1;
         }
     }

@@ -680,13 +680,13 @@ PlayResult playOn(Session& session,
 
 PlayResult playInteractive(Session& session, const PlayOptions& options) {
     ui::SignalGuard guard; // before the terminal, so curses leaves INT/TERM/TSTP to us
-    std::string error;
-    std::unique_ptr<ui::Terminal> term = ui::Terminal::open({options.color, options.ascii}, error);
+    core::Result<std::unique_ptr<ui::Terminal>> term =
+        ui::Terminal::open({options.color, options.ascii});
     if (!term) {
-        return {1, PlayResult::Reason::NoTerminal, 0, error};
+        return {1, PlayResult::Reason::NoTerminal, 0, term.message()};
     }
     GuardSignals signals(guard);
-    return playOn(session, options, *term, signals);
+    return playOn(session, options, **term, signals);
 }
 
 int runInteractive(Session& session, const PlayOptions& options) {

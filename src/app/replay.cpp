@@ -463,12 +463,12 @@ int runReplayHeadless(const ReplayOptions& o, std::ostream& out, std::ostream& e
     }
     std::unique_ptr<Tracer> tracer;
     if (!o.trace.empty()) {
-        std::string error;
-        tracer = Tracer::open(o.trace, error);
-        if (!tracer) {
-            err << "dodgeball: " << error << "\n";
+        auto opened = Tracer::open(o.trace);
+        if (!opened) {
+            err << "dodgeball: " << opened.message() << "\n";
             return 2;
         }
+        tracer = std::move(opened).value();
     }
     std::int64_t installs = 0;
     for (const ReplayEvent& e : rec->events) {

@@ -350,15 +350,15 @@ int runReplayInteractive(const ReplayOptions& o) {
         return 1;
     }
     ui::SignalGuard signals;
-    std::string error;
     const ui::ColorMode color = o.color == "always"  ? ui::ColorMode::Always
                                 : o.color == "never" ? ui::ColorMode::Never
                                                      : ui::ColorMode::Auto;
-    std::unique_ptr<ui::Terminal> term = ui::Terminal::open({color, o.ascii}, error);
-    if (!term) {
-        std::cerr << "dodgeball: " << error << "\n";
+    core::Result<std::unique_ptr<ui::Terminal>> opened = ui::Terminal::open({color, o.ascii});
+    if (!opened) {
+        std::cerr << "dodgeball: " << opened.message() << "\n";
         return 1;
     }
+    const std::unique_ptr<ui::Terminal> term = std::move(opened).value();
     GuardSignals playSignals(signals);
     try {
         const int code = replayOn(*rec, o.seek, *term, playSignals);

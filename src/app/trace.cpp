@@ -55,12 +55,11 @@ std::string policyHash(const agent::LearningNpc& learner) {
     return fmt::format("\"{:016x}\"", h);
 }
 
-std::unique_ptr<Tracer> Tracer::open(const std::string& path, std::string& error) {
+core::Result<std::unique_ptr<Tracer>> Tracer::open(const std::string& path) {
     std::unique_ptr<Tracer> t(new Tracer());
     t->out_.open(path, std::ios::out | std::ios::trunc);
     if (!t->out_) {
-        error = "--trace: cannot write '" + path + "': " + std::strerror(errno);
-        return nullptr;
+        return core::Status::fail("--trace: cannot write '" + path + "': " + std::strerror(errno));
     }
     return t;
 }

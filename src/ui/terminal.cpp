@@ -204,14 +204,13 @@ std::string Terminal::checkUsable() {
     return "";
 }
 
-std::unique_ptr<Terminal> Terminal::open(const TerminalOptions& options, std::string& error) {
+core::Result<std::unique_ptr<Terminal>> Terminal::open(const TerminalOptions& options) {
     std::setlocale(LC_ALL, "");
     // Curses needs the user's character set; numbers printed or saved later must not change
     // their decimal point with the user's locale.
     std::setlocale(LC_NUMERIC, "C");
-    error = checkUsable();
-    if (!error.empty()) {
-        return nullptr;
+    if (std::string why = checkUsable(); !why.empty()) {
+        return core::Status::fail(std::move(why));
     }
     std::unique_ptr<Terminal> t(new Terminal());
     t->impl_ = std::make_unique<Impl>();
@@ -219,9 +218,8 @@ std::unique_ptr<Terminal> Terminal::open(const TerminalOptions& options, std::st
 
     SCREEN* screen = newterm(std::getenv("TERM"), stdout, stdin);
     if (screen == nullptr) {
-        error = std::string("cannot initialise the terminal") + kHeadlessHint;
         t->restored_ = true;
-        return nullptr;
+        return core::Status::fail(std::string("cannot initialise the terminal") + kHeadlessHint);
     }
     t->impl_->screen = screen;
     set_term(screen);

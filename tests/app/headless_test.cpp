@@ -268,6 +268,32 @@ TEST_CASE("headless: unknown flags and bad values exit 2 naming the flag") {
     CHECK(badArena.out.empty());
 }
 
+TEST_CASE("headless: an output or script that cannot be opened or written is one line and its "
+          "exit code") {
+    // The core::Result and core::Status paths of --record, --trace and --script, end to end.
+    TempDir dir;
+    const std::string missing = dir.file("no-such-folder") + "/f";
+    const auto check = [](const Result& r, int code, const std::string& line) {
+        INFO(r.command);
+        CHECK(r.code == code);
+        CHECK(r.err == line);
+        CHECK(r.out.empty());
+    };
+    check(run(dir, "--headless --ticks 5 --record " + quote(missing)),
+          2,
+          "dodgeball: --record: cannot write '" + missing + "': No such file or directory\n");
+    check(run(dir, "--headless --ticks 5 --trace " + quote(missing)),
+          2,
+          "dodgeball: --trace: cannot write '" + missing + "': No such file or directory\n");
+    check(run(dir, "--headless --script " + quote(missing)),
+          2,
+          "dodgeball: --script '" + missing + "': cannot read: No such file or directory\n");
+    // Written, but the disk is full: reported at the end, an I/O error (exit 1).
+    check(run(dir, "--headless --ticks 5 --record /dev/full"),
+          1,
+          "dodgeball: --record: writing '/dev/full' failed\n");
+}
+
 TEST_CASE("headless: --version and --help exit 0") {
     TempDir dir;
     const Result v = run(dir, "--version");

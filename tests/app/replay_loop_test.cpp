@@ -28,9 +28,9 @@ dodge::app::Recording recorded(const dodge::test::TempDir& dir) {
     dodge::app::Session session(so);
     session.setPlayer(dodge::control::makeDemonstrator("kiter", 3));
     const std::string file = dir.file("game.rec");
-    std::string error;
-    auto recorder = dodge::app::Recorder::open(file, so.game, session.options().tps, error);
-    REQUIRE(recorder);
+    auto opened = dodge::app::Recorder::open(file, so.game, session.options().tps);
+    REQUIRE(opened.ok());
+    auto recorder = std::move(opened).value();
     session.setRecorder(recorder.get());
     REQUIRE(dodge::app::beginReplayRecording(*recorder, file, session, true, "").ok());
     for (int t = 0; t < 300; ++t) {
@@ -39,7 +39,7 @@ dodge::app::Recording recorded(const dodge::test::TempDir& dir) {
         }
         session.tick();
     }
-    REQUIRE(recorder->finish());
+    REQUIRE(recorder->finish().ok());
     return dodge::app::loadRecording(file);
 }
 

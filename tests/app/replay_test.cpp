@@ -58,12 +58,12 @@ dodge::app::Session::Options sessionOptions() {
 void playRecorded(const std::string& record, const std::string& trace) {
     dodge::app::Session session(sessionOptions());
     session.setPlayer(dodge::control::makeDemonstrator("kiter", 99));
-    std::string error;
-    auto recorder =
-        dodge::app::Recorder::open(record, session.options().game, session.options().tps, error);
-    REQUIRE(recorder);
-    auto tracer = dodge::app::Tracer::open(trace, error);
-    REQUIRE(tracer);
+    auto opened = dodge::app::Recorder::open(record, session.options().game, session.options().tps);
+    REQUIRE(opened.ok());
+    auto recorder = std::move(opened).value();
+    auto openedTrace = dodge::app::Tracer::open(trace);
+    REQUIRE(openedTrace.ok());
+    auto tracer = std::move(openedTrace).value();
     session.setRecorder(recorder.get());
     session.setTracer(tracer.get());
     REQUIRE(dodge::app::beginReplayRecording(*recorder, record, session, true, "").ok());
@@ -100,7 +100,7 @@ void playRecorded(const std::string& record, const std::string& trace) {
             std::this_thread::sleep_for(std::chrono::microseconds(300));
         }
     }
-    CHECK(recorder->finish());
+    CHECK(recorder->finish().ok());
     tracer->flush();
     CHECK(tracer->good());
 }
@@ -138,9 +138,9 @@ TEST_CASE("replay: a recorded session with keys, restarts and background solves 
     CHECK(rec.ticks() == 1400);
     const std::string replayTrace = dir.file("replay.trace");
     {
-        std::string error;
-        auto tracer = dodge::app::Tracer::open(replayTrace, error);
-        REQUIRE(tracer);
+        auto opened = dodge::app::Tracer::open(replayTrace);
+        REQUIRE(opened.ok());
+        auto tracer = std::move(opened).value();
         dodge::app::Replay replay(rec);
         replay.session().setTracer(tracer.get());
         while (replay.step()) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "dodge/control/script.hpp"
+#include "dodge/core/result.hpp"
 #include "dodge/core/world.hpp"
 
 #include <fstream>
@@ -15,11 +16,9 @@ namespace dodge::app {
 /** Streams every tick to FILE as it happens, so a crash loses at most the pending run. */
 class Recorder {
 public:
-    /** Opens `path` for writing; returns nullptr and sets `error` when it cannot. */
-    static std::unique_ptr<Recorder> open(const std::string& path,
-                                          const core::GameConfig& config,
-                                          std::optional<double> tps,
-                                          std::string& error);
+    /** Opens `path` for writing, or why it cannot ("--record: cannot write 'PATH': ..."). */
+    static core::Result<std::unique_ptr<Recorder>>
+    open(const std::string& path, const core::GameConfig& config, std::optional<double> tps);
     void add(core::Command player, core::Command npc) { writer_->add(player, npc); }
     /** A replay line (`#% TEXT`, a comment to the script parser, see replay.hpp) after the ticks
      *  added so far. */
@@ -29,16 +28,14 @@ public:
     }
     /** Ticks added so far. */
     std::int64_t ticks() const { return writer_->ticks(); }
-    /** Write the pending run and flush; false when anything written so far failed (a full
-     *  disk, an I/O error): the recording is then incomplete. */
-    [[nodiscard]] bool finish() {
-        writer_->finish();
-        return out_.good();
-    }
+    /** Write the pending run and flush; fails ("--record: writing 'PATH' failed") when anything
+     *  written so far failed (a full disk, an I/O error): the recording is then incomplete. */
+    core::Status finish();
     bool good() const { return out_.good(); }
 
 private:
     Recorder() = default;
+    std::string path_;
     std::ofstream out_;
     std::unique_ptr<control::ScriptWriter> writer_;
 };

@@ -1,6 +1,7 @@
 /** --trace FILE: one JSON line per tick (positions, score, the learner's counts, a policy hash). */
 #pragma once
 
+#include "dodge/core/result.hpp"
 #include "dodge/core/world.hpp"
 
 #include <array>
@@ -25,8 +26,8 @@ namespace dodge::app {
  */
 class Tracer {
 public:
-    /** nullptr and `error` set when `path` cannot be written. */
-    static std::unique_ptr<Tracer> open(const std::string& path, std::string& error);
+    /** Opens `path` for writing, or why it cannot ("--trace: cannot write 'PATH': ..."). */
+    static core::Result<std::unique_ptr<Tracer>> open(const std::string& path);
     void add(const core::World& after,
              const std::array<core::Command, 2>& cmds,
              const agent::LearningNpc& learner);

@@ -1,6 +1,7 @@
 /** The curses ui::Screen: checks, setup and restore, presenting frames, waiting for keys. */
 #pragma once
 
+#include "dodge/core/result.hpp"
 #include "dodge/ui/frame_buffer.hpp"
 #include "dodge/ui/screen.hpp"
 
@@ -22,8 +23,8 @@ struct TerminalOptions {
 
 /**
  * The only code that includes curses (ncursesw). One instance at a time. Construction through
- * open() checks the terminal first and never exits or prints: on failure it returns nullptr and a
- * one-line reason that points to --headless. The destructor (and restore()) put the terminal back
+ * open() checks the terminal first and never exits or prints: on failure it returns a one-line
+ * reason that points to --headless. The destructor (and restore()) put the terminal back
  * as it was (modes, cursor, main screen); a crash handler for SIGSEGV/SIGABRT/SIGBUS/SIGFPE/SIGILL
  * restores the saved tty modes and leaves the alternate screen before the crash proceeds.
  */
@@ -32,7 +33,7 @@ public:
     /** "" when stdin/stdout are ttys and TERM is set, not "dumb" and known to terminfo. */
     static std::string checkUsable();
     /** setlocale(LC_ALL, "") (LC_NUMERIC stays "C"), checkUsable(), then curses setup. */
-    static std::unique_ptr<Terminal> open(const TerminalOptions& options, std::string& error);
+    static core::Result<std::unique_ptr<Terminal>> open(const TerminalOptions& options);
 
     ~Terminal() override;
     Terminal(const Terminal&) = delete;
