@@ -28,28 +28,27 @@ namespace dodge::app {
 
 namespace {
 
-/** A script file (a regular file, or "-" for stdin) read in bounded chunks: at most what the
- *  memory budget allows for its text and parsed runs. */
-bool readScript(const std::string& path, std::string& text, std::string& error, bool& ioFailure) {
+/** A script file's text (a regular file, or "-" for stdin) read in bounded chunks: at most what
+ *  the memory budget allows for its text and parsed runs. `ioFailure`: the read failed mid-file
+ *  (an I/O error, exit 1, not a refused input). */
+core::Result<std::string> readScript(const std::string& path, bool& ioFailure) {
     const std::uint64_t limit = inputByteLimit(core::kBytesPerScriptByte);
     persist::ReadResult r = persist::readInput(path, limit);
     const std::string shown = path == "-" ? "standard input" : "'" + path + "'";
     switch (r.status) {
     case persist::ReadResult::Status::Ok:
-        text = std::move(r.bytes);
-        return true;
+        return std::move(r.bytes);
     case persist::ReadResult::Status::TooLarge:
-        error = "--script " + shown + ": larger than " + formatBytes(limit) +
-                ", the most a script may be under the memory budget of " +
-                formatBytes(core::budget().memoryBytes) + " (raise it with --max-memory)";
-        return false;
+        return core::Status::fail("--script " + shown + ": larger than " + formatBytes(limit) +
+                                  ", the most a script may be under the memory budget of " +
+                                  formatBytes(core::budget().memoryBytes) +
+                                  " (raise it with --max-memory)");
     case persist::ReadResult::Status::Missing:
     case persist::ReadResult::Status::Error:
         break;
     }
-    error = "--script " + shown + ": cannot read: " + r.error;
     ioFailure = r.ioFailure;
-    return false;
+    return core::Status::fail("--script " + shown + ": cannot read: " + r.error);
 }
 
 /**
@@ -186,14 +185,13 @@ nlohmann::ordered_json configJson(const GameOptions& o) {
 int runHeadless(GameOptions o, const HeadlessOptions& h, std::ostream& out, std::ostream& err) {
     std::shared_ptr<const control::Script> script;
     if (!h.script.empty()) {
-        std::string text;
-        std::string error;
         bool ioFailure = false;
-        if (!readScript(h.script, text, error, ioFailure)) {
-            err << "dodgeball: " << error << "\n";
+        const core::Result<std::string> text = readScript(h.script, ioFailure);
+        if (!text) {
+            err << "dodgeball: " << text.message() << "\n";
             return ioFailure ? 1 : 2; // a read that failed mid-file is an I/O error
         }
-        auto parsed = control::parseScript(text, h.script == "-" ? "<stdin>" : h.script);
+        auto parsed = control::parseScript(*text, h.script == "-" ? "<stdin>" : h.script);
         if (!parsed) {
             err << "dodgeball: " << parsed.error().message << "\n";
             return 2;

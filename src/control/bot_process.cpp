@@ -111,28 +111,30 @@ public:
 
 } // namespace
 
-std::unique_ptr<BotProcess>
-BotProcess::start(const std::string& command, const std::string& logPath, std::string& error) {
+core::Result<std::unique_ptr<BotProcess>> BotProcess::start(const std::string& command,
+                                                            const std::string& logPath) {
     std::unique_ptr<BotProcess> p(new BotProcess());
     p->logPath_ = logPath;
     int in[2] = {-1, -1};  // the child's stdin: we write in[1]
     int out[2] = {-1, -1}; // the child's stdout: we read out[0]
     if (pipe2(in, O_CLOEXEC) != 0 || pipe2(out, O_CLOEXEC) != 0) {
-        error = std::string("cannot create a pipe: ") + std::strerror(errno);
+        const core::Status failed =
+            core::Status::fail(std::string("cannot create a pipe: ") + std::strerror(errno));
         closeFd(in[0]);
         closeFd(in[1]);
-        return nullptr;
+        return failed;
     }
     for (int* fd : {&in[0], &in[1], &out[0], &out[1]}) {
         *fd = highCloexec(*fd);
     }
     int log = open(logPath.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     if (log < 0) {
-        error = "cannot open the bot log '" + logPath + "': " + std::strerror(errno);
+        const core::Status failed = core::Status::fail("cannot open the bot log '" + logPath +
+                                                       "': " + std::strerror(errno));
         for (int* fd : {&in[0], &in[1], &out[0], &out[1]}) {
             closeFd(*fd);
         }
-        return nullptr;
+        return failed;
     }
     log = highCloexec(log);
 
@@ -167,10 +169,9 @@ BotProcess::start(const std::string& command, const std::string& logPath, std::s
     closeFd(out[1]);
     closeFd(log);
     if (rc != 0) {
-        error = std::string("cannot start /bin/sh: ") + std::strerror(rc);
         closeFd(in[1]);
         closeFd(out[0]);
-        return nullptr;
+        return core::Status::fail(std::string("cannot start /bin/sh: ") + std::strerror(rc));
     }
     p->pid_ = pid;
     p->toChild_ = in[1];

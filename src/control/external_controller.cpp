@@ -79,11 +79,11 @@ std::optional<BotConfig> parseBotSpec(std::string_view spec) {
 
 ExternalController::ExternalController(BotConfig config, std::uint64_t seed)
     : config_(std::move(config)), seed_(seed) {
-    std::string error;
-    process_ = BotProcess::start(config_.command, config_.logPath, error);
-    if (!process_) {
-        throw BotError(fmt::format("bot '{}': {}", config_.name, error));
+    auto started = BotProcess::start(config_.command, config_.logPath);
+    if (!started) {
+        throw BotError(fmt::format("bot '{}': {}", config_.name, started.message()));
     }
+    process_ = std::move(started).value();
     pid_ = process_->pid();
     process_->setSpin(BotProcess::spinOnThisMachine(config_.spinMicros));
     out_.reserve(1024);

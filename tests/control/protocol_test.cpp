@@ -502,9 +502,9 @@ TEST_CASE("protocol: a bot gone before reading is Closed, not SIGPIPE, the mask 
     };
     REQUIRE_FALSE(sigpipeBlocked());
     TempDir dir;
-    std::string error;
-    auto p = control::BotProcess::start("exec 0<&-; sleep 5", dir.file("bot.log"), error);
-    REQUIRE(p);
+    auto started = control::BotProcess::start("exec 0<&-; sleep 5", dir.file("bot.log"));
+    REQUIRE(started.ok());
+    auto p = std::move(started).value();
     std::this_thread::sleep_for(std::chrono::milliseconds(200)); // it has closed its stdin
     // Two writes: the first finds no reader (EPIPE), the second too; the game lives on.
     CHECK(p->writeLine("{\"type\":\"tick\"}", 1.0) == control::BotProcess::Status::Closed);
@@ -590,10 +590,10 @@ TEST_CASE("protocol: lines arrive with and without the spin, a spin counts its r
     TempDir dir;
     for (const int spin : {0, 200}) {
         CAPTURE(spin);
-        std::string error;
-        auto p = control::BotProcess::start(
-            "while read -r line; do echo \"got $line\"; done", dir.file("bot.log"), error);
-        REQUIRE(p);
+        auto started = control::BotProcess::start("while read -r line; do echo \"got $line\"; done",
+                                                  dir.file("bot.log"));
+        REQUIRE(started.ok());
+        auto p = std::move(started).value();
         p->setSpin(spin);
         CHECK(p->spin() == spin);
         for (int i = 0; i < 20; ++i) {

@@ -1,6 +1,8 @@
 /** A child process spoken to in lines over pipes: the transport of the external player protocol. */
 #pragma once
 
+#include "dodge/core/result.hpp"
+
 #include <algorithm>
 #include <memory>
 #include <string>
@@ -59,9 +61,9 @@ private:
  */
 class BotProcess {
 public:
-    /** Starts `command`; nullptr and `error` set when it cannot (no pipe, no log, no fork). */
-    static std::unique_ptr<BotProcess>
-    start(const std::string& command, const std::string& logPath, std::string& error);
+    /** Starts `command`, or why it cannot (no pipe, no log, no fork). */
+    static core::Result<std::unique_ptr<BotProcess>> start(const std::string& command,
+                                                           const std::string& logPath);
     ~BotProcess();
     BotProcess(const BotProcess&) = delete;
     BotProcess& operator=(const BotProcess&) = delete;
