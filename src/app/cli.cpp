@@ -123,29 +123,30 @@ int play(GameOptions& o,
     std::unique_ptr<Recorder> recorder;
     std::string replayError;
     if (!record.empty()) {
-        std::string error;
-        recorder = Recorder::open(record, o.game, o.tps, error);
-        if (!recorder) {
-            std::cerr << "dodgeball: " << error << "\n";
+        auto opened = Recorder::open(record, o.game, o.tps);
+        if (!opened) {
+            std::cerr << "dodgeball: " << opened.message() << "\n";
             return 2;
         }
+        recorder = std::move(opened).value();
         session.setRecorder(recorder.get());
         // The learner's start and what shapes it, for `dodgeball replay` (replay.hpp). If that
         // cannot be written the game still runs; the error is shown and reported at the end.
-        if (auto e = beginReplayRecording(
-                *recorder, record, session, botFlags.npc.empty(), saves.session->path())) {
-            replayError = *e;
-            session.flash(notice.empty() ? *e : notice + "; " + *e);
+        if (const core::Status e = beginReplayRecording(
+                *recorder, record, session, botFlags.npc.empty(), saves.session->path());
+            !e) {
+            replayError = e.message();
+            session.flash(notice.empty() ? e.message() : notice + "; " + e.message());
         }
     }
     std::unique_ptr<Tracer> tracer;
     if (!botFlags.trace.empty()) {
-        std::string error;
-        tracer = Tracer::open(botFlags.trace, error);
-        if (!tracer) {
-            std::cerr << "dodgeball: " << error << "\n";
+        auto opened = Tracer::open(botFlags.trace);
+        if (!opened) {
+            std::cerr << "dodgeball: " << opened.message() << "\n";
             return 2;
         }
+        tracer = std::move(opened).value();
         session.setTracer(tracer.get());
     }
     PlayOptions po;
@@ -159,10 +160,12 @@ int play(GameOptions& o,
                : color == "never" ? ColorMode::Never
                                   : ColorMode::Auto;
     int code = runInteractive(session, po); // quit, SIGTERM, SIGHUP: all return here
-    if (recorder && !recorder->finish()) {
+    if (recorder) {
         // A full disk must not truncate a recording silently (the save is still written below).
-        std::cerr << "dodgeball: --record: writing '" << record << "' failed\n";
-        code = code == 0 ? 1 : code;
+        if (const core::Status finished = recorder->finish(); !finished) {
+            std::cerr << "dodgeball: " << finished.message() << "\n";
+            code = code == 0 ? 1 : code;
+        }
     }
     if (!replayError.empty()) {
         std::cerr << "dodgeball: " << replayError << "\n";
@@ -174,8 +177,9 @@ int play(GameOptions& o,
     if (!session.botError().empty()) {
         std::cerr << "dodgeball: " << session.botError() << "\n";
     }
-    if (auto error = saves.session->saveNow(*session.npc(), session.world().tick)) {
-        std::cerr << "dodgeball: " << *error << "\n";
+    if (const core::Status error = saves.session->saveNow(*session.npc(), session.world().tick);
+        !error) {
+        std::cerr << "dodgeball: " << error.message() << "\n";
         return code == 0 ? 1 : code;
     }
     return code;
