@@ -24,8 +24,8 @@ struct ExperimentFlags {
     std::vector<std::string> demonstrators;
     std::vector<std::string> states{"paper", "ego"};
     int seeds = 10;
-    std::int64_t trainTicks = 20000;
-    std::int64_t evalTicks = 20000;
+    std::int64_t trainTicks = experimentRunDefault("train-ticks"); // kRunSettings
+    std::int64_t evalTicks = experimentRunDefault("eval-ticks");
     int jobs = 0;
     std::string out = "experiment-results";
     bool quiet = false;
@@ -184,9 +184,7 @@ void addExperimentCommand(CLI::App& root, CommandContext& ctx) {
         ->check(CLI::Range(1, 100000))
         ->capture_default_str();
     addExperimentRunFlag(*sub, "train-ticks", f->trainTicks); // the game's range
-    sub->add_option("--eval-ticks", f->evalTicks, "Evaluation ticks per condition")
-        ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40))
-        ->capture_default_str();
+    addExperimentRunFlag(*sub, "eval-ticks", f->evalTicks);
     sub->add_option("--jobs,-j", f->jobs, "Threads (0 = all cores); results do not depend on it")
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();

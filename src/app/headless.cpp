@@ -176,6 +176,13 @@ nlohmann::ordered_json configJson(const GameOptions& o) {
         case RunSettingType::Ticks:
             j[key] = o.*s.ticks;
             break;
+        case RunSettingType::Real:
+        case RunSettingType::Tps:
+            j[key] = o.*s.real;
+            break;
+        case RunSettingType::Bool:
+            j[key] = o.*s.flag;
+            break;
         }
     }
     return j;

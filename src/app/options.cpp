@@ -41,6 +41,10 @@ const CLI::Validator kSeed(
     },
     "SEED");
 
+namespace {
+void addRunSettingFlags(CLI::App& app, GameOptions& o, unsigned place);
+} // namespace
+
 void addGameFlags(CLI::App& app, GameOptions& o) {
     for (std::size_t i = 0; i < core::kGameSettingCount; ++i) {
         const core::GameSetting& s = core::kGameSettings[i];
@@ -67,17 +71,7 @@ void addGameFlags(CLI::App& app, GameOptions& o) {
         }
         o.gameFlags[i] = opt->capture_default_str();
     }
-    // The directive's parser (core::parseTps): the same digits and range as @tps.
-    o.tpsOpt = app.add_option("--tps", o.tps, "Ticks per second")
-                   ->check(CLI::Validator(
-                       [](std::string& text) -> std::string {
-                           double tps = 0;
-                           return core::parseTps(text, tps)
-                                      ? std::string()
-                                      : "expected " + core::tpsExpects() + ", got '" + text + "'";
-                       },
-                       core::tpsExpects()))
-                   ->capture_default_str();
+    addRunSettingFlags(app, o, kRunRulesFlag); // --tps
 }
 
 namespace {
@@ -165,29 +159,141 @@ addTicksFlag(CLI::App& app, const RunSetting& s, std::int64_t& ticks, const std:
         ->capture_default_str();
 }
 
-/** Register run setting `s` (kRunSettings): a Choice as the flag's text, Ticks in its range. */
-CLI::Option*
-addRunSettingFlag(CLI::App& app, const RunSetting& s, GameOptions& o, const std::string& help) {
+/** Register run setting `s` (kRunSettings): a Choice as the flag's text, the others in their
+ *  ranges. */
+CLI::Option* addRunSettingFlag(CLI::App& app, const RunSetting& s, GameOptions& o) {
+    const std::string flag = "--" + std::string(s.name);
+    const std::string help(s.help);
     switch (s.type) {
     case RunSettingType::Choice:
-        return app.add_option("--" + std::string(s.name), o.*s.text, help)
+        return app.add_option(flag, o.*s.text, help)
             ->check(CLI::IsMember(splitChoices(s.choices)))
             ->capture_default_str(); // finalize()
     case RunSettingType::Ticks:
         return addTicksFlag(app, s, o.*s.ticks, help);
+    case RunSettingType::Real:
+        return app.add_option(flag, o.*s.real, help)
+            ->check(kFinite)
+            ->check(CLI::Range(s.realLo, s.realHi))
+            ->capture_default_str();
+    case RunSettingType::Tps:
+        return app.add_option(flag, o.*s.real, help)
+            ->check(CLI::Validator(
+                [](std::string& text) -> std::string {
+                    double tps = 0;
+                    return core::parseTps(text, tps)
+                               ? std::string()
+                               : "expected " + core::tpsExpects() + ", got '" + text + "'";
+                },
+                core::tpsExpects()))
+            ->capture_default_str();
+    case RunSettingType::Bool:
+        break;
     }
-    return nullptr;
+    throw std::logic_error("addRunSettingFlag: row '" + std::string(s.name) + "' has no flag");
+}
+
+/** Register the game flags of the rows whose use holds `place`, in row order. */
+void addRunSettingFlags(CLI::App& app, GameOptions& o, unsigned place) {
+    for (const RunSetting& s : kRunSettings) {
+        if ((s.use & place) != 0) {
+            CLI::Option* opt = addRunSettingFlag(app, s, o);
+            if (s.given != nullptr) {
+                o.*s.given = opt;
+            }
+        }
+    }
+}
+
+/** Digits as std::from_chars reads them, the whole text. */
+template <class T>
+bool parseNumber(std::string_view text, T& v) {
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    return r.ec == std::errc() && r.ptr == text.data() + text.size();
 }
 
 } // namespace
 
-const RunSetting* findRunSetting(std::string_view name) {
+RunOptions::RunOptions() {
     for (const RunSetting& s : kRunSettings) {
-        if (s.name == name) {
-            return &s;
+        switch (s.type) {
+        case RunSettingType::Choice:
+            if (!s.parse(s.defaultText, *this)) {
+                throw std::logic_error("run setting '" + std::string(s.name) +
+                                       "': its default is not one of its choices");
+            }
+            break;
+        case RunSettingType::Ticks:
+            if (s.ticks != nullptr) {
+                this->*s.ticks = static_cast<std::int64_t>(s.def);
+            }
+            break;
+        case RunSettingType::Real:
+        case RunSettingType::Tps:
+            this->*s.real = s.def;
+            break;
+        case RunSettingType::Bool:
+            this->*s.flag = s.def != 0;
+            break;
         }
     }
-    return nullptr;
+}
+
+GameOptions::GameOptions() {
+    for (const RunSetting& s : kRunSettings) {
+        if (s.type == RunSettingType::Choice) {
+            this->*s.text = std::string(s.defaultText);
+        }
+    }
+}
+
+bool runSettingFromText(const RunSetting& s, std::string_view text, RunOptions& o) {
+    switch (s.type) {
+    case RunSettingType::Choice:
+        return s.parse(text, o);
+    case RunSettingType::Ticks: {
+        std::int64_t v = 0;
+        if (s.ticks == nullptr || !parseNumber(text, v) || v < s.lo || v > s.hi) {
+            return false;
+        }
+        o.*s.ticks = v;
+        return true;
+    }
+    case RunSettingType::Real: {
+        double v = 0;
+        if (!parseNumber(text, v) || !std::isfinite(v) || v < s.realLo || v > s.realHi) {
+            return false;
+        }
+        o.*s.real = v;
+        return true;
+    }
+    case RunSettingType::Tps:
+        return core::parseTps(text, o.*s.real); // realLo..realHi
+    case RunSettingType::Bool: {
+        std::int64_t v = 0;
+        if (!parseNumber(text, v) || (v != 0 && v != 1)) {
+            return false;
+        }
+        o.*s.flag = v == 1;
+        return true;
+    }
+    }
+    return false;
+}
+
+std::string runSettingText(const RunSetting& s, const RunOptions& o) {
+    switch (s.type) {
+    case RunSettingType::Choice:
+        return std::string(s.valueName(o));
+    case RunSettingType::Ticks:
+        return s.ticks != nullptr ? fmt::format("{}", o.*s.ticks) : std::string();
+    case RunSettingType::Real:
+    case RunSettingType::Tps:
+        return fmt::format("{}", o.*s.real);
+    case RunSettingType::Bool:
+        return o.*s.flag ? "1" : "0";
+    }
+    return {};
 }
 
 CLI::Option* addExperimentRunFlag(CLI::App& app, std::string_view name, std::int64_t& ticks) {
@@ -219,23 +325,9 @@ void addAgentFlags(CLI::App& app, GameOptions& o) {
             addAgentSettingFlag(app, o, i); // --state
         }
     }
-    for (const RunSetting& s : kRunSettings) {
-        if ((s.use & kRunGameFlag) != 0) {
-            addRunSettingFlag(app, s, o, std::string(s.help));
-        }
-    }
+    addRunSettingFlags(app, o, kRunNpcFlag); // --mode, --train-ticks
     addLearnerFlags(app, o);
-    app.add_option("--kl-threshold",
-                   o.klThreshold,
-                   "Play: re-solve in the background when the model's divergence D reaches this")
-        ->check(kFinite)
-        ->check(CLI::Range(0.0, 1e9))
-        ->capture_default_str();
-    app.add_option("--min-solve-interval",
-                   o.minSolveInterval,
-                   "Play: ticks between two background re-solves")
-        ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40))
-        ->capture_default_str();
+    addRunSettingFlags(app, o, kRunOnlineFlag); // --kl-threshold, --min-solve-interval
 }
 
 core::Status finalize(GameOptions& o) {

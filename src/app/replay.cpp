@@ -13,6 +13,7 @@
 #include "dodge/persist/save_data.hpp"
 #include "dodge/version.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -113,15 +114,15 @@ std::optional<std::string> beginReplayRecording(Recorder& recorder,
     }
     const Session::Options& o = session.options();
     recorder.event(fmt::format("replay {}", kReplayVersion));
-    recorder.event(fmt::format("session mode={} train={} tps={} background={} kl={} interval={} "
-                               "npc={}",
-                               agent::modeName(session.npc()->mode()),
-                               o.trainTicks,
-                               o.tps,
-                               o.background ? 1 : 0,
-                               o.klThreshold,
-                               o.minSolveInterval,
-                               npcIsLearner ? "learner" : "bot"));
+    RunOptions run = o;
+    run.mode = session.npc()->mode();
+    std::string line = "session";
+    for (const RunSetting& s : kRunSettings) {
+        if ((s.use & kRunSession) != 0) {
+            line += fmt::format(" {}={}", s.session, runSettingText(s, run));
+        }
+    }
+    recorder.event(fmt::format("{} npc={}", line, npcIsLearner ? "learner" : "bot"));
     recorder.event(fmt::format("start {} fnv1a64={:016x} save={}",
                                printable(fs::path(startPath).filename().string()),
                                fnv1a64(bytes),
@@ -192,29 +193,13 @@ Recording loadRecording(const std::string& path, const std::string& startSave) {
                 }
                 const std::string key = w[i].substr(0, eq);
                 const std::string value = w[i].substr(eq + 1);
-                std::int64_t n = 0;
-                double x = 0;
                 bool ok = true;
-                if (key == "mode") {
-                    const auto m = agent::parseMode(value);
-                    ok = m.has_value();
-                    o.mode = m.value_or(agent::Mode::Mdp);
-                } else if (key == "train") {
-                    const RunSetting& train = *findRunSetting("train-ticks"); // --train-ticks
-                    ok = parseInt(value, n) && n >= train.lo && n <= train.hi;
-                    o.trainTicks = n;
-                } else if (key == "tps") {
-                    ok = parseDouble(value, x);
-                    o.tps = x;
-                } else if (key == "background") {
-                    ok = parseInt(value, n) && (n == 0 || n == 1);
-                    o.background = n == 1;
-                } else if (key == "kl") {
-                    ok = parseDouble(value, x);
-                    o.klThreshold = x;
-                } else if (key == "interval") {
-                    ok = parseInt(value, n);
-                    o.minSolveInterval = n;
+                const auto row = std::find_if(
+                    kRunSettings.begin(), kRunSettings.end(), [&](const RunSetting& s) {
+                        return (s.use & kRunSession) != 0 && s.session == key;
+                    });
+                if (row != kRunSettings.end()) {
+                    ok = runSettingFromText(*row, value, o); // the flag's range
                 } else if (key == "npc") {
                     ok = value == "learner" || value == "bot";
                     rec.npcIsLearner = value == "learner";

@@ -17,16 +17,13 @@ namespace dodge::app {
 
 Session::Options playSessionOptions(const GameOptions& o) {
     Session::Options so;
+    // Every run setting (kRunSettings). trainTicks is kept with a save too: a save made during
+    // training trains on until its ticksObserved reaches trainTicks (a save with a policy plays
+    // it at once: hasPolicy() is true).
+    static_cast<RunOptions&>(so) = o;
     so.game = o.game;
     so.agent = o.agent;
-    so.mode = o.mode;
-    // Kept with a save too: a save made during training trains on until its ticksObserved
-    // reaches trainTicks (a save with a policy plays it at once: hasPolicy() is true).
-    so.trainTicks = o.trainTicks;
-    so.tps = o.tps;
     so.background = true;
-    so.klThreshold = o.klThreshold;
-    so.minSolveInterval = o.minSolveInterval;
     return so;
 }
 

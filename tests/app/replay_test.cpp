@@ -222,34 +222,63 @@ TEST_CASE("replay: a start save that does not match, a commands-only recording, 
         ReplayError);
 }
 
-TEST_CASE("replay: a session line's train ticks outside the --train-ticks range are refused") {
-    const dodge::test::TempDir dir("replay_train");
+TEST_CASE("replay: a session line's value outside its flag's range is refused") {
+    // Each number of the session line is read as its flag is (app::kRunSettings): train=,
+    // tps=, kl= and interval= took any number before (tps=0, kl=-1, interval=0 loaded).
+    const dodge::test::TempDir dir("replay_session_ranges");
     const std::string record = dir.file("game.rec");
     playRecorded(record, dir.file("t"));
     const std::string text = readFile(record);
-    const std::size_t at = text.find(" train=150 ");
-    REQUIRE(at != std::string::npos);
-    const dodge::app::RunSetting* train = dodge::app::findRunSetting("train-ticks");
-    REQUIRE(train != nullptr);
-    for (const std::int64_t v : {train->lo - 1, train->hi + 1, train->lo, train->hi}) {
-        CAPTURE(v);
+    struct Case {
+        std::string key;
+        std::string value;
+        bool ok;
+    };
+    const dodge::app::RunSetting& train = *dodge::app::findRunSetting("train-ticks");
+    const dodge::app::RunSetting& interval = *dodge::app::findRunSetting("min-solve-interval");
+    const std::vector<Case> cases{
+        {"train", std::to_string(train.lo - 1), false},
+        {"train", std::to_string(train.hi + 1), false},
+        {"train", std::to_string(train.lo), true},
+        {"train", std::to_string(train.hi), true},
+        {"tps", "0", false},
+        {"tps", "1001", false},
+        {"tps", "1e3", false},
+        {"tps", "1000", true},
+        {"kl", "-1", false},
+        {"kl", "nan", false},
+        {"kl", "2000000000", false},
+        {"kl", "0", true},
+        {"interval", std::to_string(interval.lo - 1), false},
+        {"interval", std::to_string(interval.hi + 1), false},
+        {"interval", std::to_string(interval.hi), true},
+        {"background", "2", false},
+        {"mode", "nope", false},
+        {"mode", "fsm", true},
+    };
+    for (const Case& c : cases) {
+        CAPTURE(c.key);
+        CAPTURE(c.value);
+        const std::size_t at = text.find(" " + c.key + "=");
+        REQUIRE(at != std::string::npos);
+        const std::size_t end = text.find(' ', at + 1);
         std::string edited = text;
-        edited.replace(at, 11, " train=" + std::to_string(v) + " ");
+        edited.replace(at, end - at, " " + c.key + "=" + c.value);
         {
             std::ofstream out(dir.file("edited.rec"), std::ios::binary);
             out << edited;
         }
-        if (v >= train->lo && v <= train->hi) {
+        if (c.ok) {
             const dodge::app::Recording r =
                 dodge::app::loadRecording(dir.file("edited.rec"), record + ".start.dbsave");
-            CHECK(r.options.trainTicks == v);
+            CHECK(r.options.trainTicks == (c.key == "train" ? std::stoll(c.value) : 150));
             continue;
         }
         try {
             (void)dodge::app::loadRecording(dir.file("edited.rec"), record + ".start.dbsave");
-            FAIL("a train value outside the flag's range was accepted");
+            FAIL("a value outside the flag's range was accepted");
         } catch (const ReplayError& e) {
-            CHECK(std::string(e.what()).find("bad value for 'train'") != std::string::npos);
+            CHECK(std::string(e.what()).find("bad value for '" + c.key + "'") != std::string::npos);
         }
     }
 }

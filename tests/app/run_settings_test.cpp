@@ -1,7 +1,11 @@
-/** @file The run settings outside the two configs (app::kRunSettings: --mode, --train-ticks):
- *  the game's flags, finalize(), the experiment's flag and the headless JSON follow each row. */
+/** @file The run settings outside the two configs (app::kRunSettings: --mode, --train-ticks,
+ *  --tps, --kl-threshold, --min-solve-interval, the experiment's --eval-ticks): the game's
+ *  flags, finalize(), the experiment's flags, the headless JSON, the recording's session line
+ *  and the defaults follow each row. */
 #include "dodge/agent/agent_config.hpp"
+#include "dodge/app/experiment.hpp"
 #include "dodge/app/options.hpp"
+#include "dodge/app/session.hpp"
 #include "support/game_flags.hpp"
 #include "support/run_binary.hpp"
 
@@ -9,6 +13,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,11 +46,17 @@ TEST_CASE("run settings: a Ticks row's game and experiment flags take exactly it
         CAPTURE(s.name);
         const std::string flag = "--" + std::string(s.name);
         for (const std::int64_t v : {s.lo, s.hi}) {
+            if ((s.use & app::kRunGameFlag) == 0) {
+                break; // the experiment's --eval-ticks only
+            }
             app::GameOptions o;
             REQUIRE_FALSE(parseGame({flag, std::to_string(v)}, o).has_value());
             CHECK(o.*s.ticks == v);
         }
         for (const std::int64_t v : {s.lo - 1, s.hi + 1}) {
+            if ((s.use & app::kRunGameFlag) == 0) {
+                break;
+            }
             app::GameOptions o;
             CHECK(parseGame({flag, std::to_string(v)}, o).has_value());
         }
@@ -113,10 +124,159 @@ TEST_CASE("run settings: the binary's game and experiment flags refuse one past 
                                   "experiment -q --train-ticks " + past,
                                   "--headless --ticks 1 --train-ticks -1",
                                   "experiment -q --train-ticks -1",
+                                  "experiment -q --eval-ticks 0",
+                                  "--headless --ticks 1 --tps 0",
+                                  "--headless --ticks 1 --kl-threshold -1",
+                                  "--headless --ticks 1 --min-solve-interval 0",
                                   std::string("--headless --ticks 1 --mode nope")}) {
         CAPTURE(args);
         const dodge::test::BinaryRun r = dodge::test::runBinary(args, "run_settings");
         CHECK(r.code == 2);
         CHECK(r.err.rfind("dodgeball: ", 0) == 0);
     }
+}
+
+namespace {
+
+/** The texts a row's flag and session line are tried with: its range's ends, just past them,
+ *  and forms one parser might take and the other not. */
+std::vector<std::string> sampleTexts(const app::RunSetting& s) {
+    switch (s.type) {
+    case app::RunSettingType::Ticks:
+        return {std::to_string(s.lo),
+                std::to_string(s.hi),
+                std::to_string(s.lo - 1),
+                std::to_string(s.hi + 1),
+                "1.5",
+                "x"};
+    case app::RunSettingType::Real:
+    case app::RunSettingType::Tps:
+        return {fmt::format("{}", s.realLo),
+                fmt::format("{}", s.realHi),
+                fmt::format("{}", s.realLo - 0.5),
+                fmt::format("{}", s.realHi + 0.5),
+                "1e1",
+                "nan",
+                "inf",
+                "x"};
+    case app::RunSettingType::Choice:
+    case app::RunSettingType::Bool:
+        break;
+    }
+    return {};
+}
+
+/** Does the game's flag `--NAME=text` take `text`? */
+bool flagTakes(const app::RunSetting& s, const std::string& text) {
+    app::GameOptions o;
+    return !parseGame({"--" + std::string(s.name) + "=" + text}, o).has_value();
+}
+
+} // namespace
+
+TEST_CASE("run settings: a number row's game flag and session line take the same texts") {
+    int rows = 0;
+    for (const app::RunSetting& s : app::kRunSettings) {
+        if ((s.use & app::kRunGameFlag) == 0 || (s.use & app::kRunSession) == 0 ||
+            s.type == app::RunSettingType::Choice) {
+            continue;
+        }
+        CAPTURE(s.name);
+        ++rows;
+        int refused = 0;
+        for (const std::string& text : sampleTexts(s)) {
+            CAPTURE(text);
+            app::RunOptions r;
+            const bool session = app::runSettingFromText(s, text, r);
+            CHECK(flagTakes(s, text) == session);
+            refused += session ? 0 : 1;
+        }
+        CHECK(refused >= 3); // past each end at least
+        // Just past the ends: refused by both (the flag refused these; the session line took
+        // any number for tps=, kl= and interval= before the rows).
+        app::RunOptions r;
+        if (s.type == app::RunSettingType::Ticks) {
+            CHECK_FALSE(app::runSettingFromText(s, std::to_string(s.lo - 1), r));
+            CHECK_FALSE(app::runSettingFromText(s, std::to_string(s.hi + 1), r));
+        } else {
+            CHECK_FALSE(app::runSettingFromText(s, fmt::format("{}", s.realLo - 0.5), r));
+            CHECK_FALSE(app::runSettingFromText(s, fmt::format("{}", s.realHi + 0.5), r));
+        }
+    }
+    CHECK(rows == 4); // train-ticks, tps, kl-threshold, min-solve-interval
+}
+
+TEST_CASE("run settings: the session line writes each value so that it reads back the same") {
+    app::Session::Options so;
+    so.mode = agent::Mode::Hybrid;
+    so.trainTicks = 1234;
+    so.tps = 12.5;
+    so.background = true;
+    so.klThreshold = 1e-5;
+    so.minSolveInterval = 7;
+    app::RunOptions back;
+    std::vector<std::string> keys;
+    for (const app::RunSetting& s : app::kRunSettings) {
+        if ((s.use & app::kRunSession) == 0) {
+            continue;
+        }
+        const std::string text = app::runSettingText(s, so);
+        CAPTURE(s.name);
+        CAPTURE(text);
+        CHECK(app::runSettingFromText(s, text, back));
+        keys.emplace_back(s.session);
+    }
+    CHECK(back.mode == so.mode);
+    CHECK(back.trainTicks == so.trainTicks);
+    CHECK(back.tps == so.tps);
+    CHECK(back.background == so.background);
+    CHECK(back.klThreshold == so.klThreshold);
+    CHECK(back.minSolveInterval == so.minSolveInterval);
+    // The session line's keys, in the order recordings have always had them.
+    CHECK(keys == std::vector<std::string>{"mode", "train", "tps", "background", "kl", "interval"});
+    app::RunOptions r;
+    CHECK_FALSE(app::runSettingFromText(*app::findRunSetting("background"), "2", r));
+    CHECK_FALSE(app::runSettingFromText(*app::findRunSetting("mode"), "nope", r));
+}
+
+TEST_CASE("run settings: every default is its row's: GameOptions, Session::Options, experiment") {
+    app::GameOptions o;
+    REQUIRE_FALSE(parseGame({}, o).has_value()); // the flags' defaults are the members'
+    const app::Session::Options so;
+    for (const app::RunSetting& s : app::kRunSettings) {
+        CAPTURE(s.name);
+        switch (s.type) {
+        case app::RunSettingType::Choice:
+            CHECK(o.*s.text == s.defaultText);
+            CHECK(s.valueName(o) == s.defaultText);
+            CHECK(s.valueName(so) == s.defaultText);
+            break;
+        case app::RunSettingType::Ticks:
+            if (s.ticks != nullptr) {
+                CHECK(o.*s.ticks == static_cast<std::int64_t>(s.def));
+                CHECK(so.*s.ticks == static_cast<std::int64_t>(s.def));
+            }
+            break;
+        case app::RunSettingType::Real:
+        case app::RunSettingType::Tps:
+            CHECK(o.*s.real == s.def);
+            CHECK(so.*s.real == s.def);
+            break;
+        case app::RunSettingType::Bool:
+            CHECK(o.*s.flag == (s.def != 0));
+            CHECK(so.*s.flag == (s.def != 0));
+            break;
+        }
+    }
+    CHECK(o.trainTicks == 600); // the values the game has always had
+    CHECK(o.tps == 10.0);
+    CHECK(o.klThreshold == 0.02);
+    CHECK(o.minSolveInterval == 20);
+    CHECK(o.mode == agent::Mode::Mdp);
+    CHECK_FALSE(so.background);
+    const app::ExperimentOptions e;
+    CHECK(e.trainTicks == app::findRunSetting("train-ticks")->experimentDef);
+    CHECK(e.evalTicks == app::findRunSetting("eval-ticks")->experimentDef);
+    CHECK(e.trainTicks == 20000);
+    CHECK(e.evalTicks == 20000);
 }

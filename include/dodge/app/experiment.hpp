@@ -4,6 +4,7 @@
 
 #include "dodge/agent/agent_config.hpp"
 #include "dodge/agent/metrics.hpp"
+#include "dodge/app/options.hpp"
 #include "dodge/core/world.hpp"
 
 #include <cstdint>
@@ -48,8 +49,8 @@ struct ExperimentOptions {
     double botTimeout = 1.0;                  ///< cmd: bots: seconds per exchange
     std::string botLog = "dodgeball-bot.log"; ///< cmd: bots: their stderr
     int seeds = 10;
-    std::int64_t trainTicks = 20000;
-    std::int64_t evalTicks = 20000;
+    std::int64_t trainTicks = experimentRunDefault("train-ticks"); ///< app::kRunSettings
+    std::int64_t evalTicks = experimentRunDefault("eval-ticks");
     int jobs = 1;
 };
 

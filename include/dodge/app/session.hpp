@@ -48,18 +48,11 @@ struct OnlineStatus {
  */
 class Session {
 public:
-    struct Options {
+    /** The run settings (mode, trainTicks, tps, background, klThreshold, minSolveInterval:
+     *  app::kRunSettings, their defaults included) and the two configs. */
+    struct Options : RunOptions {
         core::GameConfig game;
         agent::AgentConfig agent;
-        agent::Mode mode = agent::Mode::Mdp;
-        std::int64_t trainTicks = 600; ///< FSM training ticks before the first policy
-        double tps = 10.0;             ///< for showing ages in seconds
-        /** Re-solve on a worker thread when the model has moved by klThreshold (D, see
-         *  learning::ModelDivergence), at most every minSolveInterval ticks. Off: solve only on
-         *  the training deadline and the key, on the game thread. */
-        bool background = false;
-        double klThreshold = 0.02;
-        std::int64_t minSolveInterval = 20;
     };
 
     explicit Session(Options options);
