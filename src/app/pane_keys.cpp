@@ -78,4 +78,35 @@ bool applyPaneViewCommand(ui::PaneCommand command,
     return message.has_value();
 }
 
+ui::PaneExtras paneExtras(const Session& session, PaneOwner owner) {
+    ui::PaneExtras extras;
+    extras.curve = session.hitsPer100Balls();
+    extras.curveFill = session.curveBlockFill();
+    const OnlineStatus online = session.onlineStatus();
+    extras.online = owner == PaneOwner::Replay || online.threshold > 0 || online.solving ||
+                    online.solves > 0 || online.policyTick >= 0;
+    extras.divergence = online.divergence;
+    extras.threshold = online.threshold;
+    extras.solving = online.solving;
+    extras.policyTick = online.policyTick;
+    extras.solves = online.solves;
+    extras.lastSolveMs = online.lastSolveMs;
+    const agent::LearningNpc& npc = *session.npc();
+    if (owner == PaneOwner::Game && !npc.hasPolicy()) {
+        const std::int64_t train = session.options().trainTicks;
+        extras.training =
+            train > 0 ? "train " + std::to_string(npc.ticksObserved()) + "/" + std::to_string(train)
+                      : "press c";
+    }
+    return extras;
+}
+
+void stepWhilePaused(bool paused, bool& stepOnce, const std::function<void(std::string)>& flash) {
+    if (paused) {
+        stepOnce = true;
+    } else {
+        flash("o steps one tick while paused: p pauses");
+    }
+}
+
 } // namespace dodge::app

@@ -298,11 +298,7 @@ bool Loop::handleWatchKey(int key, Clock::time_point now) {
         return true;
     }
     if (command == ui::WatchCommand::Step) {
-        if (!paused_) {
-            flash("o steps one tick while paused: p pauses", now);
-        } else {
-            stepOnce_ = true;
-        }
+        stepWhilePaused(paused_, stepOnce_, [&](std::string m) { flash(std::move(m), now); });
         return true;
     }
     return false;
@@ -396,24 +392,7 @@ void Loop::drawPane(ui::FrameBuffer& buf, const ui::Layout& layout) {
         }
         r = {over.x + 1, over.y, over.w - 1, over.h};
     }
-    ui::PaneExtras extras;
-    extras.curve = session_.hitsPer100Balls();
-    extras.curveFill = session_.curveBlockFill();
-    const OnlineStatus online = session_.onlineStatus();
-    extras.online =
-        online.threshold > 0 || online.solving || online.solves > 0 || online.policyTick >= 0;
-    extras.divergence = online.divergence;
-    extras.threshold = online.threshold;
-    extras.solving = online.solving;
-    extras.policyTick = online.policyTick;
-    extras.solves = online.solves;
-    extras.lastSolveMs = online.lastSolveMs;
-    if (!npc.hasPolicy()) {
-        const std::int64_t train = session_.options().trainTicks;
-        extras.training =
-            train > 0 ? "train " + std::to_string(npc.ticksObserved()) + "/" + std::to_string(train)
-                      : "press c";
-    }
+    const ui::PaneExtras extras = paneExtras(session_, PaneOwner::Game);
     pane_.draw(buf, r, view_.snapshot(npc, session_.world()), extras);
 }
 

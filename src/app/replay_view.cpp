@@ -201,11 +201,7 @@ bool ReplayLoop::handleKey(int key, Clock::time_point now) {
               now);
         return true;
     case ui::WatchCommand::Step:
-        if (paused_) {
-            stepOnce_ = true;
-        } else {
-            flash("o steps one tick while paused: p pauses", now);
-        }
+        stepWhilePaused(paused_, stepOnce_, [&](std::string m) { flash(std::move(m), now); });
         return true;
     case ui::WatchCommand::None:
         break;
@@ -255,17 +251,7 @@ void ReplayLoop::draw() {
                 r = {buf.width() - pw, ui::kStatusRows, pw, buf.height() - ui::kStatusRows};
                 buf.fill(r, U' ');
             }
-            ui::PaneExtras extras;
-            extras.curve = session.hitsPer100Balls();
-            extras.curveFill = session.curveBlockFill();
-            const OnlineStatus online = session.onlineStatus();
-            extras.online = true;
-            extras.divergence = online.divergence;
-            extras.threshold = online.threshold;
-            extras.solving = online.solving;
-            extras.policyTick = online.policyTick;
-            extras.solves = online.solves;
-            extras.lastSolveMs = online.lastSolveMs;
+            const ui::PaneExtras extras = paneExtras(session, PaneOwner::Replay);
             pane_.draw(buf, r, view_.snapshot(*session.npc(), session.world()), extras);
         };
     }

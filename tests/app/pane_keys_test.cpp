@@ -62,3 +62,40 @@ TEST_CASE("pane view keys: the paper's state has no ego level to switch to") {
     CHECK(f.apply(PaneCommand::Level) == std::string("the paper's state has only the zone level"));
     CHECK(f.view.level() == dodge::agent::ViewLevel::Zone);
 }
+
+TEST_CASE("pane extras: the game shows the training progress, a replay the online status always") {
+    dodge::app::Session::Options so;
+    so.trainTicks = 100;
+    so.klThreshold = 0; // no online trigger: the game hides the online status until a solve
+    {
+        const dodge::app::Session s(so);
+        const dodge::ui::PaneExtras game = paneExtras(s, dodge::app::PaneOwner::Game);
+        CHECK(game.training == "train 0/100");
+        CHECK_FALSE(game.online);
+        const dodge::ui::PaneExtras replay = paneExtras(s, dodge::app::PaneOwner::Replay);
+        CHECK(replay.training.empty());
+        CHECK(replay.online);
+        CHECK(replay.curve == game.curve);
+        CHECK(replay.threshold == 0);
+    }
+    so.trainTicks = 0;
+    so.klThreshold = 0.5;
+    const dodge::app::Session s(so);
+    const dodge::ui::PaneExtras game = paneExtras(s, dodge::app::PaneOwner::Game);
+    CHECK(game.training == "press c"); // no training deadline: only the key solves
+    CHECK(game.online);
+    CHECK(game.threshold == 0.5);
+}
+
+TEST_CASE("pane keys: o steps one tick only while paused, in the game and the replay") {
+    bool stepOnce = false;
+    std::string flashed;
+    const auto flash = [&](std::string m) { flashed = std::move(m); };
+    dodge::app::stepWhilePaused(false, stepOnce, flash);
+    CHECK_FALSE(stepOnce);
+    CHECK(flashed == "o steps one tick while paused: p pauses");
+    flashed.clear();
+    dodge::app::stepWhilePaused(true, stepOnce, flash);
+    CHECK(stepOnce);
+    CHECK(flashed.empty());
+}
