@@ -565,11 +565,13 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
         lastMove_ = move;
     }
     // Fair throwing: only the way it faces, after the reaction delay (issue 12), eased above.
-    // Nobody has thrown for a while: a chance that flickers (the opponent stepping on and off
-    // the line every tick or two, as the keyboard model did for 200 ticks, 14 times in 10 seeds,
-    // each sidestepping the other's line) is remembered, as a player sees it coming.
+    // A stand-off (nobody threw for twice engageTicks: the engagement walk had its turn): a
+    // chance that flickers (the opponent stepping on and off the line every tick or two, each
+    // side sidestepping the other's line, as the keyboard model did for 200 ticks, 14 times in
+    // 10 seeds) is remembered, as a player sees it coming. From engageTicks on, the keyboard
+    // model won 26 of its first 100 matches, below the fair 35 (docs/EXPERIMENTS.md).
     const bool standoff = m != Mode::Fsm && config_->zoneOptions() && config_->engageTicks > 0 &&
-                          calmTicks_ > config_->engageTicks;
+                          calmTicks_ > 2 * config_->engageTicks;
     return {move, fsm_.throwFor(world, self, move, reaction_, standoff ? kChanceMemory : 0)};
 }
 

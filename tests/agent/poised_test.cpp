@@ -572,10 +572,11 @@ TEST_CASE("engagement: in a stand-off a chance that flickers is remembered and t
     cfg.mistakes = 0;
     cfg.engageTicks = 20;
     const int t = firstThrow(cfg, agent::Mode::Mdp);
-    // Not before the stand-off begins (engageTicks calm ticks), and soon after it: the fourth
-    // sighting after it began outlasts the reaction of 3.
-    CHECK(t > cfg.engageTicks);
-    CHECK(t <= cfg.engageTicks + 10);
+    // Not before the stand-off begins (twice engageTicks calm ticks: the engagement walk has
+    // its turn first), and soon after it: the fourth sighting after it began outlasts the
+    // reaction of 3.
+    CHECK(t > 2 * cfg.engageTicks);
+    CHECK(t <= 2 * cfg.engageTicks + 10);
     // The FSM (the training mode) and an NPC that never engages forget every flicker.
     CHECK(firstThrow(cfg, agent::Mode::Fsm) == 0);
     cfg.engageTicks = 0;
