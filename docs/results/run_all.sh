@@ -72,6 +72,8 @@ ablation mistakes-0 --state ego --conditions mdp --mistakes 0
 # The difficulty's mistakes as random steps, at the share they were set to for a fair first
 # match (0.065): the NPC before mistakes became late reactions (paired with the default by seed).
 paired_run random-mistakes --state ego --conditions mdp --random-mistakes --mistakes 0.065
+# Stand-offs without the chance memory (docs/EXPERIMENTS.md, "Stand-offs"), paired by seed.
+paired_run chance-memory-0 --state ego --conditions mdp --chance-memory 0
 # The rotation prior off, at two training lengths (paired with curve-T by seed).
 for t in 1800 20000; do
     paired_run "symmetry-0-$t" --state ego --conditions mdp --train-ticks "$t" --symmetry-prior 0

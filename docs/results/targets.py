@@ -4,7 +4,7 @@
 Usage: docs/results/targets.py [DIR]   (DIR defaults to this script's folder)
 Reads DIR/results.csv (the default run), DIR/ablations/fsm-no-mistakes/results.csv,
 DIR/ablations/curve-T/results.csv (T = 600, 1800, 6000, 20000), DIR/ablations/symmetry-0-T,
-DIR/ablations/random-mistakes/results.csv and
+DIR/ablations/random-mistakes/results.csv, DIR/ablations/chance-memory-0/results.csv and
 DIR/ablations/reward-{fixed,learned,learned-beta0}/results.csv and
 DIR/ablations/reward-walker-{ref,fixed,learned}/results.csv (issue 16), and prints Markdown tables, each
 after a '<!-- table: NAME -->' line (fill_doc.py puts them in docs/EXPERIMENTS.md).
@@ -290,6 +290,29 @@ def main():
             sr = sum(per_seed(rnd, SHIPPED, d, "stalemates").values())
             print(f"| {d} | " + " | ".join(cells) +
                   f" | {fmt(cm, None, 3)} / {fmt(cr, None, 3)} | {sl:.0f} / {sr:.0f} |")
+    print()
+
+    print("<!-- table: stand-off -->")
+    print("| demonstrator | stalemates (all seeds): default / without | "
+          "thrown per 1000: default / without | balls faced per 1000: default / without | "
+          "hits per ball: default / without | default − without (paired) |")
+    print("|---|---|---|---|---|---|")
+    off = load(os.path.join(HERE, "ablations", "chance-memory-0", "results.csv"))
+    if off:
+        for d in demos_of(off):
+            sl = sum(col(SHIPPED, d, "stalemates").values())
+            so = sum(per_seed(off, SHIPPED, d, "stalemates").values())
+            cells = []
+            for c in ("npc_throws_per_1000", "npc_balls_at_per_1000"):
+                am, _, _ = ci(col(SHIPPED, d, c).values())
+                bm, _, _ = ci(per_seed(off, SHIPPED, d, c).values())
+                cells.append(f"{fmt(am, None, 1)} / {fmt(bm, None, 1)}")
+            a, b = col(SHIPPED, d, "npc_hit_rate"), per_seed(off, SHIPPED, d, "npc_hit_rate")
+            am, _, _ = ci(a.values())
+            bm, _, _ = ci(b.values())
+            dm, dh, _ = paired(a, b)
+            print(f"| {d} | {sl:.0f} / {so:.0f} | " + " | ".join(cells) +
+                  f" | {fmt(am, None, 4)} / {fmt(bm, None, 4)} | {fmt(dm, dh, 4)} |")
     print()
 
     print("<!-- table: learning-curve -->")

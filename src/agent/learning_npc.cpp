@@ -572,7 +572,8 @@ core::Command LearningNpc::decide(const core::World& world, int self) {
     // model won 26 of its first 100 matches, below the fair 35 (docs/EXPERIMENTS.md).
     const bool standoff = m != Mode::Fsm && config_->zoneOptions() && config_->engageTicks > 0 &&
                           calmTicks_ > 2 * config_->engageTicks;
-    return {move, fsm_.throwFor(world, self, move, reaction_, standoff ? kChanceMemory : 0)};
+    return {move,
+            fsm_.throwFor(world, self, move, reaction_, standoff ? config_->chanceMemory : 0)};
 }
 
 const char* moveSourceName(LearningNpc::MoveSource s) {

@@ -577,8 +577,12 @@ TEST_CASE("engagement: in a stand-off a chance that flickers is remembered and t
     // reaction of 3.
     CHECK(t > 2 * cfg.engageTicks);
     CHECK(t <= 2 * cfg.engageTicks + 10);
-    // The FSM (the training mode) and an NPC that never engages forget every flicker.
+    // The FSM (the training mode), an NPC without the memory (--chance-memory 0) and one that
+    // never engages forget every flicker.
     CHECK(firstThrow(cfg, agent::Mode::Fsm) == 0);
+    cfg.chanceMemory = 0;
+    CHECK(firstThrow(cfg, agent::Mode::Mdp) == 0);
+    cfg.chanceMemory = 2;
     cfg.engageTicks = 0;
     CHECK(firstThrow(cfg, agent::Mode::Mdp) == 0);
 }

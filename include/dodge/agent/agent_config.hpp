@@ -92,6 +92,10 @@ struct AgentConfig {
     /** A difficulty mistake is a random step (the rule before the late reaction, kept for the
      *  experiment that compares them), not last tick's move again. Not saved. */
     bool randomMistakes = false;
+    /** In a stand-off (nobody threw for twice engageTicks), the ticks a throw chance out of sight
+     *  is remembered, so that one that flickers ripens (FsmController::throwFor's `memory`);
+     *  0 = forgotten at once, as before. Not saved. */
+    int chanceMemory = 2;
     /** The ego level's rotation prior: up to this many pseudo-observations per (state, action)
      *  from the same situation turned by quarter turns (withSymmetryPrior); 0 = none. */
     double symmetryPrior = 3;

@@ -641,6 +641,15 @@ inline constexpr std::array kAgentSettings{
                          "comparison; not saved)",
                  .flagSlot = 30,
                  .use = kAgentFlag},
+    AgentSetting{.name = "chance-memory",
+                 .i = DODGE_AGENT_FIELD(int, chanceMemory),
+                 .lo = 0,
+                 .hi = 100,
+                 .help = "In a stand-off (no throw for twice engage-after), ticks a throwing "
+                         "chance out of sight is remembered, so one that flickers ripens (0 = "
+                         "forgotten at once; for comparison; not saved)",
+                 .flagSlot = 31,
+                 .use = kAgentFlag},
 };
 
 #undef DODGE_AGENT_FIELD

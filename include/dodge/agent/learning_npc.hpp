@@ -111,10 +111,6 @@ public:
     static constexpr int kStillTicks = 10;
     /** The dynamic difficulty eases off for a lead of up to this many points (decide()). */
     static constexpr int kMaxEaseLead = 2;
-    /** In a stand-off (nobody threw for twice engageTicks, in the learned modes with the zone
-     *  options), ticks a throw chance out of sight is remembered (FsmController::throwFor's
-     *  `memory`). */
-    static constexpr int kChanceMemory = 2;
     /** The rule behind the last decide()'s move. */
     MoveSource lastSource() const { return source_; }
 
