@@ -296,6 +296,15 @@ std::string runSettingText(const RunSetting& s, const RunOptions& o) {
     return {};
 }
 
+std::int64_t experimentRunDefault(std::string_view name) {
+    const RunSetting* s = findRunSetting(name);
+    if (s == nullptr || (s->use & kRunExperimentFlag) == 0) {
+        throw std::logic_error("experimentRunDefault: no experiment row '" + std::string(name) +
+                               "'");
+    }
+    return s->experimentDef;
+}
+
 CLI::Option* addExperimentRunFlag(CLI::App& app, std::string_view name, std::int64_t& ticks) {
     const RunSetting* s = findRunSetting(name);
     if (s == nullptr || s->type != RunSettingType::Ticks || (s->use & kRunExperimentFlag) == 0) {

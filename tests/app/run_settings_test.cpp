@@ -15,6 +15,7 @@
 #include <doctest/doctest.h>
 #include <fmt/format.h>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -113,6 +114,11 @@ TEST_CASE("run settings: a Choice row takes each of its names and nothing else")
     REQUIRE_FALSE(parseGame({"--mode", "mdp-fsm"}, o).has_value());
     CHECK(o.mode == agent::Mode::MdpFsm);
     CHECK(app::findRunSetting("bogus") == nullptr);
+    // The experiment's defaults are its rows' (a name that is not one is a programming error).
+    CHECK(app::experimentRunDefault("train-ticks") ==
+          app::findRunSetting("train-ticks")->experimentDef);
+    CHECK_THROWS_AS((void)app::experimentRunDefault("mode"), std::logic_error);
+    CHECK_THROWS_AS((void)app::experimentRunDefault("bogus"), std::logic_error);
 }
 
 TEST_CASE("run settings: the binary's game and experiment flags refuse one past the range") {

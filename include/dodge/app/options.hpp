@@ -203,14 +203,11 @@ constexpr const RunSetting* findRunSetting(std::string_view name) {
     }
     return nullptr;
 }
-/** The experiment's default of the kRunExperimentFlag row `name` (a compile-time lookup). */
-consteval std::int64_t experimentRunDefault(std::string_view name) {
-    const RunSetting* s = findRunSetting(name);
-    if (s == nullptr || (s->use & kRunExperimentFlag) == 0) {
-        throw "experimentRunDefault: no experiment row of that name";
-    }
-    return s->experimentDef;
-}
+/** The experiment's default of the kRunExperimentFlag row `name`. Looked up at run time: GCC 12
+ *  refuses the lookup as a constant expression under -fsanitize=undefined (the pointer
+ *  comparison), so a consteval version broke the sanitizer build. A name that is not an
+ *  experiment row is a programming error: std::logic_error. */
+std::int64_t experimentRunDefault(std::string_view name);
 /** Store `text` as row `s`'s value in `o` if it is one the row takes (the session line's
  *  reading): the flag's range and, for Choice and Tps, the flag's parser; false if not. */
 bool runSettingFromText(const RunSetting& s, std::string_view text, RunOptions& o);
