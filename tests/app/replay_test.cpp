@@ -7,6 +7,7 @@
 #include "dodge/control/demonstrators.hpp"
 #include "support/temp_dir.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <doctest/doctest.h>
@@ -272,6 +273,13 @@ TEST_CASE("replay: a session line's value outside its flag's range is refused") 
             const dodge::app::Recording r =
                 dodge::app::loadRecording(dir.file("edited.rec"), record + ".start.dbsave");
             CHECK(r.options.trainTicks == (c.key == "train" ? std::stoll(c.value) : 150));
+            // And the accepted value is the one stored: the row reads back as the text given.
+            const auto row =
+                std::find_if(dodge::app::kRunSettings.begin(),
+                             dodge::app::kRunSettings.end(),
+                             [&](const dodge::app::RunSetting& s) { return s.session == c.key; });
+            REQUIRE(row != dodge::app::kRunSettings.end());
+            CHECK(dodge::app::runSettingText(*row, r.options) == c.value);
             continue;
         }
         try {

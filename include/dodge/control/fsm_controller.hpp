@@ -73,7 +73,9 @@ public:
      * Call it once per tick: it counts the ticks a chance has been in sight. With `memory` > 0,
      * a chance out of sight for at most `memory` ticks in a row is remembered: the count is kept
      * (not raised) meanwhile, so one that flickers (the opponent stepping on and off the line)
-     * ripens too; the throw itself still needs the opponent in line.
+     * ripens too; the throw itself still needs the opponent in line. As for any throw, that
+     * line is judged from where this tick's move lands, so a remembered chance may be taken by
+     * stepping onto the line and throwing in one tick, as the player may (the keyboard rule).
      */
     core::Dir throwFor(const core::World& world, int self, core::Dir move);
     core::Dir
